@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(snake_console VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SNAKE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# CI sets CI=true: there every warning is an error, so a warning never lands on main.
+if("$ENV{CI}" STREQUAL "true")
+  set(SNAKE_WERROR_DEFAULT ON)
+else()
+  set(SNAKE_WERROR_DEFAULT OFF)
+endif()
+option(SNAKE_WERROR "Treat warnings as errors" ${SNAKE_WERROR_DEFAULT})
+
+# One interface target carries the project's warning flags to every module.
+add_library(snake_warnings INTERFACE)
+target_compile_options(snake_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(SNAKE_WERROR)
+  target_compile_options(snake_warnings INTERFACE -Werror)
+endif()
+
+if(SNAKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Files (robots/, gaits/, keymaps/) are looked up in the current directory first, then here, so the
+# binary works from any folder.
+set(SNAKE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# Modules, in dependency order: each depends only on those above it.
+add_subdirectory(src/core)
+add_subdirectory(src/model)
+add_subdirectory(src/gait)
+add_subdirectory(src/config)
+add_subdirectory(src/app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

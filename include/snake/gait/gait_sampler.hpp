@@ -1,0 +1,40 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "snake/gait/gait_spec.hpp"
+#include "snake/model/robot_model.hpp"
+
+namespace snake {
+
+/// The joint angles a gait asks for at one instant, one entry per module (0 = head).
+struct GaitFrame {
+  std::vector<double> raw_deg;        ///< the equation's value, before the joint limits
+  std::vector<double> desired_deg;    ///< raw_deg clamped to each joint's limits
+  std::vector<std::uint8_t> clamped;  ///< 1 where the limit changed the value
+  std::size_t clamp_count = 0;
+
+  explicit GaitFrame(std::size_t modules = 0)
+      : raw_deg(modules), desired_deg(modules), clamped(modules) {}
+};
+
+/// Evaluates gaits on one robot. Pure and allocation-free once the frame is sized: safe to call
+/// from the control tick.
+class GaitSampler {
+ public:
+  explicit GaitSampler(const RobotModel& robot);
+
+  /// Fills `out` (sized to the robot) with the angles of `gait` at gait time `time_s`.
+  void sample(const GaitSpec& gait, double time_s, Orientation orientation, GaitFrame& out) const;
+
+  /// The raw angle of one module (no clamping), for tests and the pre-flight check.
+  double raw_angle(const GaitSpec& gait, std::size_t module, double time_s,
+                   Orientation orientation) const;
+
+ private:
+  const RobotModel& robot_;
+};
+
+}  // namespace snake

@@ -1,0 +1,55 @@
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "options.hpp"
+
+namespace snake::app {
+
+ParsedCommandLine parse_command_line(int argc, char** argv) {
+  Options o;
+  CLI::App cli{"snake-console: drive modular snake robots with the gaits of the CMU snake.",
+               "snake-console"};
+  cli.set_version_flag("--version", std::string("snake-console ") + SNAKE_VERSION);
+  cli.add_option("--robot", o.robot, "robot profile (TOML)")->capture_default_str();
+  cli.add_option("--gaits", o.gaits, "directory of gait files (TOML)")->capture_default_str();
+  cli.add_option("--gait", o.gait, "gait to run, by its name (see --list-gaits)");
+  cli.add_option("--set", o.set,
+                 "override a gait parameter before starting, e.g. "
+                 "--set lateral.amplitude_deg=35 (repeatable)")
+      ->type_name("AXIS.KEY=VALUE")
+      ->take_all();
+  cli.add_flag("--headless", o.headless, "run without the terminal UI");
+  cli.add_option("--duration", o.duration_s, "seconds of gait time to run headless")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
+  cli.add_option("--record", o.record, "write every tick to this CSV file");
+  cli.add_option("--seed", o.seed, "seed for the simulated servos")->capture_default_str();
+  cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
+  cli.add_option("--describe-gait", o.describe_gait,
+                 "print a gait's parameters, ranges and pre-flight check, and exit");
+  cli.add_option("--check", o.check, "validate gait or robot files, print diagnostics, and exit")
+      ->type_name("FILE...");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return {std::nullopt, cli.exit(e)};
+  } catch (const CLI::CallForVersion& e) {
+    return {std::nullopt, cli.exit(e)};
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "snake-console: error: " << e.what() << "\n\n" << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.fast && !o.headless) {
+    std::cerr << "snake-console: error: --fast needs --headless (the console keeps real time)\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  return {o, 0};
+}
+
+}  // namespace snake::app

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace snake::app {
+
+/// Everything the command line can say. Names mirror the flags.
+struct Options {
+  std::string robot = "robots/snake16.toml";
+  std::string gaits = "gaits";
+  std::optional<std::string> gait;
+  std::vector<std::string> set;  ///< AXIS.KEY=VALUE
+  bool headless = false;
+  std::optional<double> duration_s;
+  double rate_hz = 100.0;
+  bool fast = false;
+  std::optional<std::string> record;
+  std::uint64_t seed = 1;
+
+  bool list_gaits = false;
+  std::optional<std::string> describe_gait;
+  std::vector<std::string> check;
+};
+
+/// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,
+/// the version or a usage error (status 2).
+struct ParsedCommandLine {
+  std::optional<Options> options;
+  int exit_status = 0;
+};
+ParsedCommandLine parse_command_line(int argc, char** argv);
+
+}  // namespace snake::app

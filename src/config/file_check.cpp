@@ -1,0 +1,41 @@
+#include "snake/config/file_check.hpp"
+
+#include "snake/config/gait_loader.hpp"
+#include "snake/config/robot_loader.hpp"
+#include "toml_reader.hpp"
+
+namespace snake {
+
+const char* file_kind_name(FileKind kind) {
+  switch (kind) {
+    case FileKind::Robot:
+      return "robot profile";
+    case FileKind::Gait:
+      return "gait";
+    case FileKind::Unknown:
+      break;
+  }
+  return "unknown";
+}
+
+FileCheck check_file(const std::string& path) {
+  FileCheck out;
+  auto text = config::read_text_file(path, out.diagnostics);
+  if (!text) return out;
+  auto doc = config::parse_toml(*text, path, out.diagnostics);
+  if (!doc) return out;
+  if (doc->contains("module")) {
+    out.kind = FileKind::Robot;
+    out.diagnostics = load_robot_text(*text, path).diagnostics;
+  } else if (doc->contains("vertical") || doc->contains("lateral")) {
+    out.kind = FileKind::Gait;
+    out.diagnostics = load_gait_text(*text, path).diagnostics;
+  } else {
+    out.diagnostics.push_back({path, 1, 1,
+                               "cannot tell what kind of file this is: a robot profile has "
+                               "[[module]] tables, a gait has [vertical] and [lateral] tables"});
+  }
+  return out;
+}
+
+}  // namespace snake

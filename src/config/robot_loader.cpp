@@ -1,0 +1,166 @@
+#include "snake/config/robot_loader.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "snake/model/servo_model.hpp"
+#include "toml_reader.hpp"
+
+namespace snake {
+namespace {
+
+using config::TableReader;
+
+const std::vector<std::string> kBaudRates = {"9600",    "57600",   "115200",  "1000000",
+                                             "2000000", "3000000", "4000000", "4500000"};
+
+bool baud_supported(std::int64_t baud) {
+  const std::string b = std::to_string(baud);
+  for (const std::string& s : kBaudRates) {
+    if (s == b) return true;
+  }
+  return false;
+}
+
+std::vector<std::string> servo_model_names() {
+  std::vector<std::string> names;
+  for (const ServoModelInfo& m : known_servo_models()) names.emplace_back(m.name);
+  return names;
+}
+
+void read_servo(TableReader& root, RobotModel& robot, Diagnostics& diags, const std::string& path) {
+  const toml::table* t = root.table("servo", true);
+  if (t == nullptr) return;
+  TableReader r(*t, "[servo]", path, diags);
+  const auto model = r.choice("model", true, servo_model_names());
+  const auto info = model ? find_servo_model(*model) : std::nullopt;
+  if (model) robot.servo_model = *model;
+  const double firmware_limit = info ? info->firmware_temperature_limit_c : 100.0;
+  if (auto v = r.number("temperature_limit_c", true, 20.0, 100.0)) {
+    robot.temperature_limit_c = *v;
+    // The console must stop the gait before the firmware cuts torque (at its own limit).
+    if (*v > firmware_limit) {
+      r.error_at(*t->get("temperature_limit_c"), "'temperature_limit_c' in [servo] is " +
+                                                     config::format_number(*v) + " C, above the " +
+                                                     *model + " firmware limit of " +
+                                                     config::format_number(firmware_limit) + " C");
+    }
+  }
+  const double max_current = info && info->has_current_sensor ? info->max_current_ma : 1e5;
+  if (auto v = r.number("current_limit_ma", true, 1.0, max_current)) robot.current_limit_ma = *v;
+  r.finish();
+}
+
+void read_bus(TableReader& root, RobotModel& robot, Diagnostics& diags, const std::string& path) {
+  const toml::table* t = root.table("bus", true);
+  if (t == nullptr) return;
+  TableReader r(*t, "[bus]", path, diags);
+  if (auto v = r.number("protocol", true, 2.0, 2.0)) robot.protocol_version = *v;
+  if (auto v = r.integer("baud", true, 9600, 4500000)) {
+    if (baud_supported(*v)) {
+      robot.baud = static_cast<int>(*v);
+    } else {
+      r.error_at(*t->get("baud"), "'baud' in [bus] is " + std::to_string(*v) +
+                                      "; Dynamixel X-series support 9600, 57600, 115200, "
+                                      "1000000, 2000000, 3000000, 4000000, 4500000");
+    }
+  }
+  r.finish();
+}
+
+void read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
+                  const std::string& path) {
+  const toml::array* modules = root.table_array("module", true);
+  if (modules == nullptr) return;
+  if (modules->size() > 253) root.error("a robot has at most 253 modules (servo ids 0..252)");
+  std::map<std::int64_t, std::size_t> first_with_id;
+  std::size_t index = 0;
+  for (const toml::node& node : *modules) {
+    const toml::table& t = *node.as_table();
+    TableReader r(t, "[[module]] #" + std::to_string(index), path, diags);
+    ModuleSpec m;
+    if (auto id = r.integer("id", true, 0, 252)) {
+      m.servo_id = static_cast<int>(*id);
+      auto [it, inserted] = first_with_id.emplace(*id, index);
+      if (!inserted) {
+        r.error_at(*t.get("id"), "duplicate servo id " + std::to_string(*id) + " in module " +
+                                     std::to_string(index) + " (already used by module " +
+                                     std::to_string(it->second) + ")");
+      }
+    }
+    if (auto v = r.number("zero_offset_deg", true, -180.0, 180.0)) m.zero_offset_deg = *v;
+    if (auto v = r.integer("direction", true, -1, 1)) {
+      if (*v == 0) {
+        r.error_at(*t.get("direction"), "'direction' in " + r.context() + " must be 1 or -1");
+      }
+      m.direction = *v < 0 ? -1 : 1;
+    }
+    const auto min_deg = r.number("min_deg", false, -180.0, 180.0);
+    const auto max_deg = r.number("max_deg", false, -180.0, 180.0);
+    // Per-module limits are optional: NaN stands for "the robot-wide limit", filled in once known.
+    m.min_deg = min_deg.value_or(std::numeric_limits<double>::quiet_NaN());
+    m.max_deg = max_deg.value_or(std::numeric_limits<double>::quiet_NaN());
+    if (min_deg && max_deg && !(*min_deg < *max_deg)) {
+      r.error_at(*t.get("min_deg"), "'min_deg' must be below 'max_deg' in " + r.context());
+    }
+    r.finish();
+    robot.modules.push_back(m);
+    ++index;
+  }
+}
+
+}  // namespace
+
+Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& path) {
+  Loaded<RobotModel> out;
+  auto doc = config::parse_toml(text, path, out.diagnostics);
+  if (!doc) return out;
+
+  RobotModel robot;
+  robot.source_path = path;
+  Diagnostics& diags = out.diagnostics;
+  TableReader r(*doc, "the top level", path, diags);
+  r.integer("schema", true, 1, 1);
+  if (auto v = r.string("name", true)) robot.name = *v;
+  if (auto v = r.string("description", true)) robot.description = *v;
+  if (auto v = r.choice("even_modules", true, {"vertical", "lateral"})) {
+    robot.even_module_axis = *v == "vertical" ? Axis::Vertical : Axis::Lateral;
+  }
+  if (auto v = r.number("module_length_mm", true, 10.0, 1000.0)) robot.module_length_m = *v / 1e3;
+  if (auto v = r.number("module_mass_kg", true, 0.001, 10.0)) robot.module_mass_kg = *v;
+  const auto joint_min = r.number("joint_min_deg", true, -180.0, 180.0);
+  const auto joint_max = r.number("joint_max_deg", true, -180.0, 180.0);
+  if (joint_min && joint_max && !(*joint_min < *joint_max)) {
+    r.error_at(*doc->get("joint_min_deg"), "'joint_min_deg' must be below 'joint_max_deg'");
+  }
+  if (auto v = r.number("max_joint_speed_deg_s", true, 1.0, 2000.0)) {
+    robot.max_joint_speed_deg_s = *v;
+  }
+  if (auto v = r.number("max_joint_accel_deg_s2", true, 1.0, 1e5)) {
+    robot.max_joint_accel_deg_s2 = *v;
+  }
+  if (auto v = r.choice("stop_policy", true, {"hold", "limp"})) {
+    robot.stop_policy = *v == "hold" ? StopPolicy::Hold : StopPolicy::Limp;
+  }
+  read_servo(r, robot, diags, path);
+  read_bus(r, robot, diags, path);
+  read_modules(r, robot, diags, path);
+  r.finish();
+
+  for (ModuleSpec& m : robot.modules) {
+    if (std::isnan(m.min_deg)) m.min_deg = joint_min.value_or(-90.0);
+    if (std::isnan(m.max_deg)) m.max_deg = joint_max.value_or(90.0);
+  }
+  if (diags.empty()) out.value = std::move(robot);
+  return out;
+}
+
+Loaded<RobotModel> load_robot_file(const std::string& path) {
+  Loaded<RobotModel> out;
+  auto text = config::read_text_file(path, out.diagnostics);
+  if (!text) return out;
+  return load_robot_text(*text, path);
+}
+
+}  // namespace snake

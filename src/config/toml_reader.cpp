@@ -1,0 +1,261 @@
+#include "toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace snake::config {
+
+std::optional<toml::table> parse_toml(std::string_view text, const std::string& path,
+                                      Diagnostics& diags) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& err) {
+    const auto& begin = err.source().begin;
+    diags.push_back({path, begin.line > 0 ? static_cast<int>(begin.line) : 1,
+                     begin.column > 0 ? static_cast<int>(begin.column) : 1,
+                     std::string(err.description())});
+    return std::nullopt;
+  }
+}
+
+std::optional<std::string> read_text_file(const std::string& path, Diagnostics& diags) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    diags.push_back({path, 0, 0, "cannot open file"});
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Position position_of(const toml::node& node) {
+  const auto& begin = node.source().begin;
+  if (begin.line == 0) return {};
+  return {static_cast<int>(begin.line), static_cast<int>(begin.column)};
+}
+
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+const char* type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+    case toml::node_type::time:
+    case toml::node_type::date_time:
+      return "a date or time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+}  // namespace
+
+std::optional<std::string> did_you_mean(std::string_view word,
+                                        const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_distance = 0;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (!best || d < best_distance) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  // A typo changes a few characters; beyond a third of the word it is another word.
+  if (best && best_distance <= std::max<std::size_t>(2, word.size() / 3)) return best;
+  return std::nullopt;
+}
+
+std::string format_number(double value) {
+  std::ostringstream ss;
+  ss.precision(10);
+  ss << value;
+  return ss.str();
+}
+
+TableReader::TableReader(const toml::table& table, std::string context, const std::string& path,
+                         Diagnostics& diags)
+    : table_(table), context_(std::move(context)), path_(path), diags_(diags) {}
+
+void TableReader::error_at(const toml::node& node, std::string message) {
+  const Position p = position_of(node);
+  diags_.push_back({path_, p.line, p.column, std::move(message)});
+}
+
+void TableReader::error(std::string message) {
+  error_at(table_, std::move(message));
+}
+
+Position TableReader::position(std::string_view key) const {
+  if (const toml::node* n = table_.get(key)) return position_of(*n);
+  return position_of(table_);
+}
+
+std::string TableReader::where(std::string_view key) const {
+  // Appended piece by piece: `"'" + std::string(...)` trips a false -Wrestrict in g++ 12 (PR
+  // 105329).
+  std::string out(1, '\'');
+  out.append(key).append("' in ").append(context_);
+  return out;
+}
+
+void TableReader::allow(std::string_view key) {
+  known_.emplace_back(key);
+}
+
+const toml::node* TableReader::lookup(std::string_view key, bool required) {
+  known_.emplace_back(key);
+  const toml::node* node = table_.get(key);
+  if (node == nullptr && required) error("missing key " + where(key));
+  return node;
+}
+
+std::optional<double> TableReader::number(std::string_view key, bool required, double min,
+                                          double max) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return std::nullopt;
+  std::optional<double> v;
+  if (auto i = node->value_exact<std::int64_t>()) v = static_cast<double>(*i);
+  if (auto f = node->value_exact<double>()) v = *f;
+  if (!v) {
+    error_at(*node, where(key) + " must be a number, not " + type_name(*node));
+    return std::nullopt;
+  }
+  if (!std::isfinite(*v) || *v < min || *v > max) {
+    error_at(*node, where(key) + " is " + format_number(*v) + ", outside [" + format_number(min) +
+                        ", " + format_number(max) + "]");
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::int64_t> TableReader::integer(std::string_view key, bool required,
+                                                 std::int64_t min, std::int64_t max) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return std::nullopt;
+  auto v = node->value_exact<std::int64_t>();
+  if (!v) {
+    error_at(*node, where(key) + " must be an integer, not " + type_name(*node));
+    return std::nullopt;
+  }
+  if (*v < min || *v > max) {
+    error_at(*node, where(key) + " is " + std::to_string(*v) + ", outside [" + std::to_string(min) +
+                        ", " + std::to_string(max) + "]");
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::string> TableReader::string(std::string_view key, bool required) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return std::nullopt;
+  auto v = node->value_exact<std::string>();
+  if (!v) {
+    error_at(*node, where(key) + " must be a string, not " + type_name(*node));
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<bool> TableReader::boolean(std::string_view key, bool required) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return std::nullopt;
+  auto v = node->value_exact<bool>();
+  if (!v) {
+    error_at(*node, where(key) + " must be true or false, not " + type_name(*node));
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::string> TableReader::choice(std::string_view key, bool required,
+                                               const std::vector<std::string>& choices) {
+  auto v = string(key, required);
+  if (!v) return std::nullopt;
+  if (std::find(choices.begin(), choices.end(), *v) != choices.end()) return v;
+  std::string list;
+  for (const std::string& c : choices) list += (list.empty() ? "'" : ", '") + c + "'";
+  error_at(*table_.get(key), where(key) + " is '" + *v + "'; expected one of " + list);
+  return std::nullopt;
+}
+
+const toml::table* TableReader::table(std::string_view key, bool required) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return nullptr;
+  if (!node->is_table()) {
+    error_at(*node, where(key) + " must be a table, not " + type_name(*node));
+    return nullptr;
+  }
+  return node->as_table();
+}
+
+const toml::array* TableReader::table_array(std::string_view key, bool required) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return nullptr;
+  if (!node->is_array_of_tables()) {
+    error_at(*node, where(key) + " must be an array of tables ([[" + std::string(key) +
+                        "]]), not " + type_name(*node));
+    return nullptr;
+  }
+  return node->as_array();
+}
+
+const toml::array* TableReader::array(std::string_view key, bool required) {
+  const toml::node* node = lookup(key, required);
+  if (node == nullptr) return nullptr;
+  if (!node->is_array()) {
+    error_at(*node, where(key) + " must be an array, not " + type_name(*node));
+    return nullptr;
+  }
+  return node->as_array();
+}
+
+void TableReader::finish() {
+  for (const auto& [key, node] : table_) {
+    const std::string_view k = key.str();
+    if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
+    std::string message = "unknown key '" + std::string(k) + "' in " + context_;
+    std::vector<std::string> candidates(known_.begin(), known_.end());
+    if (auto suggestion = did_you_mean(k, candidates)) {
+      message += " (did you mean '" + *suggestion + "'?)";
+    }
+    // The key's own position is more precise than its value's (a table header, say).
+    const auto& kb = key.source().begin;
+    const Position p = kb.line > 0
+                           ? Position{static_cast<int>(kb.line), static_cast<int>(kb.column)}
+                           : position_of(node);
+    diags_.push_back({path_, p.line, p.column, std::move(message)});
+  }
+}
+
+}  // namespace snake::config

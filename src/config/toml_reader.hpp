@@ -1,0 +1,86 @@
+#pragma once
+
+// Private to the config module: the only place that sees toml++ types.
+
+#include <toml++/toml.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "snake/core/diagnostic.hpp"
+
+namespace snake::config {
+
+/// A file's text parsed into a TOML table, or the parse error as a diagnostic.
+std::optional<toml::table> parse_toml(std::string_view text, const std::string& path,
+                                      Diagnostics& diags);
+
+/// Reads the whole file; on failure adds a diagnostic and returns nothing.
+std::optional<std::string> read_text_file(const std::string& path, Diagnostics& diags);
+
+/// The position of a TOML node (1-based), or 1:1 when toml++ recorded none.
+struct Position {
+  int line = 1;
+  int column = 1;
+};
+Position position_of(const toml::node& node);
+
+/// The closest of `candidates` to `word` by edit distance, if it is close enough to be a typo.
+std::optional<std::string> did_you_mean(std::string_view word,
+                                        const std::vector<std::string>& candidates);
+
+/// Reads the keys of one table with strict checking: each accessor records the key as known,
+/// type and range errors become diagnostics at the value, and finish() reports every key that no
+/// accessor asked for as unknown (with a suggestion). Problems are collected, never thrown.
+class TableReader {
+ public:
+  /// `context` names the table in messages, e.g. "[vertical]" or "the top level".
+  TableReader(const toml::table& table, std::string context, const std::string& path,
+              Diagnostics& diags);
+
+  std::optional<double> number(std::string_view key, bool required, double min, double max);
+  std::optional<std::int64_t> integer(std::string_view key, bool required, std::int64_t min,
+                                      std::int64_t max);
+  std::optional<std::string> string(std::string_view key, bool required);
+  std::optional<bool> boolean(std::string_view key, bool required);
+  /// One of `choices`; anything else is an error listing them.
+  std::optional<std::string> choice(std::string_view key, bool required,
+                                    const std::vector<std::string>& choices);
+  const toml::table* table(std::string_view key, bool required);
+  /// An array of tables (`[[key]]`); nullptr when absent or not such an array.
+  const toml::array* table_array(std::string_view key, bool required);
+  const toml::array* array(std::string_view key, bool required);
+  /// Accepts the key without reading it (a caller handles it separately).
+  void allow(std::string_view key);
+
+  /// Reports unknown keys. Call once, after every accessor.
+  void finish();
+
+  /// Adds an error located at `node`.
+  void error_at(const toml::node& node, std::string message);
+  /// Adds an error located at the table itself.
+  void error(std::string message);
+  /// Position of the value at `key` (or of the table when absent).
+  Position position(std::string_view key) const;
+
+  const toml::table& table_node() const { return table_; }
+  const std::string& context() const { return context_; }
+
+ private:
+  const toml::node* lookup(std::string_view key, bool required);
+  std::string where(std::string_view key) const;
+
+  const toml::table& table_;
+  std::string context_;
+  const std::string& path_;
+  Diagnostics& diags_;
+  std::vector<std::string> known_;
+};
+
+/// Formats a number for messages without trailing zeros ("90", "0.5").
+std::string format_number(double value);
+
+}  // namespace snake::config

@@ -1,0 +1,4 @@
+# core: types every module shares (diagnostics, angle units). No third-party dependencies.
+add_library(snake_core diagnostic.cpp)
+target_include_directories(snake_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(snake_core PRIVATE snake_warnings)
