@@ -1,2 +1,25 @@
+# Tests mirror the modules: tests/<module>/*.tests.cpp build into one Catch2 executable per
+# module, and each TEST_CASE becomes its own ctest entry.
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+
+add_library(snake_catch_main STATIC catch_main.cpp)
+target_link_libraries(snake_catch_main PUBLIC Catch2::Catch2)
+
+# snake_add_tests(<module> LIBS <targets...>): builds tests/<module>/*.tests.cpp.
+function(snake_add_tests module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.tests.cpp)
+  set(target ${module}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE snake_catch_main ${ARG_LIBS} snake_warnings)
+  target_compile_definitions(${target} PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
+                                               SNAKE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${target} TEST_PREFIX "${module}: ")
+endfunction()
+
+snake_add_tests(model LIBS snake_model)
+snake_add_tests(gait LIBS snake_gait)
+snake_add_tests(config LIBS snake_config)
+add_subdirectory(cli)
+add_subdirectory(bench)

@@ -39,8 +39,10 @@ class FrameRecorder {
 void print_angles(double t_s, const RobotModel& robot, const GaitFrame& frame) {
   std::string line = fmt::format("t={:5.2f} s ", t_s);
   for (std::size_t n = 0; n < frame.desired_deg.size(); ++n) {
-    line += fmt::format(" {}{:+3.0f}", axis_letter(robot.axis_of(n, Orientation::Upright)),
-                        frame.desired_deg[n]);
+    // Rounded first so that -0.3 prints as 0, not -0.
+    const double shown = std::round(frame.desired_deg[n]) + 0.0;
+    line += fmt::format(" {}{:+4.0f}", axis_letter(robot.axis_of(n, Orientation::Upright)),
+                        shown == 0.0 ? 0.0 : shown);
   }
   fmt::print("{}\n", line);
   std::fflush(stdout);

@@ -257,6 +257,7 @@ Loaded<GaitSpec> load_gait_text(std::string_view text, const std::string& path) 
   if (!doc) return out;
   GaitReader reader(path, out.diagnostics);
   out.value = reader.read(*doc);
+  config::sort_by_position(out.diagnostics);
   return out;
 }
 

@@ -152,6 +152,7 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
     if (std::isnan(m.min_deg)) m.min_deg = joint_min.value_or(-90.0);
     if (std::isnan(m.max_deg)) m.max_deg = joint_max.value_or(90.0);
   }
+  config::sort_by_position(diags);
   if (diags.empty()) out.value = std::move(robot);
   return out;
 }

@@ -13,9 +13,12 @@ std::optional<toml::table> parse_toml(std::string_view text, const std::string& 
     return toml::parse(text, path);
   } catch (const toml::parse_error& err) {
     const auto& begin = err.source().begin;
+    std::string message(err.description());
+    // toml++ prefixes what went wrong with where it was in its grammar; the position says that.
+    constexpr std::string_view kNoise = "Error while parsing key-value pair: ";
+    if (message.starts_with(kNoise)) message.erase(0, kNoise.size());
     diags.push_back({path, begin.line > 0 ? static_cast<int>(begin.line) : 1,
-                     begin.column > 0 ? static_cast<int>(begin.column) : 1,
-                     std::string(err.description())});
+                     begin.column > 0 ? static_cast<int>(begin.column) : 1, std::move(message)});
     return std::nullopt;
   }
 }
@@ -29,6 +32,12 @@ std::optional<std::string> read_text_file(const std::string& path, Diagnostics& 
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+void sort_by_position(Diagnostics& diags) {
+  std::stable_sort(diags.begin(), diags.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
 }
 
 Position position_of(const toml::node& node) {

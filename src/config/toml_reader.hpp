@@ -21,6 +21,9 @@ std::optional<toml::table> parse_toml(std::string_view text, const std::string& 
 /// Reads the whole file; on failure adds a diagnostic and returns nothing.
 std::optional<std::string> read_text_file(const std::string& path, Diagnostics& diags);
 
+/// Orders diagnostics as they appear in the file, like a compiler.
+void sort_by_position(Diagnostics& diags);
+
 /// The position of a TOML node (1-based), or 1:1 when toml++ recorded none.
 struct Position {
   int line = 1;

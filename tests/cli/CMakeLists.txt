@@ -1,0 +1,1 @@
+add_test(NAME "cli: command line contract" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})

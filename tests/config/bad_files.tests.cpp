@@ -1,0 +1,233 @@
+// Every way a file can be wrong gets its own exact diagnostic, located at line:column.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "snake/config/gait_loader.hpp"
+#include "snake/config/robot_loader.hpp"
+
+using namespace snake;
+
+namespace {
+
+const std::string kGait = R"(schema = 1
+name = "wave"
+description = "a test gait"
+
+[vertical]
+offset_deg = 0.0
+amplitude_deg = 30.0
+spatial_freq_deg = 45.0
+temporal_freq_deg_s = 180.0
+phase_deg = 0.0
+
+[lateral]
+offset_deg = 0.0
+amplitude_deg = 30.0
+spatial_freq_deg = 45.0
+temporal_freq_deg_s = 180.0
+phase_deg = 45.0
+)";
+
+const std::string kRobot = R"(schema = 1
+name = "tiny"
+description = "three modules"
+even_modules = "vertical"
+module_length_mm = 57.0
+module_mass_kg = 0.16
+joint_min_deg = -90.0
+joint_max_deg = 90.0
+max_joint_speed_deg_s = 240.0
+max_joint_accel_deg_s2 = 3000.0
+stop_policy = "hold"
+
+[servo]
+model = "xm430-w350"
+temperature_limit_c = 70.0
+current_limit_ma = 1500.0
+
+[bus]
+protocol = 2.0
+baud = 1000000
+
+[[module]]
+id = 1
+zero_offset_deg = 0.0
+direction = 1
+
+[[module]]
+id = 2
+zero_offset_deg = 0.0
+direction = 1
+
+[[module]]
+id = 3
+zero_offset_deg = 0.0
+direction = 1
+)";
+
+/// `base` with the first occurrence of `from` replaced by `to`.
+std::string edit(const std::string& base, const std::string& from, const std::string& to) {
+  const auto at = base.find(from);
+  REQUIRE(at != std::string::npos);
+  std::string out = base;
+  out.replace(at, from.size(), to);
+  return out;
+}
+
+std::vector<std::string> messages(const Diagnostics& diags) {
+  std::vector<std::string> out;
+  for (const Diagnostic& d : diags) out.push_back(format_diagnostic(d));
+  return out;
+}
+
+std::vector<std::string> gait_errors(const std::string& text) {
+  const Loaded<GaitSpec> g = load_gait_text(text, "g.toml");
+  CHECK_FALSE(g.value.has_value());
+  return messages(g.diagnostics);
+}
+
+std::vector<std::string> robot_errors(const std::string& text) {
+  const Loaded<RobotModel> r = load_robot_text(text, "r.toml");
+  CHECK_FALSE(r.value.has_value());
+  return messages(r.diagnostics);
+}
+
+using Errors = std::vector<std::string>;
+
+}  // namespace
+
+TEST_CASE("The test files themselves are valid", "[config]") {
+  CHECK(load_gait_text(kGait, "g.toml").ok());
+  const Loaded<RobotModel> r = load_robot_text(kRobot, "r.toml");
+  CHECK(r.ok());
+  REQUIRE(r.value);
+  CHECK(r.value->module_count() == 3);
+}
+
+TEST_CASE("A misspelt gait key is unknown with a suggestion and the real one missing", "[config]") {
+  CHECK(gait_errors(edit(kGait, "amplitude_deg = 30.0\nspatial", "amplitud_deg = 30.0\nspatial")) ==
+        Errors{"g.toml:5:1: error: missing key 'amplitude_deg' in [vertical]",
+               "g.toml:7:1: error: unknown key 'amplitud_deg' in [vertical] (did you mean "
+               "'amplitude_deg'?)"});
+}
+
+TEST_CASE("A gait value of the wrong type is an error at the value", "[config]") {
+  CHECK(gait_errors(edit(kGait, "phase_deg = 45.0", "phase_deg = \"45\"")) ==
+        Errors{"g.toml:17:13: error: 'phase_deg' in [lateral] must be a number, not a string"});
+}
+
+TEST_CASE("A gait value outside its range is an error at the value", "[config]") {
+  CHECK(gait_errors(edit(kGait,
+                         "amplitude_deg = 30.0\nspatial_freq_deg = 45.0\ntemporal_freq_deg_s "
+                         "= 180.0\nphase_deg = 45.0",
+                         "amplitude_deg = 120.0\nspatial_freq_deg = 45.0\ntemporal_freq_deg_s = "
+                         "180.0\nphase_deg = 45.0")) ==
+        Errors{"g.toml:14:17: error: 'lateral.amplitude_deg' is 120, outside its range [0, 90]"});
+}
+
+TEST_CASE("A gait without its lateral table is an error", "[config]") {
+  const std::string text = kGait.substr(0, kGait.find("[lateral]"));
+  CHECK(gait_errors(text) == Errors{"g.toml:1:1: error: missing key 'lateral' in the top level"});
+}
+
+TEST_CASE("TOML syntax errors are located", "[config]") {
+  CHECK(gait_errors(edit(kGait, "phase_deg = 0.0", "phase_deg = ")) ==
+        Errors{"g.toml:10:13: error: expected value, saw '\\n'"});
+}
+
+TEST_CASE("A duplicate key is an error and never a silent choice", "[config]") {
+  CHECK(gait_errors(edit(kGait, "phase_deg = 0.0", "phase_deg = 0.0\nphase_deg = 1.0")) ==
+        Errors{"g.toml:11:13: error: cannot redefine existing floating-point 'phase_deg'"});
+}
+
+TEST_CASE("Schema and name and tuning mistakes are all reported at once", "[config]") {
+  std::string text = edit(kGait, "schema = 1", "schema = 2");
+  text = edit(text, "name = \"wave\"", "name = \"Side Wave\"");
+  text +=
+      "\n[tuning.lateral]\namplitude_deg = { min = 10.0, max = 5.0, step = 1.0 }\n"
+      "phase = { min = 0.0, max = 90.0, step = 5.0 }\n";
+  CHECK(gait_errors(text) ==
+        Errors{"g.toml:1:10: error: 'schema' in the top level is 2, outside [1, 1]",
+               "g.toml:2:8: error: 'name' must be lower case letters, digits and '_', starting "
+               "with a letter (it is used by --gait)"});
+  // Tuning is checked once the structure is sound.
+  text = edit(text, "schema = 2", "schema = 1");
+  text = edit(text, "name = \"Side Wave\"", "name = \"wave\"");
+  CHECK(gait_errors(text) ==
+        Errors{"g.toml:20:17: error: [tuning] 'lateral.amplitude_deg': min must be below max",
+               "g.toml:21:9: error: [tuning] names 'lateral.phase', which is not a parameter of "
+               "this gait (did you mean 'lateral.phase_deg'?)"});
+}
+
+TEST_CASE("Segment mistakes are located", "[config]") {
+  const std::string text =
+      kGait +
+      "\n[[segment]]\nname = \"rear\"\nfrom_fraction = 0.7\nto_fraction = 0.5\n"
+      "[segment.lateral]\nnegate = [\"phase\"]\n";
+  CHECK(gait_errors(text) ==
+        Errors{"g.toml:21:17: error: 'from_fraction' must be below 'to_fraction'",
+               "g.toml:24:11: error: 'negate' in [segment.lateral] of 'rear' lists wave keys such "
+               "as 'phase_deg', not 'phase'"});
+}
+
+TEST_CASE("A gait directory with two gaits of one name is an error", "[config]") {
+  const std::string dir = std::string(SNAKE_BINARY_DIR) + "/test-gaits-duplicate";
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"/a.toml", "/b.toml"}) {
+    std::FILE* file = std::fopen((dir + f).c_str(), "w");
+    std::fputs(kGait.c_str(), file);
+    std::fclose(file);
+  }
+  const Loaded<GaitLibrary> lib = load_gait_dir(dir);
+  CHECK_FALSE(lib.value);
+  CHECK(messages(lib.diagnostics) ==
+        Errors{dir + "/b.toml: error: gait name 'wave' is already used by " + dir + "/a.toml"});
+}
+
+TEST_CASE("Duplicate servo ids name both modules", "[config]") {
+  CHECK(robot_errors(edit(kRobot, "id = 3", "id = 1")) ==
+        Errors{"r.toml:33:6: error: duplicate servo id 1 in module 2 (already used by module 0)"});
+}
+
+TEST_CASE("Every robot profile problem is reported at once", "[config]") {
+  std::string text = edit(kRobot, "stop_policy = \"hold\"", "stop_policy = \"coast\"");
+  text = edit(text, "baud = 1000000", "baud = 12345");
+  text = edit(text, "direction = 1", "direction = 0");
+  text = edit(text, "module_mass_kg = 0.16", "module_mass_kg = 0.16\nmodule_mas_kg = 0.2");
+  text = edit(text, "temperature_limit_c = 70.0", "temperature_limit_c = 85.0");
+  text = edit(text, "model = \"xm430-w350\"", "model = \"xm430\"");
+  CHECK(robot_errors(text) ==
+        Errors{
+            "r.toml:7:1: error: unknown key 'module_mas_kg' in the top level (did you mean "
+            "'module_mass_kg'?)",
+            "r.toml:12:15: error: 'stop_policy' in the top level is 'coast'; expected one of "
+            "'hold', 'limp'",
+            "r.toml:15:9: error: 'model' in [servo] is 'xm430'; expected one of 'xm430-w350', "
+            "'xm430-w210', 'xm540-w270', 'xl430-w250'",
+            "r.toml:21:8: error: 'baud' in [bus] is 12345; Dynamixel X-series support 9600, "
+            "57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000",
+            "r.toml:26:13: error: 'direction' in [[module]] #0 must be 1 or -1",
+        });
+}
+
+TEST_CASE("The console's temperature limit must be below the firmware's", "[config]") {
+  CHECK(robot_errors(edit(kRobot, "temperature_limit_c = 70.0", "temperature_limit_c = 85.0")) ==
+        Errors{"r.toml:15:23: error: 'temperature_limit_c' in [servo] is 85 C, above the "
+               "xm430-w350 firmware limit of 80 C"});
+}
+
+TEST_CASE("A robot needs modules and a module needs an id", "[config]") {
+  const std::string no_modules = kRobot.substr(0, kRobot.find("[[module]]"));
+  CHECK(robot_errors(no_modules) ==
+        Errors{"r.toml:1:1: error: missing key 'module' in the top level"});
+  CHECK(robot_errors(edit(kRobot, "id = 2\n", "")) ==
+        Errors{"r.toml:27:1: error: missing key 'id' in [[module]] #1"});
+}
+
+TEST_CASE("A wrong type in a robot profile says what was expected", "[config]") {
+  CHECK(robot_errors(edit(kRobot, "baud = 1000000", "baud = \"fast\"")) ==
+        Errors{"r.toml:20:8: error: 'baud' in [bus] must be an integer, not a string"});
+}

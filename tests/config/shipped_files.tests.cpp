@@ -1,0 +1,271 @@
+// Every file the repository ships must load cleanly, and every shipped gait must show the
+// signature property that makes it the gait the paper describes.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "snake/config/file_check.hpp"
+#include "snake/config/gait_loader.hpp"
+#include "snake/config/robot_loader.hpp"
+#include "snake/gait/gait_sampler.hpp"
+#include "snake/gait/preflight.hpp"
+
+using namespace snake;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+const std::string kRoot = SNAKE_SOURCE_DIR;
+
+RobotModel snake16() {
+  Loaded<RobotModel> r = load_robot_file(kRoot + "/robots/snake16.toml");
+  REQUIRE(r.ok());
+  return *r.value;
+}
+
+GaitSpec shipped(const std::string& name) {
+  Loaded<GaitSpec> g = load_gait_file(kRoot + "/gaits/" + name + ".toml");
+  for (const Diagnostic& d : g.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(g.ok());
+  REQUIRE(g.value->name == name);
+  return *g.value;
+}
+
+/// Angles of every module at `samples` instants over one cycle (or 2 s for static gaits).
+std::vector<std::vector<double>> sample_cycle(const GaitSpec& gait, const RobotModel& robot,
+                                              int samples = 200, double cycles = 1.0) {
+  const double cycle = gait_cycle_s(gait) > 0 ? gait_cycle_s(gait) : 2.0;
+  GaitSampler sampler(robot);
+  std::vector<std::vector<double>> out;
+  for (int i = 0; i < samples; ++i) {
+    const double t = cycles * cycle * i / samples;
+    std::vector<double> row;
+    for (std::size_t n = 0; n < robot.module_count(); ++n) {
+      row.push_back(sampler.raw_angle(gait, n, t, Orientation::Upright));
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+bool is_lateral(const RobotModel& robot, std::size_t n) {
+  return robot.axis_of(n, Orientation::Upright) == Axis::Lateral;
+}
+
+}  // namespace
+
+TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]") {
+  std::size_t files = 0;
+  for (const char* dir : {"robots", "gaits", "keymaps"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(kRoot + "/" + dir)) {
+      if (entry.path().extension() != ".toml") continue;
+      const FileCheck check = check_file(entry.path().string());
+      INFO(entry.path());
+      for (const Diagnostic& d : check.diagnostics) INFO(format_diagnostic(d));
+      CHECK(check.diagnostics.empty());
+      CHECK(check.kind != FileKind::Unknown);
+      ++files;
+    }
+  }
+  CHECK(files >= 12);
+}
+
+TEST_CASE("The gait library holds the paper's eleven gaits", "[config]") {
+  Loaded<GaitLibrary> lib = load_gait_dir(kRoot + "/gaits");
+  REQUIRE(lib.ok());
+  const std::vector<std::string> expected = {"corner_bend",
+                                             "double_linear_progression",
+                                             "helix_rolling",
+                                             "lateral_undulation",
+                                             "linear_progression",
+                                             "linear_progression_arc",
+                                             "linear_progression_s",
+                                             "rolling",
+                                             "rotate_in_place",
+                                             "sidewinding",
+                                             "slithering"};
+  CHECK(lib.value->names() == expected);
+}
+
+TEST_CASE("snake16 is the paper's robot", "[config]") {
+  const RobotModel robot = snake16();
+  CHECK(robot.module_count() == 16);
+  CHECK(robot.modules.front().servo_id == 1);
+  CHECK(robot.modules.back().servo_id == 16);
+  CHECK(robot.axis_of(0, Orientation::Upright) == Axis::Vertical);
+  CHECK(robot.modules[5].min_deg == -90.0);
+  CHECK(robot.modules[5].max_deg == 90.0);
+  CHECK_THAT(robot.module_length_m, WithinAbs(0.057, 1e-12));
+  CHECK(robot.module_mass_kg == 0.16);
+  CHECK(robot.servo_model == "xm430-w350");
+  CHECK(robot.baud == 1000000);
+  CHECK(robot.protocol_version == 2.0);
+  CHECK(robot.stop_policy == StopPolicy::Hold);
+}
+
+TEST_CASE("Every shipped gait passes pre-flight on snake16", "[config]") {
+  const RobotModel robot = snake16();
+  Loaded<GaitLibrary> lib = load_gait_dir(kRoot + "/gaits");
+  REQUIRE(lib.ok());
+  for (const GaitSpec& g : lib.value->gaits) {
+    INFO(g.name);
+    const PreflightReport r = preflight(g, robot);
+    CHECK(r.speed_ok());
+    CHECK(r.clamped.empty());
+    CHECK(r.peak_speed_deg_s > 0.0);
+  }
+}
+
+TEST_CASE("Linear progression keeps every lateral module constant", "[config]") {
+  const RobotModel robot = snake16();
+  for (const std::string name : {"linear_progression", "linear_progression_arc"}) {
+    INFO(name);
+    const auto frames = sample_cycle(shipped(name), robot);
+    double vertical_range = 0.0;
+    for (std::size_t n = 0; n < 16; ++n) {
+      for (const auto& f : frames) {
+        if (is_lateral(robot, n)) {
+          CHECK_THAT(f[n], WithinAbs(frames[0][n], 1e-12));
+        } else {
+          vertical_range = std::max(vertical_range, std::abs(f[n] - frames[0][n]));
+        }
+      }
+    }
+    CHECK(vertical_range > 30.0);
+  }
+}
+
+TEST_CASE("The arc bends every lateral module the same way", "[config]") {
+  const RobotModel robot = snake16();
+  const auto frames = sample_cycle(shipped("linear_progression_arc"), robot, 10);
+  for (std::size_t n = 1; n < 16; n += 2) CHECK_THAT(frames[3][n], WithinAbs(10.0, 1e-12));
+}
+
+TEST_CASE("The S footprint bends the two halves in opposite directions", "[config]") {
+  const RobotModel robot = snake16();
+  const auto frames = sample_cycle(shipped("linear_progression_s"), robot, 10);
+  for (std::size_t n = 1; n < 8; n += 2) CHECK_THAT(frames[3][n], WithinAbs(10.0, 1e-12));
+  for (std::size_t n = 9; n < 16; n += 2) CHECK_THAT(frames[3][n], WithinAbs(-10.0, 1e-12));
+}
+
+TEST_CASE("Rolling gives all modules of an axis the same angle at every instant", "[config]") {
+  const RobotModel robot = snake16();
+  for (const auto& f : sample_cycle(shipped("rolling"), robot)) {
+    for (std::size_t n = 2; n < 16; ++n) CHECK_THAT(f[n], WithinAbs(f[n % 2], 1e-9));
+  }
+}
+
+TEST_CASE("Rolling's two axes are a quarter period apart", "[config]") {
+  const RobotModel robot = snake16();
+  const auto frames = sample_cycle(shipped("rolling"), robot, 200);
+  // When the vertical arc peaks, the lateral arc crosses zero (delta = 90 deg).
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i][0] > frames[peak][0]) peak = i;
+  }
+  CHECK_THAT(frames[peak][1], WithinAbs(0.0, 0.5));
+}
+
+TEST_CASE("Double linear progression gives both axes the same wave", "[config]") {
+  const RobotModel robot = snake16();
+  const GaitSpec g = shipped("double_linear_progression");
+  GaitSpec swapped = g;
+  std::swap(swapped.axes[0], swapped.axes[1]);
+  const auto frames = sample_cycle(g, robot);
+  const auto swapped_frames = sample_cycle(swapped, robot);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    for (std::size_t n = 0; n < 16; ++n)
+      CHECK_THAT(frames[i][n], WithinAbs(swapped_frames[i][n], 1e-9));
+  }
+}
+
+TEST_CASE("Sidewinding's lateral wave lags the vertical one by delta", "[config]") {
+  const RobotModel robot = snake16();
+  const GaitSpec g = shipped("sidewinding");
+  const double delta = g.axis(Axis::Lateral).base.phase_deg;
+  CHECK(delta == 45.0);
+  // The lateral module n at time t equals what a vertical wave would give at the phase delta
+  // later: shift time by delta / temporal frequency.
+  const double shift_s = delta / g.axis(Axis::Vertical).base.temporal_freq_deg_s;
+  const GaitSampler sampler(robot);
+  GaitSpec vertical_only = g;
+  vertical_only.axes[1] = vertical_only.axes[0];
+  for (double t = 0.0; t < 2.0; t += 0.05) {
+    for (std::size_t n = 1; n < 16; n += 2) {
+      CHECK_THAT(
+          sampler.raw_angle(g, n, t, Orientation::Upright),
+          WithinAbs(sampler.raw_angle(vertical_only, n, t + shift_s, Orientation::Upright), 1e-9));
+    }
+  }
+}
+
+TEST_CASE("Rotate in place strafes its two halves in opposite directions", "[config]") {
+  const GaitSpec g = shipped("rotate_in_place");
+  REQUIRE(g.segments.size() == 1);
+  const RobotModel robot = snake16();
+  const GaitSampler sampler(robot);
+  // Rear lateral modules use -delta: the same as sidewinding with the opposite phase.
+  GaitSpec reversed = shipped("sidewinding");
+  reversed.axis(Axis::Lateral).base.phase_deg = -45.0;
+  const GaitSpec forward = shipped("sidewinding");
+  for (double t = 0.0; t < 2.0; t += 0.1) {
+    CHECK_THAT(sampler.raw_angle(g, 3, t, Orientation::Upright),
+               WithinAbs(sampler.raw_angle(forward, 3, t, Orientation::Upright), 1e-9));
+    CHECK_THAT(sampler.raw_angle(g, 13, t, Orientation::Upright),
+               WithinAbs(sampler.raw_angle(reversed, 13, t, Orientation::Upright), 1e-9));
+  }
+}
+
+TEST_CASE("Slithering's lateral period is twice the vertical one", "[config]") {
+  const GaitSpec g = shipped("slithering");
+  const double vertical_period = 360.0 / std::abs(g.axis(Axis::Vertical).base.temporal_freq_deg_s);
+  const double lateral_period = 360.0 / std::abs(g.axis(Axis::Lateral).base.temporal_freq_deg_s);
+  CHECK(lateral_period == Approx(2.0 * vertical_period));
+  CHECK(gait_cycle_s(g) == Approx(lateral_period));
+  // The lateral amplitude dominates and grows toward the tail.
+  const RobotModel robot = snake16();
+  const auto frames = sample_cycle(g, robot, 400);
+  auto peak = [&](std::size_t n) {
+    double p = 0;
+    for (const auto& f : frames) p = std::max(p, std::abs(f[n]));
+    return p;
+  };
+  CHECK(peak(15) > peak(1));
+  CHECK(peak(15) > peak(14));
+}
+
+TEST_CASE("Lateral undulation moves the lateral modules only", "[config]") {
+  const RobotModel robot = snake16();
+  for (const auto& f : sample_cycle(shipped("lateral_undulation"), robot)) {
+    for (std::size_t n = 0; n < 16; n += 2) CHECK(f[n] == 0.0);
+  }
+}
+
+TEST_CASE("Helix rolling is rolling with a spatial frequency", "[config]") {
+  const GaitSpec g = shipped("helix_rolling");
+  CHECK(g.axis(Axis::Vertical).base.spatial_freq_deg != 0.0);
+  CHECK(std::abs(g.axis(Axis::Lateral).base.phase_deg) == 90.0);
+}
+
+TEST_CASE("The corner bend travels from head to tail as the gait runs", "[config]") {
+  const GaitSpec g = shipped("corner_bend");
+  REQUIRE(g.corner_bend);
+  const RobotModel robot = snake16();
+  const GaitSampler sampler(robot);
+  auto bend_position = [&](double t) {
+    // The lateral module with the largest deviation carries the bend.
+    std::size_t best = 1;
+    for (std::size_t n = 1; n < 16; n += 2) {
+      if (std::abs(sampler.raw_angle(g, n, t, Orientation::Upright)) >
+          std::abs(sampler.raw_angle(g, best, t, Orientation::Upright))) {
+        best = n;
+      }
+    }
+    return best;
+  };
+  CHECK(bend_position(0.0) == 1);
+  CHECK(bend_position(3.2) > bend_position(0.0));
+  CHECK(bend_position(6.4) > bend_position(3.2));
+}
