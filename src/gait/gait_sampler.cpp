@@ -59,25 +59,21 @@ double corner_position(const CornerBend& bend, const GaitSpec& gait, double t,
   return p;
 }
 
-}  // namespace
+/// Everything about one module's axis that does not change along a segment, worked out once
+/// per frame instead of once per module.
+struct AxisEvaluation {
+  WaveValues values{};
+  const AxisWave* base = nullptr;
+};
 
-GaitSampler::GaitSampler(const RobotModel& robot) : robot_(robot) {}
-
-double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, double t,
-                              Orientation orientation) const {
-  const std::size_t count = robot_.module_count();
-  const Axis axis = robot_.axis_of(n, orientation);
-  const AxisWave& base = gait.axis(axis);
-  const std::size_t slot = segment_slot(gait, n, count);
-  const AxisOverride* ov =
-      slot == 0 ? nullptr : &gait.segments[slot - 1].axes[static_cast<std::size_t>(axis)];
-  const WaveValues v = effective_values(base, ov);
-
+double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::size_t n,
+                std::size_t count, double t, double corner_p) {
+  const WaveValues& v = e.values;
   const double nd = static_cast<double>(n);
   const double s = count > 1 ? nd / static_cast<double>(count - 1) : 0.0;
   double waves = sine(value(v, WaveKey::Amplitude), value(v, WaveKey::SpatialFreq),
                       value(v, WaveKey::TemporalFreq), value(v, WaveKey::Phase), nd, t);
-  for (const SineComponent& c : base.extra) {
+  for (const SineComponent& c : e.base->extra) {
     waves += sine(c.amplitude_deg, c.spatial_freq_deg, c.temporal_freq_deg_s, c.phase_deg, nd, t);
   }
   const double amplitude_scale =
@@ -87,21 +83,55 @@ double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, double t,
   double angle = value(v, WaveKey::Offset) * offset_scale + amplitude_scale * waves;
 
   if (axis == Axis::Lateral && gait.corner_bend) {
-    const double p = corner_position(*gait.corner_bend, gait, t, count);
     // Triangular share of half-width 2 modules: the bend passes from one lateral module to the
     // next (n to n + 2) gradually instead of jumping.
-    const double share = std::max(0.0, 1.0 - std::abs(p - nd) / 2.0);
+    const double share = std::max(0.0, 1.0 - std::abs(corner_p - nd) / 2.0);
     angle += gait.corner_bend->angle_deg * share;
   }
   return angle;
 }
 
+AxisEvaluation evaluation_for(const GaitSpec& gait, std::size_t slot, Axis axis) {
+  const AxisWave& base = gait.axis(axis);
+  const AxisOverride* ov =
+      slot == 0 ? nullptr : &gait.segments[slot - 1].axes[static_cast<std::size_t>(axis)];
+  return {effective_values(base, ov), &base};
+}
+
+double corner_or_zero(const GaitSpec& gait, double t, std::size_t count) {
+  return gait.corner_bend ? corner_position(*gait.corner_bend, gait, t, count) : 0.0;
+}
+
+}  // namespace
+
+GaitSampler::GaitSampler(const RobotModel& robot) : robot_(robot) {}
+
+double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, double t,
+                              Orientation orientation) const {
+  const std::size_t count = robot_.module_count();
+  const Axis axis = robot_.axis_of(n, orientation);
+  const AxisEvaluation e = evaluation_for(gait, segment_slot(gait, n, count), axis);
+  return evaluate(e, axis, gait, n, count, t, corner_or_zero(gait, t, count));
+}
+
 void GaitSampler::sample(const GaitSpec& gait, double t, Orientation orientation,
                          GaitFrame& out) const {
   const std::size_t count = std::min(robot_.module_count(), out.desired_deg.size());
+  // Slot 0 is the base wave, slot k + 1 segment k; on the stack so a tick allocates nothing.
+  std::array<std::array<AxisEvaluation, 2>, kMaxSegments + 1> slots;
+  const std::size_t used = std::min(gait.segments.size(), kMaxSegments) + 1;
+  for (std::size_t slot = 0; slot < used; ++slot) {
+    for (Axis axis : {Axis::Vertical, Axis::Lateral}) {
+      slots[slot][static_cast<std::size_t>(axis)] = evaluation_for(gait, slot, axis);
+    }
+  }
+  const double corner_p = corner_or_zero(gait, t, count);
   out.clamp_count = 0;
   for (std::size_t n = 0; n < count; ++n) {
-    const double raw = raw_angle(gait, n, t, orientation);
+    const Axis axis = robot_.axis_of(n, orientation);
+    const std::size_t slot = gait.segments.empty() ? 0 : segment_slot(gait, n, count);
+    const double raw =
+        evaluate(slots[slot][static_cast<std::size_t>(axis)], axis, gait, n, count, t, corner_p);
     const ModuleSpec& m = robot_.modules[n];
     const double desired = std::clamp(raw, m.min_deg, m.max_deg);
     out.raw_deg[n] = raw;
