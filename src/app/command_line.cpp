@@ -26,6 +26,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
   cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
+  cli.add_flag("--on-side", o.on_side,
+               "the robot lies on its side: swap the roles of vertical and lateral modules");
   cli.add_option("--record", o.record, "write every tick to this CSV file");
   cli.add_option("--seed", o.seed, "seed for the simulated servos")->capture_default_str();
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");

@@ -36,12 +36,13 @@ class FrameRecorder {
   std::string line_;
 };
 
-void print_angles(double t_s, const RobotModel& robot, const GaitFrame& frame) {
+void print_angles(double t_s, const RobotModel& robot, Orientation orientation,
+                  const GaitFrame& frame) {
   std::string line = fmt::format("t={:5.2f} s ", t_s);
   for (std::size_t n = 0; n < frame.desired_deg.size(); ++n) {
     // Rounded first so that -0.3 prints as 0, not -0.
     const double shown = std::round(frame.desired_deg[n]) + 0.0;
-    line += fmt::format(" {}{:+4.0f}", axis_letter(robot.axis_of(n, Orientation::Upright)),
+    line += fmt::format(" {}{:+4.0f}", axis_letter(robot.axis_of(n, orientation)),
                         shown == 0.0 ? 0.0 : shown);
   }
   fmt::print("{}\n", line);
@@ -82,10 +83,11 @@ int run_headless(const RobotModel& robot, const GaitSpec& gait, const HeadlessRu
   for (std::size_t tick = 0; tick < ticks; ++tick) {
     if (!config.fast) std::this_thread::sleep_until(start + period * static_cast<long>(tick));
     const double t_s = static_cast<double>(tick) * period_s;
-    sampler.sample(gait, clock.time_s(), Orientation::Upright, frame);
+    sampler.sample(gait, clock.time_s(), config.orientation, frame);
     clamp_ticks += frame.clamp_count > 0 ? 1 : 0;
     if (recorder) recorder->write(t_s, tick, "running", gait.name, frame);
-    if (print_every != 0 && tick % print_every == 0) print_angles(t_s, robot, frame);
+    if (print_every != 0 && tick % print_every == 0)
+      print_angles(t_s, robot, config.orientation, frame);
     clock.advance(period_s);
   }
 

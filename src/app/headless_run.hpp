@@ -12,7 +12,8 @@ namespace snake::app {
 struct HeadlessRunConfig {
   double duration_s = 10.0;
   double rate_hz = 100.0;
-  bool fast = false;                  ///< skip the real-time sleeps
+  bool fast = false;  ///< skip the real-time sleeps
+  Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path
   /// When set, a line of joint angles is printed this often (the demo).
   std::optional<double> print_every_s;

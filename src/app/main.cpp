@@ -87,6 +87,7 @@ int run(const app::Options& o) {
   app::HeadlessRunConfig config;
   config.rate_hz = o.rate_hz;
   config.fast = o.fast;
+  config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
   if (o.headless) {
     config.duration_s = o.duration_s.value_or(10.0);

@@ -17,6 +17,7 @@ struct Options {
   std::optional<double> duration_s;
   double rate_hz = 100.0;
   bool fast = false;
+  bool on_side = false;  ///< the robot has rolled onto its side
   std::optional<std::string> record;
   std::uint64_t seed = 1;
 

@@ -85,6 +85,14 @@ run --headless --gait rolling --duration 0.3 --record real.csv
 run --headless --gait rolling --duration 0.3 --record fast.csv --fast
 check "a real-time run and a --fast run record the same ticks" cmp -s real.csv fast.csv
 
+# On its side, the lateral wave drives the even modules: linear progression then moves module 1.
+run --headless --gait linear_progression --duration 0.5 --record up.csv --fast
+run --headless --gait linear_progression --duration 0.5 --record side.csv --fast --on-side
+check "upright linear progression keeps module 1 still" \
+  test "$(cut -d, -f6 up.csv | tail -n +2 | sort -u | wc -l)" -eq 1
+check "on its side linear progression moves module 1" \
+  test "$(cut -d, -f6 side.csv | tail -n +2 | sort -u | wc -l)" -gt 10
+
 # --set changes what is sent.
 run --headless --gait sidewinding --duration 0.5 --record base.csv --fast
 run --headless --gait sidewinding --duration 0.5 --record set.csv --fast --set lateral.amplitude_deg=10

@@ -59,6 +59,8 @@ bool is_lateral(const RobotModel& robot, std::size_t n) {
 TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]") {
   std::size_t files = 0;
   for (const char* dir : {"robots", "gaits", "keymaps"}) {
+    // keymaps/ arrives with the console; git keeps no empty folders.
+    if (!std::filesystem::is_directory(kRoot + "/" + dir)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(kRoot + "/" + dir)) {
       if (entry.path().extension() != ".toml") continue;
       const FileCheck check = check_file(entry.path().string());
