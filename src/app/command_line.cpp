@@ -30,6 +30,25 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                "the robot lies on its side: swap the roles of vertical and lateral modules");
   cli.add_option("--record", o.record, "write every tick to this CSV file");
   cli.add_option("--seed", o.seed, "seed for the simulated servos")->capture_default_str();
+  cli.add_option("--port", o.port,
+                 "serial port of the servo bus (or the emulator's link); without it, a dry run "
+                 "against simulated servos");
+  cli.add_option("--baud", o.baud, "bus baud rate (default: the robot profile's)")
+      ->check(CLI::IsMember({9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000}));
+  cli.add_flag("--fix-return-delay", o.fix_return_delay,
+               "set the servos' Return Delay Time to 0 when it is not (torque off)");
+  cli.add_flag("--list-ports", o.list_ports, "list the serial ports and exit");
+  cli.add_option("--sim-drop", o.sim_drop, "dry run: probability that a servo reply is lost")
+      ->check(CLI::Range(0.0, 1.0));
+  cli.add_option("--sim-corrupt", o.sim_corrupt,
+                 "dry run: probability that a servo reply arrives damaged")
+      ->check(CLI::Range(0.0, 1.0));
+  cli.add_option("--sim-silent", o.sim_silent, "dry run: servo ids that never answer")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 252));
+  cli.add_option("--sim-overheat", o.sim_overheat, "dry run: servo ids that overheat")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 252));
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
   cli.add_option("--describe-gait", o.describe_gait,
                  "print a gait's parameters, ranges and pre-flight check, and exit");
@@ -44,6 +63,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     return {std::nullopt, cli.exit(e)};
   } catch (const CLI::ParseError& e) {
     std::cerr << "snake-console: error: " << e.what() << "\n\n" << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.fast && o.port) {
+    std::cerr << "snake-console: error: --fast is for dry runs: real servos keep real time\n\n"
+              << cli.help();
     return {std::nullopt, 2};
   }
   if (o.fast && !o.headless) {

@@ -3,15 +3,22 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <chrono>
 #include <cstdlib>
+#include <memory>
 
 #include "file_locator.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
 #include "reports.hpp"
+#include "snake/bus/dynamixel_bus.hpp"
+#include "snake/bus/sim_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/gait/gait_params.hpp"
+#include "snake/serial/latency_timer.hpp"
+#include "snake/serial/open_transport.hpp"
+#include "snake/serial/port_list.hpp"
 
 namespace {
 
@@ -52,10 +59,44 @@ bool apply_set(GaitSpec& gait, const std::string& assignment) {
   return true;
 }
 
+/// The servos the console drives: real ones (or the emulator) on --port, else simulated ones.
+std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& o) {
+  if (o.port) {
+    const std::string port = *o.port;
+    const int baud = o.baud.value_or(robot.baud);
+    if (auto warning = latency_warning(port)) fmt::print(stderr, "bus: warning: {}\n", *warning);
+    DynamixelBusOptions options;
+    options.fix_return_delay = o.fix_return_delay;
+    const auto start = std::chrono::steady_clock::now();
+    return std::make_unique<DynamixelBus>(
+        robot,
+        [port, baud](std::string& error) -> std::unique_ptr<Transport> {
+          OpenResult<Transport> opened = open_transport(port, baud);
+          if (!opened) error = opened.error.message;
+          return std::move(opened.transport);
+        },
+        [start] {
+          return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        },
+        options);
+  }
+  SimBusOptions options;
+  options.seed = o.seed;
+  options.faults.drop_probability = o.sim_drop;
+  options.faults.corrupt_probability = o.sim_corrupt;
+  for (int id : o.sim_silent) options.faults.silent_ids.push_back(static_cast<std::uint8_t>(id));
+  for (int id : o.sim_overheat) options.overheat_ids.push_back(static_cast<std::uint8_t>(id));
+  return std::make_unique<SimBus>(robot, options);
+}
+
 int run(const app::Options& o) {
   if (!o.check.empty()) return app::check_files(o.check);
+  if (o.list_ports) {
+    for (const std::string& line : format_port_list(list_ports())) fmt::print("{}\n", line);
+    return 0;
+  }
 
-  const Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
+  Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
   const Loaded<GaitLibrary> gaits = load_gait_dir(app::locate(o.gaits));
   if (!robot.ok() || !gaits.ok()) {
     app::print_diagnostics(robot.diagnostics);
@@ -84,6 +125,9 @@ int run(const app::Options& o) {
     return 0;
   }
 
+  if (o.baud) robot.value->baud = *o.baud;
+  const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o);
+
   app::HeadlessRunConfig config;
   config.rate_hz = o.rate_hz;
   config.fast = o.fast;
@@ -94,13 +138,13 @@ int run(const app::Options& o) {
   } else {
     // The interactive console is not built yet: show a short demo of the gait engine instead.
     fmt::print(
-        "snake-console {}: DRY RUN, {} ({} modules). The interactive console is not built "
+        "snake-console {}: {}, {} ({} modules). The interactive console is not built "
         "yet;\nshowing {} for 3 s (V = vertical, L = lateral joint angle in degrees).\n",
-        SNAKE_VERSION, robot.value->name, robot.value->module_count(), gait.name);
+        SNAKE_VERSION, bus->describe(), robot.value->name, robot.value->module_count(), gait.name);
     config.duration_s = o.duration_s.value_or(3.0);
     config.print_every_s = 0.25;
   }
-  return app::run_headless(*robot.value, gait, config);
+  return app::run_headless(*robot.value, gait, *bus, config);
 }
 
 }  // namespace

@@ -21,6 +21,17 @@ struct Options {
   std::optional<std::string> record;
   std::uint64_t seed = 1;
 
+  std::optional<std::string> port;  ///< real servos (or the emulator) here; none = dry run
+  std::optional<int> baud;          ///< overrides the robot profile's
+  bool fix_return_delay = false;
+  bool list_ports = false;
+
+  // Faults of the dry run's simulated servos, to rehearse what goes wrong.
+  double sim_drop = 0.0;
+  double sim_corrupt = 0.0;
+  std::vector<int> sim_silent;
+  std::vector<int> sim_overheat;
+
   bool list_gaits = false;
   std::optional<std::string> describe_gait;
   std::vector<std::string> check;

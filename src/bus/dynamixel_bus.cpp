@@ -30,6 +30,7 @@ constexpr std::uint8_t kFirstFastFirmware = 45;
 /// bus with a silent servo does not pay for a failed FAST read every cycle.
 constexpr int kFastBackoffCycles = 100;
 constexpr double kMovingDegS = 1.5;
+constexpr int kScanAttempts = 3;
 
 bool supports_fast_read(std::uint16_t model, std::uint8_t firmware) {
   // X430 and X540 (model numbers 1000..1200) from firmware 45; not MX (2.0) or older firmware.
@@ -157,19 +158,22 @@ ScanReport DynamixelBus::open() {
   for (std::size_t n = 0; n < ids_.size(); ++n) {
     ServoInfo& info = info_[n];
     info = ServoInfo{};
-    tx_.clear();
-    dxl2::encode_ping(ids_[n], tx_);
     const std::uint64_t crc_before = parser_.stats().crc_errors;
-    if (!transact(1, reply_timeout_s(kPingReplyBytes, 1) + 250 * 2e-6,
-                  [&](const dxl2::PacketView& p) {
-                    if (p.id != ids_[n] || p.params().size() < 3) return;
-                    info.found = true;
-                    info.model_number = dxl2::decode_u16(p.params(), 0);
-                    info.firmware = p.params()[2];
-                  })) {
-      report.error("the bus failed while scanning: " + transport_name_);
-      fault("bus failed during the scan");
-      return report;
+    // A lost reply is not a missing servo: ask again before saying so.
+    for (int attempt = 0; attempt < kScanAttempts && !info.found; ++attempt) {
+      tx_.clear();
+      dxl2::encode_ping(ids_[n], tx_);
+      if (!transact(1, reply_timeout_s(kPingReplyBytes, 1) + 250 * 2e-6,
+                    [&](const dxl2::PacketView& p) {
+                      if (p.id != ids_[n] || p.params().size() < 3) return;
+                      info.found = true;
+                      info.model_number = dxl2::decode_u16(p.params(), 0);
+                      info.firmware = p.params()[2];
+                    })) {
+        report.error("the bus failed while scanning: " + transport_name_);
+        fault("bus failed during the scan");
+        return report;
+      }
     }
     if (!info.found) {
       missing.push_back(ids_[n]);
@@ -253,6 +257,16 @@ ScanReport DynamixelBus::open() {
 
 BusResult DynamixelBus::read_one(std::size_t module, dxl2::ControlItem item,
                                  std::vector<std::uint8_t>& data) {
+  BusResult r;
+  for (int attempt = 0; attempt < kScanAttempts; ++attempt) {
+    r = read_one_once(module, item, data);
+    if (r.status != BusStatus::Partial) break;
+  }
+  return r;
+}
+
+BusResult DynamixelBus::read_one_once(std::size_t module, dxl2::ControlItem item,
+                                      std::vector<std::uint8_t>& data) {
   data.clear();
   tx_.clear();
   dxl2::encode_read(ids_[module], item.address, item.size, tx_);
@@ -275,6 +289,17 @@ BusResult DynamixelBus::read_one(std::size_t module, dxl2::ControlItem item,
 }
 
 BusResult DynamixelBus::write_one(std::size_t module, dxl2::ControlItem item, std::uint32_t value) {
+  // Writing the same value again is harmless, so a lost reply is simply asked for again.
+  BusResult r;
+  for (int attempt = 0; attempt < kScanAttempts; ++attempt) {
+    r = write_one_once(module, item, value);
+    if (r.status != BusStatus::Partial || r.message.find("no reply") != 0) break;
+  }
+  return r;
+}
+
+BusResult DynamixelBus::write_one_once(std::size_t module, dxl2::ControlItem item,
+                                       std::uint32_t value) {
   std::array<std::uint8_t, 4> bytes{};
   for (std::size_t i = 0; i < item.size && i < 4; ++i) {
     bytes[i] = static_cast<std::uint8_t>(value >> (8 * i));
@@ -361,12 +386,22 @@ BusResult DynamixelBus::set_torque(bool on) {
   if (on) {
     // Goal = present before torque: a servo must never lunge to a stale goal. Refuse if any
     // position is unknown.
-    BusResult r = read_feedback(clock_());
-    if (r.status == BusStatus::Fault) return r;
+    // Every position must have been read since now; a lost reply is asked for again.
+    const double since = clock_();
+    auto all_known = [&] {
+      return std::all_of(feedback_.begin(), feedback_.end(), [&](const ServoFeedback& f) {
+        return f.ever_read && f.last_ok_s >= since;
+      });
+    };
+    BusResult r;
+    for (int attempt = 0; attempt < kScanAttempts && !all_known(); ++attempt) {
+      r = read_feedback(clock_());
+      if (r.status == BusStatus::Fault) return r;
+    }
     std::vector<std::uint8_t> unknown;
     std::vector<std::uint32_t> goals;
     for (std::size_t n = 0; n < ids_.size(); ++n) {
-      if (feedback_[n].stale) unknown.push_back(ids_[n]);
+      if (!feedback_[n].ever_read || feedback_[n].last_ok_s < since) unknown.push_back(ids_[n]);
       goals.push_back(xunits::goal_ticks(robot_.joint_to_servo_deg(n, feedback_[n].position_deg)));
     }
     if (!unknown.empty()) {

@@ -70,14 +70,29 @@ check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot
 run --robot bad.toml --list-gaits
 check "a bad robot file exits 2" test "$status" -eq 2
 
-# The recording: 10 s at 100 Hz is 1000 ticks, one row each, 4 + 16 columns.
+# The recording: 10 s at 100 Hz is 1000 ticks, one row each, 4 + 6 x 16 columns.
 run --headless --gait sidewinding --duration 10 --record out.csv --fast
 check "headless run exits 0" test "$status" -eq 0
 check "one row per tick plus the header" test "$(wc -l < out.csv)" -eq 1001
 header="$(head -n 1 out.csv)"
-check "header names the columns" test "$header" = \
-  "t_s,tick,state,gait$(for n in $(seq 0 15); do printf ',desired_deg_%s' "$n"; done)"
-check "every row has 20 fields" test "$(awk -F, 'NF != 20' out.csv | wc -l)" -eq 0
+expected="t_s,tick,state,gait"
+for column in desired_deg goal_deg present_deg current_ma temperature_c error; do
+  expected="$expected$(for n in $(seq 0 15); do printf ',%s_%s' "$column" "$n"; done)"
+done
+check "header names the columns" test "$header" = "$expected"
+check "every row has 100 fields" test "$(awk -F, 'NF != 100' out.csv | wc -l)" -eq 0
+check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
+
+# A silent servo: its readings are empty (never zeros), and with one missing the run refuses to
+# move at all.
+run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5
+check "a missing servo stops the run before it moves" test "$status" -eq 1
+check "the missing servo is named" contains "$err" "servo id 5 (module 4) did not answer"
+
+# Replies lost at random: the run goes on; lost readings are empty fields.
+run --headless --gait sidewinding --duration 1 --record lossy.csv --fast --sim-drop 0.2 --seed 3
+check "a lossy bus still runs" test "$status" -eq 0
+check "lost readings are empty, not zero" test "$(cut -d, -f37-52 lossy.csv | grep -c ',,\|^,')" -gt 0
 check "the last tick is 999 at 9.99 s" contains "$(tail -n 1 out.csv)" "9.990000,999,running,sidewinding"
 
 # --fast changes the pace, never the result.

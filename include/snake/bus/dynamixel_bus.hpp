@@ -79,8 +79,13 @@ class DynamixelBus : public ServoBus {
   double wire_s(std::size_t bytes) const;
   double reply_timeout_s(std::size_t reply_bytes, std::size_t repliers) const;
   BusResult fault(std::string message);
+  /// One READ, retried when the reply is lost (not on a refusal).
   BusResult read_one(std::size_t module, dxl2::ControlItem item, std::vector<std::uint8_t>& data);
+  BusResult read_one_once(std::size_t module, dxl2::ControlItem item,
+                          std::vector<std::uint8_t>& data);
+  /// One WRITE, retried when the reply is lost.
   BusResult write_one(std::size_t module, dxl2::ControlItem item, std::uint32_t value);
+  BusResult write_one_once(std::size_t module, dxl2::ControlItem item, std::uint32_t value);
   BusResult sync_write(dxl2::ControlItem item, const std::vector<std::uint32_t>& values);
   BusResult read_block_fast(double now_s);
   BusResult read_block_sync(double now_s);

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "snake/bus/dynamixel_bus.hpp"
+#include "snake/bus/servo_bus.hpp"
+#include "snake/bus/servo_chain.hpp"
+#include "snake/model/robot_model.hpp"
+
+namespace snake {
+
+/// How the dry run's servos start and what goes wrong with them.
+struct SimBusOptions {
+  std::uint64_t seed = 1;
+  /// Servos power on within this many degrees of straight (seeded), so that arming visibly
+  /// holds a pose that is not the zero pose.
+  double initial_spread_deg = 5.0;
+  /// Return Delay Time the simulated servos start with (2 us units): 0, as a tuned robot has.
+  std::uint8_t return_delay_2us = 0;
+  sim::ChainFaults faults;
+  std::vector<std::uint8_t> overheat_ids;  ///< servos forced to overheat from the start
+};
+
+/// The dry run: simulated X-series servos in process behind the real Dynamixel code path. The
+/// DynamixelBus talks bytes, through a loopback, to a SimulatedServoChain; time is virtual,
+/// driven by the caller's clock plus the wire time of each transaction, so that a run is
+/// deterministic under its seed and never waits. Called from the control thread only.
+class SimBus : public ServoBus {
+ public:
+  explicit SimBus(const RobotModel& robot, SimBusOptions options = {});
+  /// Servos exactly as `chain` says (other models, firmware, ids than the robot profile's), for
+  /// tests of the scan and of the fallbacks.
+  SimBus(const RobotModel& robot, sim::ChainConfig chain, DynamixelBusOptions bus = {});
+
+  /// The chain SimBus(robot, options) builds: one servo per module, as the profile says.
+  static sim::ChainConfig chain_config(const RobotModel& robot, const SimBusOptions& options);
+  ~SimBus() override;
+
+  ScanReport open() override { return bus_->open(); }
+  BusResult configure() override { return bus_->configure(); }
+  BusResult set_torque(bool on) override { return bus_->set_torque(on); }
+  BusResult write_goals(std::span<const double> goal_deg) override {
+    return bus_->write_goals(goal_deg);
+  }
+  BusResult read_feedback(double now_s) override;
+  std::span<const ServoFeedback> feedback() const override { return bus_->feedback(); }
+  BusResult reboot(std::size_t module) override { return bus_->reboot(module); }
+  bool try_reconnect(double now_s) override;
+  void close() override { bus_->close(); }
+  BusHealth health() const override { return bus_->health(); }
+  std::string describe() const override;
+  bool simulated() const override { return true; }
+
+  /// The Dynamixel bus in front of the simulated servos.
+  DynamixelBus& dynamixel() { return *bus_; }
+  /// The simulated servos, for fault injection and tests.
+  sim::SimulatedServoChain& chain() { return *chain_; }
+  /// Unplugs (false) or re-plugs (true) the simulated adapter.
+  void set_plugged_in(bool plugged);
+  /// The virtual clock: the latest tick time plus the wire time spent since.
+  double now_s() const { return clock_->now_s; }
+
+ private:
+  struct VirtualClock {
+    double now_s = 0.0;
+  };
+  class Loopback;
+
+  const RobotModel& robot_;
+  std::unique_ptr<VirtualClock> clock_;
+  std::unique_ptr<sim::SimulatedServoChain> chain_;
+  std::unique_ptr<bool> plugged_;
+  std::unique_ptr<DynamixelBus> bus_;
+};
+
+}  // namespace snake

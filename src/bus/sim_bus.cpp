@@ -1,0 +1,131 @@
+#include "snake/bus/sim_bus.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include "snake/bus/xseries_units.hpp"
+
+namespace snake {
+
+/// The wire between the DynamixelBus and the simulated servos: what is written reaches the chain
+/// after its wire time, and a read waits (in virtual time) for the next reply or the timeout.
+class SimBus::Loopback : public Transport {
+ public:
+  Loopback(sim::SimulatedServoChain& chain, VirtualClock& clock, const bool& plugged)
+      : chain_(chain), clock_(clock), plugged_(plugged) {}
+
+  TransportStatus write(std::span<const std::uint8_t> bytes) override {
+    if (!plugged_) return TransportStatus::Disconnected;
+    clock_.now_s += chain_.wire_time_s(bytes.size());
+    chain_.feed(bytes, clock_.now_s);
+    return TransportStatus::Ok;
+  }
+
+  TransportStatus read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout,
+                       std::size_t& received) override {
+    received = 0;
+    if (!plugged_) return TransportStatus::Disconnected;
+    if (pending_.empty()) {
+      const double deadline = clock_.now_s + static_cast<double>(timeout.count()) * 1e-6;
+      const std::optional<double> next = chain_.next_ready_s();
+      if (!next || *next > deadline) {
+        clock_.now_s = deadline;
+        return TransportStatus::Timeout;
+      }
+      clock_.now_s = std::max(clock_.now_s, *next);
+      chain_.pop_ready(clock_.now_s, pending_);
+    }
+    received = std::min(buffer.size(), pending_.size());
+    std::copy_n(pending_.begin(), received, buffer.begin());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(received));
+    return TransportStatus::Ok;
+  }
+
+  void discard_input() override {
+    pending_.clear();
+    chain_.pop_ready(clock_.now_s, pending_);
+    pending_.clear();
+  }
+
+  int baud() const override { return chain_.baud_bps(); }
+  std::string describe() const override { return "simulated bus"; }
+
+ private:
+  sim::SimulatedServoChain& chain_;
+  VirtualClock& clock_;
+  const bool& plugged_;
+  std::vector<std::uint8_t> pending_;
+};
+
+sim::ChainConfig SimBus::chain_config(const RobotModel& robot, const SimBusOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> spread(-options.initial_spread_deg,
+                                                options.initial_spread_deg);
+  sim::ChainConfig config;
+  config.baud_bps = robot.baud;
+  config.seed = options.seed;
+  config.faults = options.faults;
+  const auto model = sim::find_servo_model(robot.servo_model).value_or(sim::ServoModel::Xm430W350);
+  for (std::size_t n = 0; n < robot.module_count(); ++n) {
+    sim::SimulatedServoConfig servo;
+    servo.id = static_cast<std::uint8_t>(robot.modules[n].servo_id);
+    servo.model = model;
+    servo.return_delay_2us = options.return_delay_2us;
+    const double joint = spread(rng);
+    servo.initial_position_ticks =
+        static_cast<std::int32_t>(xunits::goal_ticks(robot.joint_to_servo_deg(n, joint)));
+    config.servos.push_back(servo);
+  }
+  return config;
+}
+
+SimBus::SimBus(const RobotModel& robot, SimBusOptions options)
+    : SimBus(robot, chain_config(robot, options)) {
+  for (std::uint8_t id : options.overheat_ids) {
+    if (sim::SimulatedServo* s = chain_->servo(id)) s->force_overheat();
+  }
+}
+
+SimBus::SimBus(const RobotModel& robot, sim::ChainConfig chain_config, DynamixelBusOptions bus)
+    : robot_(robot),
+      clock_(std::make_unique<VirtualClock>()),
+      chain_(std::make_unique<sim::SimulatedServoChain>(std::move(chain_config))),
+      plugged_(std::make_unique<bool>(true)) {
+  VirtualClock& clock = *clock_;
+  sim::SimulatedServoChain& chain = *chain_;
+  const bool& plugged = *plugged_;
+  bus_ = std::make_unique<DynamixelBus>(
+      robot,
+      [&chain, &clock, &plugged](std::string& error) -> std::unique_ptr<Transport> {
+        if (!plugged) {
+          error = "the simulated adapter is unplugged";
+          return nullptr;
+        }
+        return std::make_unique<Loopback>(chain, clock, plugged);
+      },
+      [&clock] { return clock.now_s; }, bus);
+}
+
+SimBus::~SimBus() = default;
+
+BusResult SimBus::read_feedback(double now_s) {
+  // The caller's tick time leads; wire time spent in a transaction only ever adds to it.
+  clock_->now_s = std::max(clock_->now_s, now_s);
+  chain_->advance(clock_->now_s);
+  return bus_->read_feedback(now_s);
+}
+
+bool SimBus::try_reconnect(double now_s) {
+  clock_->now_s = std::max(clock_->now_s, now_s);
+  return bus_->try_reconnect(now_s);
+}
+
+std::string SimBus::describe() const {
+  return "DRY RUN: " + std::to_string(robot_.module_count()) + " simulated servos";
+}
+
+void SimBus::set_plugged_in(bool plugged) {
+  *plugged_ = plugged;
+}
+
+}  // namespace snake
