@@ -20,7 +20,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->type_name("AXIS.KEY=VALUE")
       ->take_all();
   cli.add_flag("--headless", o.headless, "run without the terminal UI");
-  cli.add_option("--duration", o.duration_s, "seconds of gait time to run headless")
+  cli.add_option("--duration", o.duration_s,
+                 "seconds to run headless (default 10; a script runs to its last step)")
       ->check(CLI::PositiveNumber);
   cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
       ->check(CLI::Range(1.0, 1000.0))
@@ -49,6 +50,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--sim-overheat", o.sim_overheat, "dry run: servo ids that overheat")
       ->delimiter(',')
       ->check(CLI::Range(0, 252));
+  cli.add_option("--script", o.script,
+                 "play timed operator actions from this TOML file (schema = 1, [[step]] tables)");
+  cli.add_flag("--list-actions", o.list_actions,
+               "list the operator actions (keymaps, scripts) and exit");
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
   cli.add_option("--describe-gait", o.describe_gait,
                  "print a gait's parameters, ranges and pre-flight check, and exit");

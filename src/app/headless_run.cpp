@@ -6,65 +6,17 @@
 #include <cmath>
 #include <thread>
 
-#include "snake/bus/protocol.hpp"
-#include "snake/control/limiter.hpp"
-#include "snake/gait/gait_clock.hpp"
-#include "snake/gait/gait_sampler.hpp"
+#include "snake/control/recorder.hpp"
 
 namespace snake::app {
 namespace {
 
-/// CSV writer: one row per tick; a column per module and quantity, grouped by quantity. Readings
-/// of a servo that did not answer are left empty (NaN to pandas), never written as zeros.
-class FrameRecorder {
- public:
-  FrameRecorder(std::FILE* file, std::size_t modules) : file_(file) {
-    std::string header = "t_s,tick,state,gait";
-    for (const char* column :
-         {"desired_deg", "goal_deg", "present_deg", "current_ma", "temperature_c", "error"}) {
-      for (std::size_t n = 0; n < modules; ++n) header += fmt::format(",{}_{}", column, n);
-    }
-    std::fputs(header.c_str(), file_);
-    std::fputc('\n', file_);
-  }
-
-  void write(double t_s, std::size_t tick, const char* state, const std::string& gait,
-             const GaitFrame& frame, std::span<const double> goal,
-             std::span<const ServoFeedback> feedback) {
-    line_.clear();
-    auto out = std::back_inserter(line_);
-    fmt::format_to(out, "{:.6f},{},{},{}", t_s, tick, state, gait);
-    for (double d : frame.desired_deg) fmt::format_to(out, ",{:.4f}", d);
-    for (double g : goal) fmt::format_to(out, ",{:.4f}", g);
-    auto reading = [&](auto field, const char* format) {
-      for (const ServoFeedback& f : feedback) {
-        if (f.stale) {
-          line_ += ',';
-        } else {
-          line_ += ',';
-          fmt::format_to(out, fmt::runtime(format), field(f));
-        }
-      }
-    };
-    reading([](const ServoFeedback& f) { return f.position_deg; }, "{:.4f}");
-    reading([](const ServoFeedback& f) { return f.current_ma; }, "{:.1f}");
-    reading([](const ServoFeedback& f) { return f.temperature_c; }, "{:.1f}");
-    for (const ServoFeedback& f : feedback) fmt::format_to(out, ",{}", f.hardware_error);
-    line_ += '\n';
-    std::fwrite(line_.data(), 1, line_.size(), file_);
-  }
-
- private:
-  std::FILE* file_;
-  std::string line_;
-};
-
 void print_angles(double t_s, const RobotModel& robot, Orientation orientation,
-                  const GaitFrame& frame) {
-  std::string line = fmt::format("t={:5.2f} s ", t_s);
-  for (std::size_t n = 0; n < frame.desired_deg.size(); ++n) {
+                  const LoopSnapshot& s) {
+  std::string line = fmt::format("t={:5.2f} s {:<9}", t_s, motion_state_name(s.state));
+  for (std::size_t n = 0; n < s.goal_deg.size(); ++n) {
     // Rounded first so that -0.3 prints as 0, not -0.
-    const double shown = std::round(frame.desired_deg[n]) + 0.0;
+    const double shown = std::round(s.goal_deg[n]) + 0.0;
     line += fmt::format(" {}{:+4.0f}", axis_letter(robot.axis_of(n, orientation)),
                         shown == 0.0 ? 0.0 : shown);
   }
@@ -72,123 +24,137 @@ void print_angles(double t_s, const RobotModel& robot, Orientation orientation,
   std::fflush(stdout);
 }
 
-void print_scan(const ScanReport& report) {
-  for (const ScanReport::Finding& f : report.findings) {
-    const char* level = f.level == ScanReport::Finding::Level::Error     ? "error"
-                        : f.level == ScanReport::Finding::Level::Warning ? "warning"
-                                                                         : "info";
-    fmt::print(stderr, "bus: {}: {}\n", level, f.message);
+Command simple(ActionId id, std::string_view text = {}) {
+  Command c;
+  c.action = id;
+  c.set_text(text);
+  return c;
+}
+
+/// Prints events the loop emitted since `seen`, so a headless run tells what happened.
+void print_new_events(const LoopSnapshot& s, std::uint64_t& seen) {
+  const std::uint64_t total = s.event_count;
+  const std::uint64_t available = std::min<std::uint64_t>(total - seen, LoopSnapshot::kEvents);
+  for (std::uint64_t i = 0; i < available; ++i) {
+    const ControlEvent& e = s.events[LoopSnapshot::kEvents - available + i];
+    fmt::print(stderr, "{:8.3f} {}: {}\n", e.t_s, event_kind_name(e.kind), e.text_view());
   }
+  seen = total;
 }
 
 }  // namespace
 
-int run_headless(const RobotModel& robot, const GaitSpec& gait, ServoBus& bus,
-                 const HeadlessRunConfig& config) {
-  std::FILE* file = nullptr;
-  if (config.record) {
-    file = std::fopen(config.record->c_str(), "w");
-    if (file == nullptr) {
-      fmt::print(stderr, "snake-console: error: cannot write recording '{}'\n", *config.record);
-      return 1;
-    }
-  }
-  std::optional<FrameRecorder> recorder;
-  if (file != nullptr) recorder.emplace(file, robot.module_count());
-  auto finish = [&](int status) {
-    if (file != nullptr && std::fclose(file) != 0 && status == 0) {
-      fmt::print(stderr, "snake-console: error: writing recording '{}' failed\n", *config.record);
-      return 1;
-    }
-    return status;
-  };
+int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
+                 const HeadlessRunConfig& config, const std::atomic<bool>& keep_going) {
+  LoopConfig loop_config;
+  loop_config.rate_hz = config.rate_hz;
+  ControlLoop loop(robot, std::move(gaits), bus, loop_config);
 
-  const ScanReport scan = bus.open();
-  print_scan(scan);
-  if (scan.servos_found == 0) {
-    fmt::print(stderr, "snake-console: error: no servo answered on {}\n", bus.describe());
-    return finish(1);
+  RecorderConfig rc;
+  rc.path = config.record.value_or("");
+  rc.modules = robot.module_count();
+  for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
+    rc.gait_names.push_back(loop.gaits()[g].name);
+    rc.param_names.push_back(loop.param_paths(g));
   }
+  std::string error;
+  std::unique_ptr<Recorder> recorder = Recorder::open(rc, error);
+  if (!recorder) {
+    fmt::print(stderr, "snake-console: error: {}\n", error);
+    return 1;
+  }
+  loop.set_recorder(recorder.get());
+
+  std::uint64_t events_seen = 0;
+  const ScanReport scan = loop.start(0.0);
+  print_new_events(loop.last_snapshot(), events_seen);
   if (!scan.all_found()) {
-    fmt::print(stderr, "snake-console: error: {} of {} servos missing; not moving\n",
-               scan.servos_expected - scan.servos_found, scan.servos_expected);
-    return finish(1);
-  }
-  if (BusResult r = bus.configure(); !r.ok()) {
-    fmt::print(stderr, "snake-console: error: configuring the servos: {}\n", r.message);
-    return finish(1);
+    fmt::print(stderr, "snake-console: error: {} of {} servos answered on {}; not moving\n",
+               scan.servos_found, scan.servos_expected, bus.describe());
+    recorder->close();
+    return 1;
   }
 
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  // Simulated servos follow the ticks' own clock, so a dry run is the same whether it keeps real
-  // time or not; real servos are stamped with real elapsed time.
-  auto now_s = [&](std::size_t tick, double period_s) {
-    return bus.simulated() ? static_cast<double>(tick) * period_s
-                           : std::chrono::duration<double>(Clock::now() - start).count();
-  };
+  std::vector<TimedCommand> script;
+  if (config.gait) script.push_back({0.0, simple(ActionId::GaitSelect, *config.gait)});
+  if (config.orientation == Orientation::OnSide) {
+    script.push_back({0.0, simple(ActionId::BodySwapAxes)});
+  }
+  if (config.script.empty()) {
+    script.push_back({0.0, simple(ActionId::MotionArm)});
+    script.push_back({0.0, simple(ActionId::MotionStart)});
+  } else {
+    script.insert(script.end(), config.script.begin(), config.script.end());
+  }
+  loop.set_script(std::move(script));
+  const double end_s = config.duration_s.value_or(loop.script_end_s());
+
   const double period_s = 1.0 / config.rate_hz;
-
-  // Arm: torque on holding the present pose (the bus sets goal = present first).
-  if (BusResult r = bus.set_torque(true); !r.ok()) {
-    fmt::print(stderr, "snake-console: error: arming: {}\n", r.message);
-    return finish(1);
-  }
-  std::vector<double> pose(robot.module_count());
-  for (std::size_t n = 0; n < pose.size(); ++n) pose[n] = bus.feedback()[n].position_deg;
-  Limiter limiter(robot);
-  limiter.reset(pose);
-
-  const auto ticks = static_cast<std::size_t>(std::llround(config.duration_s * config.rate_hz));
-  const auto print_every =
-      config.print_every_s
-          ? std::max<std::size_t>(
-                1, static_cast<std::size_t>(std::llround(*config.print_every_s * config.rate_hz)))
-          : 0;
-  GaitSampler sampler(robot);
-  GaitFrame frame(robot.module_count());
-  GaitClock clock;
-  std::size_t clamp_ticks = 0, partial_reads = 0;
-  int status = 0;
+  using Clock = std::chrono::steady_clock;
+  const auto epoch = Clock::now();
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
-  for (std::size_t tick = 0; tick < ticks; ++tick) {
-    if (!config.fast) std::this_thread::sleep_until(start + period * static_cast<long>(tick));
-    const double t_s = static_cast<double>(tick) * period_s;
-    const BusResult read = bus.read_feedback(now_s(tick, period_s));
-    if (read.status == BusStatus::Fault) {
-      fmt::print(stderr, "snake-console: error: bus fault at t = {:.3f} s: {}\n", t_s,
-                 read.message);
-      status = 1;
-      break;
+  // Simulated servos follow the ticks' own clock, so a dry run gives the same result whether it
+  // keeps real time or not; real servos are stamped with real elapsed time.
+  std::uint64_t k = 0;
+  auto step = [&] {
+    if (!config.fast) std::this_thread::sleep_until(epoch + period * static_cast<long>(k));
+    const double ideal = static_cast<double>(k) * period_s;
+    const double now =
+        bus.simulated() ? ideal : std::chrono::duration<double>(Clock::now() - epoch).count();
+    loop.tick(now, period_s, bus.simulated() ? 0.0 : std::max(0.0, now - ideal));
+    ++k;
+    if (config.print_every_s) {
+      const auto every = std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(*config.print_every_s * config.rate_hz)));
+      if (k % every == 1) print_angles(ideal, robot, config.orientation, loop.last_snapshot());
     }
-    partial_reads += read.ok() ? 0 : 1;
-    sampler.sample(gait, clock.time_s(), config.orientation, frame);
-    limiter.step(frame.desired_deg, tick == 0 ? 0.0 : period_s);
-    clamp_ticks += (frame.clamp_count > 0 || limiter.clamp_count() > 0) ? 1 : 0;
-    if (BusResult w = bus.write_goals(limiter.goal_deg()); w.status == BusStatus::Fault) {
-      fmt::print(stderr, "snake-console: error: bus fault at t = {:.3f} s: {}\n", t_s, w.message);
-      status = 1;
-      break;
-    }
-    if (recorder) {
-      recorder->write(t_s, tick, "running", gait.name, frame, limiter.goal_deg(), bus.feedback());
-    }
-    if (print_every != 0 && tick % print_every == 0) {
-      print_angles(t_s, robot, config.orientation, frame);
-    }
-    clock.advance(period_s);
-  }
-  // Disarm: the last goal is held until torque goes off.
-  if (status == 0) bus.set_torque(false);
-  bus.close();
+    print_new_events(loop.last_snapshot(), events_seen);
+  };
 
-  fmt::print(stderr, "{}: {} ticks at {:g} Hz on {}{}{}{}\n", gait.name, ticks, config.rate_hz,
-             bus.describe(),
-             clamp_ticks ? fmt::format(", limits clamped in {} ticks", clamp_ticks) : "",
-             partial_reads ? fmt::format(", {} ticks with missing replies", partial_reads) : "",
-             config.record ? fmt::format(", recorded to {}", *config.record) : "");
-  return finish(status);
+  const auto main_ticks = static_cast<std::uint64_t>(std::llround(end_s * config.rate_hz));
+  bool interrupted = false;
+  while (k < main_ticks && !loop.quit_requested()) {
+    if (!keep_going.load(std::memory_order_acquire)) {
+      interrupted = true;
+      break;
+    }
+    step();
+  }
+  if (interrupted) {
+    // A signal: stop at once as the stop policy says, and record that last frame.
+    loop.request_estop();
+    step();
+  } else {
+    // The end of the run: ramp the gait to rest, then disarm.
+    loop.submit(simple(ActionId::MotionStop));
+    for (int i = 0; i < 5 * static_cast<int>(config.rate_hz) &&
+                    (loop.state() == MotionState::Running || loop.state() == MotionState::Stopping);
+         ++i) {
+      step();
+    }
+    if (loop.state() != MotionState::Fault && loop.state() != MotionState::EStop) {
+      loop.submit(simple(ActionId::MotionDisarm));
+      step();
+    }
+  }
+  const MotionState final_state = loop.state();
+  const std::string reason(loop.reason());
+  bus.close();
+  const std::uint64_t written = recorder->close();
+  const std::uint64_t lost = recorder->dropped();
+
+  fmt::print(stderr, "{} ticks at {:g} Hz on {}; ended {}{}{}{}{}\n", loop.ticks(), config.rate_hz,
+             bus.describe(), motion_state_name(final_state),
+             reason.empty() ? "" : fmt::format(" ({})", reason),
+             interrupted ? " after a signal" : "",
+             config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "",
+             lost ? fmt::format("; {} TICKS LOST", lost) : "");
+  if (lost != 0) return 1;
+  if (final_state == MotionState::Fault || final_state == MotionState::EStop) {
+    return interrupted ? 0 : kEndedInFault;
+  }
+  return 0;
 }
 
 }  // namespace snake::app

@@ -1,28 +1,39 @@
 #pragma once
 
+#include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "snake/bus/servo_bus.hpp"
+#include "snake/control/control_loop.hpp"
 #include "snake/gait/gait_spec.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake::app {
 
 struct HeadlessRunConfig {
-  double duration_s = 10.0;
+  /// Run length; without it a scripted run ends with its script.
+  std::optional<double> duration_s;
   double rate_hz = 100.0;
   bool fast = false;  ///< skip the real-time sleeps (dry run only)
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path
+  /// The gait to select first; with no script, it is armed and started at once.
+  std::optional<std::string> gait;
+  std::vector<TimedCommand> script;
   /// When set, a line of joint angles is printed this often (the demo).
   std::optional<double> print_every_s;
 };
 
-/// Runs a gait with no terminal UI: opens the bus and checks the servos, arms (goal = present),
-/// then one tick per control period for duration_s of gait time: read feedback, sample the gait,
-/// limit, write goals, record. Ends holding the last pose with torque off. Returns the exit status.
-int run_headless(const RobotModel& robot, const GaitSpec& gait, ServoBus& bus,
-                 const HeadlessRunConfig& config);
+/// Exit status of a run that ended latched in Fault or EStop (the run itself worked).
+inline constexpr int kEndedInFault = 3;
+
+/// Runs the control loop with no terminal UI: the start-up self-test, then a script (or, with a
+/// gait and no script: arm, start, and at the end of the duration stop and disarm), one tick per
+/// control period, every tick recorded. Ends early, with a stop frame, when `keep_going` turns
+/// false (a signal). Returns the exit status.
+int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
+                 const HeadlessRunConfig& config, const std::atomic<bool>& keep_going);
 
 }  // namespace snake::app

@@ -2,8 +2,10 @@
 
 #include <fmt/core.h>
 
+#include <atomic>
 #include <charconv>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <memory>
 
@@ -15,6 +17,8 @@
 #include "snake/bus/sim_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/config/script_loader.hpp"
+#include "snake/control/actions.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "snake/serial/latency_timer.hpp"
 #include "snake/serial/open_transport.hpp"
@@ -25,6 +29,63 @@ namespace {
 using namespace snake;
 
 constexpr int kUsageError = 2;
+
+/// Cleared by SIGINT, SIGTERM and SIGHUP: the run stops (per the stop policy), flushes its
+/// recording and restores the terminal. A lock-free atomic is what a handler may touch.
+std::atomic<bool> g_keep_going{true};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_signal(int) {
+  g_keep_going.store(false);
+}
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &action, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+void print_action_list() {
+  std::size_t width = 0;
+  for (const ActionInfo& a : action_table()) width = std::max(width, a.usage.size());
+  for (const ActionInfo& a : action_table())
+    fmt::print("{:<{}}  {}\n", a.usage, width, a.description);
+}
+
+/// Loads --script and checks what the loader cannot: gait names and parameter paths.
+std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
+                                                     const GaitLibrary& gaits) {
+  Loaded<Script> script = load_script_file(path);
+  Diagnostics problems = script.diagnostics;
+  std::vector<TimedCommand> steps;
+  if (script.value) {
+    for (const Script::Step& step : script.value->steps) {
+      const Command& c = step.command;
+      const std::string text(c.text_view());
+      if (c.action == ActionId::GaitSelect && gaits.find(text) == nullptr) {
+        problems.push_back({path, step.line, 0, "no gait named '" + text + "'"});
+      }
+      if (c.action == ActionId::GaitSet || c.action == ActionId::GaitIncrease ||
+          c.action == ActionId::GaitDecrease) {
+        bool known = false;
+        for (const GaitSpec& g : gaits.gaits) {
+          GaitSpec copy = g;
+          known = known || find_gait_param(copy, text).has_value();
+        }
+        if (!known)
+          problems.push_back({path, step.line, 0, "no gait has a parameter '" + text + "'"});
+      }
+      steps.push_back({step.at_s, c});
+    }
+  }
+  if (!problems.empty()) {
+    app::print_diagnostics(problems);
+    return std::nullopt;
+  }
+  return steps;
+}
 constexpr const char* kDemoGait = "sidewinding";
 
 /// Applies one `--set AXIS.KEY=VALUE`; prints why and returns false when it cannot.
@@ -91,6 +152,10 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
 
 int run(const app::Options& o) {
   if (!o.check.empty()) return app::check_files(o.check);
+  if (o.list_actions) {
+    print_action_list();
+    return 0;
+  }
   if (o.list_ports) {
     for (const std::string& line : format_port_list(list_ports())) fmt::print("{}\n", line);
     return 0;
@@ -116,13 +181,21 @@ int run(const app::Options& o) {
     fmt::print(stderr, "\n");
     return kUsageError;
   }
-  GaitSpec gait = *found;
+  // --set edits the selected gait where the loop will find it.
+  std::vector<GaitSpec> library = gaits.value->gaits;
+  GaitSpec& gait = library[static_cast<std::size_t>(found - gaits.value->gaits.data())];
   for (const std::string& s : o.set) {
     if (!apply_set(gait, s)) return kUsageError;
   }
   if (o.describe_gait) {
     app::print_gait_description(gait, *robot.value);
     return 0;
+  }
+  std::vector<TimedCommand> script;
+  if (o.script) {
+    auto loaded = load_script(app::locate(*o.script), *gaits.value);
+    if (!loaded) return kUsageError;
+    script = std::move(*loaded);
   }
 
   if (o.baud) robot.value->baud = *o.baud;
@@ -133,8 +206,13 @@ int run(const app::Options& o) {
   config.fast = o.fast;
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
+  config.script = script;
+  // With a script, --gait only preselects; without one, the run plays that gait.
+  config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
+  if (config.gait->empty()) config.gait.reset();
   if (o.headless) {
-    config.duration_s = o.duration_s.value_or(10.0);
+    config.duration_s = o.duration_s;
+    if (!o.script && !config.duration_s) config.duration_s = 10.0;
   } else {
     // The interactive console is not built yet: show a short demo of the gait engine instead.
     fmt::print(
@@ -144,7 +222,8 @@ int run(const app::Options& o) {
     config.duration_s = o.duration_s.value_or(3.0);
     config.print_every_s = 0.25;
   }
-  return app::run_headless(*robot.value, gait, *bus, config);
+  install_signal_handlers();
+  return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ struct Options {
   std::vector<int> sim_silent;
   std::vector<int> sim_overheat;
 
+  std::optional<std::string> script;
+  bool list_actions = false;
   bool list_gaits = false;
   std::optional<std::string> describe_gait;
   std::vector<std::string> check;

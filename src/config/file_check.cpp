@@ -2,6 +2,7 @@
 
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/config/script_loader.hpp"
 #include "toml_reader.hpp"
 
 namespace snake {
@@ -12,6 +13,8 @@ const char* file_kind_name(FileKind kind) {
       return "robot profile";
     case FileKind::Gait:
       return "gait";
+    case FileKind::Script:
+      return "script";
     case FileKind::Unknown:
       break;
   }
@@ -30,10 +33,14 @@ FileCheck check_file(const std::string& path) {
   } else if (doc->contains("vertical") || doc->contains("lateral")) {
     out.kind = FileKind::Gait;
     out.diagnostics = load_gait_text(*text, path).diagnostics;
+  } else if (doc->contains("step")) {
+    out.kind = FileKind::Script;
+    out.diagnostics = load_script_text(*text, path).diagnostics;
   } else {
     out.diagnostics.push_back({path, 1, 1,
                                "cannot tell what kind of file this is: a robot profile has "
-                               "[[module]] tables, a gait has [vertical] and [lateral] tables"});
+                               "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
+                               "script has [[step]] tables"});
   }
   return out;
 }

@@ -67,7 +67,7 @@ struct AxisEvaluation {
 };
 
 double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::size_t n,
-                std::size_t count, double t, double corner_p) {
+                std::size_t count, double t, double corner_p, double amplitude_factor) {
   const WaveValues& v = e.values;
   const double nd = static_cast<double>(n);
   const double s = count > 1 ? nd / static_cast<double>(count - 1) : 0.0;
@@ -80,7 +80,8 @@ double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::s
       lerp(value(v, WaveKey::AmplitudeScaleHead), value(v, WaveKey::AmplitudeScaleTail), s);
   const double offset_scale =
       lerp(value(v, WaveKey::OffsetScaleHead), value(v, WaveKey::OffsetScaleTail), s);
-  double angle = value(v, WaveKey::Offset) * offset_scale + amplitude_scale * waves;
+  double angle =
+      value(v, WaveKey::Offset) * offset_scale + amplitude_factor * amplitude_scale * waves;
 
   if (axis == Axis::Lateral && gait.corner_bend) {
     // Triangular share of half-width 2 modules: the bend passes from one lateral module to the
@@ -111,11 +112,11 @@ double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, double t,
   const std::size_t count = robot_.module_count();
   const Axis axis = robot_.axis_of(n, orientation);
   const AxisEvaluation e = evaluation_for(gait, segment_slot(gait, n, count), axis);
-  return evaluate(e, axis, gait, n, count, t, corner_or_zero(gait, t, count));
+  return evaluate(e, axis, gait, n, count, t, corner_or_zero(gait, t, count), 1.0);
 }
 
-void GaitSampler::sample(const GaitSpec& gait, double t, Orientation orientation,
-                         GaitFrame& out) const {
+void GaitSampler::sample(const GaitSpec& gait, double t, Orientation orientation, GaitFrame& out,
+                         double amplitude_factor) const {
   const std::size_t count = std::min(robot_.module_count(), out.desired_deg.size());
   // Slot 0 is the base wave, slot k + 1 segment k; on the stack so a tick allocates nothing.
   std::array<std::array<AxisEvaluation, 2>, kMaxSegments + 1> slots;
@@ -130,8 +131,8 @@ void GaitSampler::sample(const GaitSpec& gait, double t, Orientation orientation
   for (std::size_t n = 0; n < count; ++n) {
     const Axis axis = robot_.axis_of(n, orientation);
     const std::size_t slot = gait.segments.empty() ? 0 : segment_slot(gait, n, count);
-    const double raw =
-        evaluate(slots[slot][static_cast<std::size_t>(axis)], axis, gait, n, count, t, corner_p);
+    const double raw = evaluate(slots[slot][static_cast<std::size_t>(axis)], axis, gait, n, count,
+                                t, corner_p, amplitude_factor);
     const ModuleSpec& m = robot_.modules[n];
     const double desired = std::clamp(raw, m.min_deg, m.max_deg);
     out.raw_deg[n] = raw;

@@ -3,3 +3,11 @@
 add_executable(gait_frame_bench gait_frame_bench.cpp)
 target_link_libraries(gait_frame_bench PRIVATE snake_gait snake_warnings)
 add_test(NAME "bench: gait frame benchmark runs" COMMAND gait_frame_bench 10 all 16 64)
+
+# The real serial path's cycle rate against snake-servo-sim, compared with the wire-time limit.
+add_executable(bus_cycle_bench bus_cycle_bench.cpp)
+target_link_libraries(bus_cycle_bench PRIVATE snake_serial snake_config snake_warnings)
+target_compile_definitions(bus_cycle_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
+                                                   SNAKE_SERVO_SIM="$<TARGET_FILE:snake-servo-sim>")
+add_dependencies(bus_cycle_bench snake-servo-sim)
+add_test(NAME "bench: bus cycle benchmark runs" COMMAND bus_cycle_bench 0.2 1000000)

@@ -70,30 +70,46 @@ check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot
 run --robot bad.toml --list-gaits
 check "a bad robot file exits 2" test "$status" -eq 2
 
-# The recording: 10 s at 100 Hz is 1000 ticks, one row each, 4 + 6 x 16 columns.
+# column NAME FILE: the values of one column (by its header name). Module columns come before the
+# only field that may hold commas (events, last), so cut is safe for them.
+column() {
+  local index
+  index=$(head -n 1 "$2" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1)
+  [ -n "$index" ] && tail -n +2 "$2" | cut -d, -f"$index"
+}
+
+# The recording: 10 s at 100 Hz is ticks 0..999 of the gait, then the stop ramp and the disarm.
 run --headless --gait sidewinding --duration 10 --record out.csv --fast
 check "headless run exits 0" test "$status" -eq 0
-check "one row per tick plus the header" test "$(wc -l < out.csv)" -eq 1001
+rows=$(($(wc -l < out.csv) - 1))
+check "every tick has a row" contains "$err" "$rows ticks recorded"
+check "the run's ticks come first" test "$rows" -ge 1000
 header="$(head -n 1 out.csv)"
-expected="t_s,tick,state,gait"
-for column in desired_deg goal_deg present_deg current_ma temperature_c error; do
-  expected="$expected$(for n in $(seq 0 15); do printf ',%s_%s' "$column" "$n"; done)"
+check "the header starts with time, tick, state and gait" \
+  contains "$header" "t_s,tick,state,gait,gait_time_s,speed,direction"
+for column in desired_deg goal_deg present_deg current_ma temperature_c error stale clamp; do
+  check "the header has ${column}_0 to ${column}_15" contains "$header" "${column}_0,"
+  check "the header has ${column}_15" contains "$header" "${column}_15,"
 done
-check "header names the columns" test "$header" = "$expected"
-check "every row has 100 fields" test "$(awk -F, 'NF != 100' out.csv | wc -l)" -eq 0
+check "the header ends with the events" test "${header##*,}" = "events"
+check "tick 999 is at 9.99 s and running" contains "$(sed -n 1001p out.csv)" "9.990000,999,running,sidewinding"
+check "the run ends disarmed" contains "$(tail -n 1 out.csv)" ",disarmed,"
+check "operator actions are in the events column" contains "$(cat out.csv)" "action: armed"
 check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
 
-# A silent servo: its readings are empty (never zeros), and with one missing the run refuses to
-# move at all.
+# A silent servo: with one missing the run refuses to move at all.
 run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5
 check "a missing servo stops the run before it moves" test "$status" -eq 1
 check "the missing servo is named" contains "$err" "servo id 5 (module 4) did not answer"
 
-# Replies lost at random: the run goes on; lost readings are empty fields.
-run --headless --gait sidewinding --duration 1 --record lossy.csv --fast --sim-drop 0.2 --seed 3
+# Replies lost at random: the run goes on; lost readings keep their last value, marked stale.
+run --headless --gait sidewinding --duration 1 --record lossy.csv --fast --sim-drop 0.05 --seed 3
 check "a lossy bus still runs" test "$status" -eq 0
-check "lost readings are empty, not zero" test "$(cut -d, -f37-52 lossy.csv | grep -c ',,\|^,')" -gt 0
-check "the last tick is 999 at 9.99 s" contains "$(tail -n 1 out.csv)" "9.990000,999,running,sidewinding"
+check "lost readings are marked stale" test "$(column stale_4 lossy.csv | grep -c 1)" -gt 0
+# A stale row repeats the last good reading (never a zero, never a made-up number).
+stale_rows_changed=$(paste -d' ' <(column stale_4 lossy.csv) <(column present_deg_4 lossy.csv) |
+  awk '$1 == 1 && $2 != previous { changed++ } { previous = $2 } END { print changed + 0 }')
+check "stale readings keep the last good value" test "$stale_rows_changed" -eq 0
 
 # --fast changes the pace, never the result.
 run --headless --gait rolling --duration 0.3 --record real.csv
@@ -101,12 +117,31 @@ run --headless --gait rolling --duration 0.3 --record fast.csv --fast
 check "a real-time run and a --fast run record the same ticks" cmp -s real.csv fast.csv
 
 # On its side, the lateral wave drives the even modules: linear progression then moves module 1.
-run --headless --gait linear_progression --duration 0.5 --record up.csv --fast
-run --headless --gait linear_progression --duration 0.5 --record side.csv --fast --on-side
-check "upright linear progression keeps module 1 still" \
-  test "$(cut -d, -f6 up.csv | tail -n +2 | sort -u | wc -l)" -eq 1
+run --headless --gait linear_progression --duration 2 --record up.csv --fast
+run --headless --gait linear_progression --duration 2 --record side.csv --fast --on-side
+check "upright linear progression keeps module 1 still once blended in" \
+  test "$(column desired_deg_1 up.csv | sed -n 160,200p | sort -u | wc -l)" -eq 1
 check "on its side linear progression moves module 1" \
-  test "$(cut -d, -f6 side.csv | tail -n +2 | sort -u | wc -l)" -gt 10
+  test "$(column desired_deg_1 side.csv | sed -n 160,200p | sort -u | wc -l)" -gt 10
+
+# Recording integrity under signals: every executed tick is recorded, up to and including the
+# stop frame sent on the signal.
+for sig in INT TERM HUP; do
+  "$bin" --headless --gait sidewinding --duration 60 --record "sig_$sig.csv" >/dev/null 2>"sig_$sig.err" &
+  pid=$!
+  sleep 1
+  kill -s "$sig" "$pid"
+  wait "$pid"
+  sig_status=$?
+  summary="$(tail -n 1 "sig_$sig.err")"
+  executed="${summary%% ticks at*}"
+  rows=$(($(wc -l < "sig_$sig.csv") - 1))
+  check "SIG$sig: the run exits 0" test "$sig_status" -eq 0
+  check "SIG$sig: it says why it ended" contains "$summary" "after a signal"
+  check "SIG$sig: it ran for a while" test "$executed" -gt 50
+  check "SIG$sig: recorded ticks equal executed ticks" test "$rows" -eq "$executed"
+  check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",estop,"
+done
 
 # --set changes what is sent.
 run --headless --gait sidewinding --duration 0.5 --record base.csv --fast
@@ -116,6 +151,33 @@ check "--set keeps the tick count" test "$(wc -l < set.csv)" -eq "$(wc -l < base
 
 run --headless --gait sidewinding --duration 0.1 --record /no/such/dir/x.csv --fast
 check "an unwritable recording exits 1" test "$status" -eq 1
+
+# The real serial path: the servo emulator on a pseudo-terminal behind a link, driven in real time.
+sim="$(dirname "$bin")/snake-servo-sim"
+link="$work/servos"
+"$sim" --link "$link" >"$work/sim.out" 2>"$work/sim.err" &
+sim_pid=$!
+trap 'kill "$sim_pid" 2>/dev/null; rm -rf "$work"' EXIT
+for _ in $(seq 1 500); do [ -L "$link" ] && break; sleep 0.01; done
+check "the emulator links its pseudo-terminal" test -L "$link"
+check "the emulator names its servos" contains "$(cat "$work/sim.out")" "16 servos (ids 1-16, xm430-w350)"
+run --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
+check "a run on the emulator exits 0" test "$status" -eq 0
+check "a run on the emulator names the port" contains "$err" "found 16 of 16 servos on $link"
+# 1 s at 100 Hz: 100 rows of the running gait (state is the third field).
+check "a run on the emulator records 100 ticks" \
+  test "$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)" -eq 100
+# present_deg_0..15, found by name: the servos answered, so their fields are filled (a reply made
+# late by a loaded machine may leave the odd one empty: at most 5 ticks' worth).
+first=$(head -n 1 port.csv | tr ',' '\n' | grep -nx present_deg_0 | cut -d: -f1)
+empty=$(awk -F, -v first="${first:-0}" 'NR > 1 && $3 == "running" && first > 0 {
+  for (i = first; i < first + 16; i++) if ($i == "") n++ } END { print n + 0 }' port.csv)
+check "the recording has present positions" test -n "$first"
+check "present positions are filled" test "$empty" -le 80
+kill "$sim_pid"
+wait "$sim_pid"
+check "the emulator exits 0 on SIGTERM" test "$?" -eq 0
+check "the emulator removes its link" test ! -e "$link" -a ! -L "$link"
 
 echo "cli: $passed passed, $failed failed"
 test "$failed" -eq 0

@@ -27,7 +27,9 @@ class GaitSampler {
   explicit GaitSampler(const RobotModel& robot);
 
   /// Fills `out` (sized to the robot) with the angles of `gait` at gait time `time_s`.
-  void sample(const GaitSpec& gait, double time_s, Orientation orientation, GaitFrame& out) const;
+  /// `amplitude_factor` scales the waves (not the offsets): thermal derating.
+  void sample(const GaitSpec& gait, double time_s, Orientation orientation, GaitFrame& out,
+              double amplitude_factor = 1.0) const;
 
   /// The raw angle of one module (no clamping), for tests and the pre-flight check.
   double raw_angle(const GaitSpec& gait, std::size_t module, double time_s,

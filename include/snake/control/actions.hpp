@@ -1,0 +1,90 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace snake {
+
+/// Every operator action, the one vocabulary of keymaps, joystick mappings, scripts, the help
+/// screen and --list-actions.
+enum class ActionId : std::uint8_t {
+  MotionArm,
+  MotionDisarm,
+  MotionStart,
+  MotionStop,
+  MotionEstop,
+  MotionClearFault,
+  MotionHome,
+  GaitSelect,
+  GaitNext,
+  GaitPrev,
+  GaitSet,
+  GaitIncrease,
+  GaitDecrease,
+  GaitReverse,
+  GaitFaster,
+  GaitSlower,
+  SteerLeft,
+  SteerRight,
+  SteerCenter,
+  BodySwapAxes,
+  ServoReboot,
+  RecordMark,
+  AppQuit,
+};
+
+/// What arguments an action takes.
+enum class ActionArgs : std::uint8_t {
+  None,
+  GaitName,    ///< gait.select NAME
+  ParamValue,  ///< gait.set AXIS.KEY VALUE
+  Param,       ///< gait.increase AXIS.KEY
+  ServoId,     ///< servo.reboot ID
+  Text,        ///< record.mark TEXT
+};
+
+struct ActionInfo {
+  ActionId id;
+  std::string_view name;  ///< "motion.arm"
+  ActionArgs args;
+  std::string_view usage;        ///< "gait.set AXIS.KEY VALUE"
+  std::string_view description;  ///< one line, for --list-actions and the help overlay
+};
+
+/// The table, in a stable order (the enum's).
+std::span<const ActionInfo> action_table();
+const ActionInfo& action_info(ActionId id);
+std::optional<ActionId> find_action(std::string_view name);
+
+/// One operator action with its arguments, fixed-size so that it crosses the command queue and
+/// enters the control tick without allocating.
+struct Command {
+  static constexpr std::size_t kTextCapacity = 96;
+
+  ActionId action = ActionId::MotionStop;
+  /// Gait name, parameter path or mark text, NUL-terminated, truncated to fit.
+  std::array<char, kTextCapacity> text{};
+  double value = 0.0;  ///< gait.set's value
+  int servo_id = -1;   ///< servo.reboot's id
+  /// Sent by a held ("momentary") binding: renews the operator-input lease, and a held
+  /// motion.start makes motion depend on the lease.
+  bool held = false;
+
+  std::string_view text_view() const;
+  void set_text(std::string_view s);
+};
+
+/// Builds a command from an action name and its arguments as written in a script or keymap;
+/// nothing, with `error` set, when the name is unknown or the arguments do not fit.
+std::optional<Command> make_command(std::string_view action, std::span<const std::string> args,
+                                    std::string& error);
+
+/// "gait.set lateral.amplitude_deg 35" for logs and recordings.
+std::string describe_command(const Command& command);
+
+}  // namespace snake

@@ -1,0 +1,180 @@
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "snake/control/tick_record.hpp"
+#include "snake/core/spsc_queue.hpp"
+
+namespace snake {
+
+/// What a Recorder writes and where.
+struct RecorderConfig {
+  /// The CSV recording; empty = no CSV (the flight recorder still runs).
+  std::string path;
+  /// Length of every TickRecord's per-module vectors.
+  std::size_t modules = 0;
+  /// Indexed by TickRecord::gait.
+  std::vector<std::string> gait_names;
+  /// Per gait, the names (paths) of TickRecord::params in order, e.g. "lateral.amplitude_deg".
+  std::vector<std::vector<std::string>> param_names;
+  /// How many of the most recent ticks a flight-recorder file holds.
+  std::size_t flight_ticks = 200;
+  /// Where flight-recorder files go; empty = the CSV's directory, or "." without a CSV.
+  std::string flight_dir;
+  /// Ticks the hand-off ring holds before record() refuses: 8192 is about 80 s at 100 Hz, far
+  /// more than the writer ever lags (milliseconds) unless the disk stalls. Each slot is
+  /// preallocated at open(): about 1.3 kB for 16 modules, so ~11 MB by default.
+  std::size_t capacity_ticks = 8192;
+  /// Tests only: false leaves the writer thread unstarted, so the ring fills deterministically;
+  /// close() then drains and writes everything on the calling thread.
+  bool start_writer = true;
+};
+
+/// The session recorder: a CSV row per control tick (readable by pandas and PlotJuggler) and a
+/// flight recorder that keeps the last RecorderConfig::flight_ticks ticks in memory and writes
+/// them to their own file on request (a fault, an incident).
+///
+/// The control thread hands records over through bounded lock-free rings (record(),
+/// record_event(), request_flight_dump() never block, lock or allocate); a writer thread formats
+/// and writes them, flushing at least every 100 ms so `tail -f` sees progress. Nothing is lost
+/// silently: every refused record is counted in dropped().
+///
+/// CSV columns, one header line, one row per accepted tick:
+///   t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns,
+///   vertical.offset_deg, vertical.amplitude_deg, vertical.spatial_freq_deg,
+///   vertical.temporal_freq_deg_s, vertical.phase_deg, the same five for lateral (empty when the
+///   gait has no such parameter), extra_params ("path=value;..." with the gait's other
+///   parameters), then per module: desired_deg_N, goal_deg_N, present_deg_N, current_ma_N,
+///   temperature_c_N, error_N, stale_N, clamp_N (each group for N = 0..modules-1), and events
+///   ("kind: text | kind: text", the events of that tick).
+/// state is motion_state_name(), gait the gait's name. Angles and parameters have 4 decimals,
+/// current and temperature 1, times in seconds 6 (late_ms 3); NaN is an empty field. A stale
+/// reading keeps its last value with stale_N = 1. Quoted fields double their quotes; line breaks
+/// in texts become spaces, so every row is one line.
+class Recorder {
+ public:
+  /// Events the event ring holds before record_event() refuses.
+  static constexpr std::size_t kEventCapacity = 1024;
+  /// Flight dump requests that may wait for the writer; more are merged into those pending.
+  static constexpr std::size_t kFlightRequestCapacity = 8;
+
+  /// Creates the CSV (if any), writes its header and starts the writer thread. Null with a
+  /// message in `error` when the configuration is inconsistent or a file or folder is unusable.
+  static std::unique_ptr<Recorder> open(RecorderConfig config, std::string& error);
+
+  /// close().
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Control thread only (the single producer). Copies `record` into a preallocated slot; never
+  /// blocks or allocates. False, counted in dropped(), when the ring is full, when the record's
+  /// vectors are not RecorderConfig::modules long, or after close(). Push a tick's events first.
+  bool record(const TickRecord& record);
+
+  /// Control thread only. Queues an event for the row of its tick (or, when that row is already
+  /// written, the next one). False, counted in events_dropped(), when the event ring is full.
+  bool record_event(const ControlEvent& event);
+
+  /// Control thread only; never blocks. Asks the writer to write the last flight_ticks ticks
+  /// recorded so far (up to the newest at the time it serves the request) to
+  /// `<flight_dir>/flight-<unix time>-tick<N>.csv`: the CSV's columns, preceded by the line
+  /// `# flight recorder: <reason>` (line breaks become spaces; at most
+  /// ControlEvent::kTextCapacity - 1 bytes are kept).
+  void request_flight_dump(std::string_view reason);
+
+  /// Drains everything still queued, writes it, flushes, closes the files and joins the writer.
+  /// Idempotent. Returns ticks_written(). Call from the owning thread once the control thread
+  /// no longer records; ticks pushed during close are counted as dropped.
+  std::uint64_t close();
+
+  /// Rows written to the CSV so far (without a CSV: ticks taken into the flight recorder).
+  /// Any thread.
+  std::uint64_t ticks_written() const { return ticks_written_.load(std::memory_order_acquire); }
+  /// Ticks refused by record(); 0 in a healthy run, so anything else deserves an error event.
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_acquire); }
+  /// Events refused by record_event(), plus events left without a row at close().
+  std::uint64_t events_dropped() const { return events_dropped_.load(std::memory_order_acquire); }
+  /// Flight-recorder files written so far. Any thread.
+  std::uint64_t flight_dumps() const { return flight_dumps_.load(std::memory_order_acquire); }
+  /// Path of the newest flight-recorder file, empty before the first. Any thread but the
+  /// control thread (takes a mutex the writer holds briefly).
+  std::string last_flight_path() const;
+  /// The first write failure (disk full, folder removed), empty while all is well. Any thread
+  /// but the control thread.
+  std::string error() const;
+
+  /// The CSV header line (without the newline) the recording would have.
+  static std::string csv_header(const RecorderConfig& config);
+
+ private:
+  /// Per gait: where each base parameter sits in TickRecord::params (-1 = absent), and the
+  /// indices of the others.
+  struct GaitColumns {
+    std::array<int, 10> base{};
+    std::vector<std::size_t> extra;
+  };
+
+  explicit Recorder(RecorderConfig config);
+
+  void writer_main();
+  /// Writer side: takes every queued tick, serves flight requests, writes the buffer. `final`
+  /// also accounts for events that never got a row. True when anything was done.
+  bool service(bool final);
+  std::size_t drain_ticks();
+  void drain_events();
+  void format_row(const TickRecord& record, std::string& out);
+  void write_flight_file(std::string_view reason);
+  void write_buffer();
+  void fail(std::string message);
+
+  RecorderConfig config_;
+  std::string header_;
+  std::vector<GaitColumns> columns_;
+  std::FILE* csv_ = nullptr;
+
+  // Tick ring: the producer owns head_, the writer owns tail_.
+  std::vector<TickRecord> slots_;
+  alignas(64) std::atomic<std::size_t> head_{0};
+  alignas(64) std::atomic<std::size_t> tail_{0};
+  SpscQueue<ControlEvent, kEventCapacity> events_;
+  SpscQueue<ControlEvent, kFlightRequestCapacity> flight_requests_;  ///< text = reason
+
+  alignas(64) std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<std::uint64_t> events_dropped_{0};
+  std::atomic<std::uint64_t> ticks_written_{0};
+  std::atomic<std::uint64_t> flight_dumps_{0};
+  std::atomic<bool> closed_{false};
+  std::atomic<bool> stop_{false};
+
+  // Writer-only state.
+  std::vector<ControlEvent> pending_events_;
+  std::string buffer_;
+  std::string scratch_row_;  ///< the row when there is no flight history to format it into
+  std::uint64_t rows_in_buffer_ = 0;
+  std::vector<std::string> history_;  ///< formatted rows, a ring of flight_ticks
+  std::vector<std::uint64_t> history_ticks_;
+  std::size_t history_next_ = 0;
+  std::size_t history_size_ = 0;
+  std::int64_t last_flush_ns_ = 0;
+  bool unflushed_ = false;
+  bool csv_failed_ = false;
+
+  mutable std::mutex status_mutex_;  ///< guards the two strings below; never the control thread
+  std::string last_flight_path_;
+  std::string error_;
+
+  std::thread writer_;
+};
+
+}  // namespace snake

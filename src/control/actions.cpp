@@ -1,0 +1,301 @@
+#include "snake/control/actions.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace snake {
+namespace {
+
+using enum ActionArgs;
+
+constexpr std::array kActions = {
+    ActionInfo{ActionId::MotionArm, "motion.arm", None, "motion.arm",
+               "torque on, holding the present pose (nothing moves)"},
+    ActionInfo{ActionId::MotionDisarm, "motion.disarm", None, "motion.disarm",
+               "torque off: the robot goes limp"},
+    ActionInfo{ActionId::MotionStart, "motion.start", None, "motion.start",
+               "start (or resume) the selected gait, blending from the present pose"},
+    ActionInfo{ActionId::MotionStop, "motion.stop", None, "motion.stop",
+               "ramp the gait to rest, then hold"},
+    ActionInfo{ActionId::MotionEstop, "motion.estop", None, "motion.estop",
+               "stop now per the robot's stop policy (hold or limp); latched until "
+               "motion.clear_fault"},
+    ActionInfo{ActionId::MotionClearFault, "motion.clear_fault", None, "motion.clear_fault",
+               "clear a latched stop or fault once its cause is gone (nothing moves)"},
+    ActionInfo{ActionId::MotionHome, "motion.home", None, "motion.home",
+               "move to the straight pose and hold"},
+    ActionInfo{ActionId::GaitSelect, "gait.select", GaitName, "gait.select NAME",
+               "choose the gait by name (a running gait blends into it)"},
+    ActionInfo{ActionId::GaitNext, "gait.next", None, "gait.next",
+               "choose the next gait of the library"},
+    ActionInfo{ActionId::GaitPrev, "gait.prev", None, "gait.prev",
+               "choose the previous gait of the library"},
+    ActionInfo{ActionId::GaitSet, "gait.set", ParamValue, "gait.set AXIS.KEY VALUE",
+               "set a gait parameter (clamped to its range, ramped)"},
+    ActionInfo{ActionId::GaitIncrease, "gait.increase", Param, "gait.increase AXIS.KEY",
+               "raise a gait parameter by its step"},
+    ActionInfo{ActionId::GaitDecrease, "gait.decrease", Param, "gait.decrease AXIS.KEY",
+               "lower a gait parameter by its step"},
+    ActionInfo{ActionId::GaitReverse, "gait.reverse", None, "gait.reverse",
+               "reverse the direction of travel"},
+    ActionInfo{ActionId::GaitFaster, "gait.faster", None, "gait.faster",
+               "speed the gait up by a step"},
+    ActionInfo{ActionId::GaitSlower, "gait.slower", None, "gait.slower",
+               "slow the gait down by a step"},
+    ActionInfo{ActionId::SteerLeft, "steer.left", None, "steer.left",
+               "steer left by a step (the lateral offset bends the body into an arc)"},
+    ActionInfo{ActionId::SteerRight, "steer.right", None, "steer.right",
+               "steer right by a step (the lateral offset bends the body into an arc)"},
+    ActionInfo{ActionId::SteerCenter, "steer.center", None, "steer.center",
+               "go straight again (lateral offset back to zero)"},
+    ActionInfo{ActionId::BodySwapAxes, "body.swap_axes", None, "body.swap_axes",
+               "the robot has rolled onto its side: swap vertical and lateral modules"},
+    ActionInfo{ActionId::ServoReboot, "servo.reboot", ServoId, "servo.reboot ID",
+               "reboot one servo (clears its hardware error; re-arm afterwards)"},
+    ActionInfo{ActionId::RecordMark, "record.mark", Text, "record.mark TEXT",
+               "drop an annotation into the recording"},
+    ActionInfo{ActionId::AppQuit, "app.quit", None, "app.quit",
+               "stop the robot and leave the console"},
+};
+
+// Lookups index the table by id, so a row out of place would silently run the wrong action.
+constexpr bool rows_in_enum_order() {
+  for (std::size_t i = 0; i < kActions.size(); ++i) {
+    if (static_cast<std::size_t>(kActions[i].id) != i) return false;
+  }
+  return kActions.back().id == ActionId::AppQuit;
+}
+static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
+
+/// Servo ids 253..255 are reserved or broadcast in Dynamixel Protocol 2.0.
+constexpr int kMaxServoId = 252;
+constexpr std::size_t kMaxText = Command::kTextCapacity - 1;
+
+// A copy of config's did_you_mean: control must not depend on config.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::optional<std::string_view> closest_action(std::string_view word) {
+  std::optional<std::string_view> best;
+  std::size_t best_distance = 0;
+  for (const ActionInfo& a : kActions) {
+    const std::size_t d = edit_distance(word, a.name);
+    if (!best || d < best_distance) {
+      best = a.name;
+      best_distance = d;
+    }
+  }
+  // A typo changes a few characters; beyond a third of the word it is another word.
+  if (best && best_distance <= std::max<std::size_t>(2, word.size() / 3)) return best;
+  return std::nullopt;
+}
+
+/// "'gait.set' " as messages about an action start.
+std::string quoted(std::string_view name) {
+  std::string out(1, '\'');
+  out.append(name).append("' ");
+  return out;
+}
+
+/// The usage without the action's name: "AXIS.KEY VALUE".
+std::string_view arguments_of(const ActionInfo& info) {
+  std::string_view usage = info.usage;
+  usage.remove_prefix(std::min(usage.size(), info.name.size()));
+  if (!usage.empty() && usage.front() == ' ') usage.remove_prefix(1);
+  return usage;
+}
+
+std::size_t argument_count(ActionArgs args) {
+  switch (args) {
+    case None:
+      return 0;
+    case GaitName:
+    case Param:
+    case ServoId:
+    case Text:
+      return 1;
+    case ParamValue:
+      return 2;
+  }
+  return 0;
+}
+
+/// Checks that `s` fits a command's text; `what` names the argument in the message.
+bool fits(const ActionInfo& info, std::string_view what, const std::string& s, std::string& error) {
+  if (s.size() <= kMaxText) return true;
+  error = quoted(info.name) + std::string(what) + " is too long (max " + std::to_string(kMaxText) +
+          " characters)";
+  return false;
+}
+
+bool read_name(const ActionInfo& info, const std::string& s, std::string& error) {
+  if (s.empty()) {
+    error = quoted(info.name) + "NAME must not be empty";
+    return false;
+  }
+  return fits(info, "NAME", s, error);
+}
+
+/// Parameter paths are checked against the gait when the command runs; here only their shape.
+bool read_param(const ActionInfo& info, const std::string& s, std::string& error) {
+  const auto dot = s.find('.');
+  if (dot == std::string::npos || dot == 0 || s.back() == '.') {
+    error = quoted(info.name) + "AXIS.KEY must be a parameter path such as " +
+            "'lateral.amplitude_deg', not '" + s + "'";
+    return false;
+  }
+  return fits(info, "AXIS.KEY", s, error);
+}
+
+std::optional<double> read_value(const ActionInfo& info, const std::string& s, std::string& error) {
+  double v = 0.0;
+  const char* end = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  // from_chars also reads "nan" and "inf", which no parameter can take.
+  if (ec != std::errc{} || ptr != end || !std::isfinite(v)) {
+    error = quoted(info.name) + "VALUE must be a number, not '" + s + "'";
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<int> read_servo_id(const ActionInfo& info, const std::string& s, std::string& error) {
+  int id = -1;
+  const char* end = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(s.data(), end, id);
+  if (ec != std::errc{} || ptr != end || id < 0 || id > kMaxServoId) {
+    error = quoted(info.name) + "ID must be a servo id from 0 to " + std::to_string(kMaxServoId) +
+            ", not '" + s + "'";
+    return std::nullopt;
+  }
+  return id;
+}
+
+}  // namespace
+
+std::span<const ActionInfo> action_table() {
+  return kActions;
+}
+
+const ActionInfo& action_info(ActionId id) {
+  return kActions[static_cast<std::size_t>(id)];
+}
+
+std::optional<ActionId> find_action(std::string_view name) {
+  for (const ActionInfo& a : kActions) {
+    if (a.name == name) return a.id;
+  }
+  return std::nullopt;
+}
+
+std::string_view Command::text_view() const {
+  const auto nul = std::find(text.begin(), text.end(), '\0');
+  return {text.data(), static_cast<std::size_t>(nul - text.begin())};
+}
+
+void Command::set_text(std::string_view s) {
+  std::size_t n = std::min(s.size(), kTextCapacity - 1);
+  // Never cut a UTF-8 character in half: back up over its continuation bytes.
+  if (n < s.size()) {
+    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  }
+  std::copy_n(s.begin(), n, text.begin());
+  std::fill(text.begin() + static_cast<std::ptrdiff_t>(n), text.end(), '\0');
+}
+
+std::optional<Command> make_command(std::string_view action, std::span<const std::string> args,
+                                    std::string& error) {
+  const std::optional<ActionId> id = find_action(action);
+  if (!id) {
+    error = "unknown action '" + std::string(action) + "'";
+    if (auto suggestion = closest_action(action)) {
+      error.append(" (did you mean '").append(*suggestion).append("'?)");
+    }
+    return std::nullopt;
+  }
+  const ActionInfo& info = action_info(*id);
+  if (args.size() != argument_count(info.args)) {
+    error = quoted(info.name) + "takes " +
+            (info.args == None ? std::string("no arguments") : std::string(arguments_of(info)));
+    return std::nullopt;
+  }
+  Command command;
+  command.action = *id;
+  switch (info.args) {
+    case None:
+      break;
+    case GaitName:
+      if (!read_name(info, args[0], error)) return std::nullopt;
+      command.set_text(args[0]);
+      break;
+    case ParamValue: {
+      const bool path_ok = read_param(info, args[0], error);
+      if (!path_ok) return std::nullopt;
+      const auto value = read_value(info, args[1], error);
+      if (!value) return std::nullopt;
+      command.set_text(args[0]);
+      command.value = *value;
+      break;
+    }
+    case Param:
+      if (!read_param(info, args[0], error)) return std::nullopt;
+      command.set_text(args[0]);
+      break;
+    case ServoId: {
+      const auto servo = read_servo_id(info, args[0], error);
+      if (!servo) return std::nullopt;
+      command.servo_id = *servo;
+      break;
+    }
+    case Text:
+      if (!fits(info, "TEXT", args[0], error)) return std::nullopt;
+      command.set_text(args[0]);
+      break;
+  }
+  return command;
+}
+
+std::string describe_command(const Command& command) {
+  const ActionInfo& info = action_info(command.action);
+  std::string out(info.name);
+  switch (info.args) {
+    case None:
+      break;
+    case GaitName:
+    case Param:
+    case Text:
+      if (!command.text_view().empty()) out.append(" ").append(command.text_view());
+      break;
+    case ParamValue: {
+      // Shortest text that reads back as the same double: 35, 35.5, 0.1.
+      std::array<char, 32> buf{};
+      const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), command.value);
+      out.append(" ").append(command.text_view()).append(" ");
+      out.append(buf.data(), ec == std::errc{} ? end : buf.data());
+      break;
+    }
+    case ServoId:
+      out.append(" ").append(std::to_string(command.servo_id));
+      break;
+  }
+  return out;
+}
+
+}  // namespace snake

@@ -1,0 +1,519 @@
+#include "snake/control/recorder.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <utility>
+
+namespace snake {
+
+namespace {
+
+constexpr std::array<std::string_view, 10> kBaseParams = {
+    "vertical.offset_deg",         "vertical.amplitude_deg",
+    "vertical.spatial_freq_deg",   "vertical.temporal_freq_deg_s",
+    "vertical.phase_deg",          "lateral.offset_deg",
+    "lateral.amplitude_deg",       "lateral.spatial_freq_deg",
+    "lateral.temporal_freq_deg_s", "lateral.phase_deg"};
+
+constexpr std::array<std::string_view, 8> kModuleGroups = {
+    "desired_deg_",   "goal_deg_", "present_deg_", "current_ma_",
+    "temperature_c_", "error_",    "stale_",       "clamp_"};
+
+constexpr int kAngleDecimals = 4;
+constexpr int kParamDecimals = 4;
+constexpr int kCurrentDecimals = 1;
+constexpr int kTemperatureDecimals = 1;
+constexpr int kTimeDecimals = 6;
+constexpr int kLateMsDecimals = 3;  // microseconds, like the 6 decimals of the times in seconds
+
+/// A full buffer is written out at once rather than growing without bound while catching up.
+constexpr std::size_t kWriteChunk = 64 * 1024;
+constexpr std::int64_t kFlushIntervalNs = 100'000'000;
+constexpr auto kIdlePoll = std::chrono::milliseconds(2);
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+void append_uint(std::string& out, std::uint64_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+void append_int(std::string& out, std::int64_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+/// Fixed decimals. NaN becomes an empty field (pandas and PlotJuggler read it as missing).
+void append_fixed(std::string& out, double v, int decimals) {
+  if (std::isnan(v)) return;
+  if (std::isinf(v)) {
+    out += v > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (r.ec != std::errc{}) {
+    // Only absurd magnitudes do not fit; keep them readable rather than lose them.
+    const int n = std::snprintf(buf, sizeof buf, "%.*e", decimals, v);
+    out.append(buf, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
+    return;
+  }
+  // "-0.0000" would read as a sign flip in a plot of a signal that is really at rest.
+  const char* digits = buf[0] == '-' ? buf + 1 : buf;
+  const bool all_zero = std::all_of(digits, static_cast<const char*>(r.ptr),
+                                    [](char c) { return c == '0' || c == '.'; });
+  const char* start = all_zero ? digits : buf;
+  out.append(start, static_cast<std::size_t>(r.ptr - start));
+}
+
+/// Inside a quoted field: quotes doubled; line breaks become spaces so every row stays one line
+/// (tail -f, grep, PlotJuggler's line reader).
+void append_escaped(std::string& out, std::string_view s) {
+  for (const char c : s) {
+    if (c == '"') {
+      out += "\"\"";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+}
+
+/// A field, quoted only when it has to be.
+void append_field(std::string& out, std::string_view s) {
+  if (s.find_first_of(",\"\n\r") == std::string_view::npos) {
+    out += s;
+    return;
+  }
+  out += '"';
+  append_escaped(out, s);
+  out += '"';
+}
+
+void append_doubles(std::string& out, const std::vector<double>& v, int decimals) {
+  for (const double x : v) {
+    out += ',';
+    append_fixed(out, x, decimals);
+  }
+}
+
+void append_bytes(std::string& out, const std::vector<std::uint8_t>& v) {
+  for (const std::uint8_t x : v) {
+    out += ',';
+    append_uint(out, x);
+  }
+}
+
+bool sized_for(const TickRecord& r, std::size_t n) {
+  return r.desired_deg.size() == n && r.goal_deg.size() == n && r.present_deg.size() == n &&
+         r.current_ma.size() == n && r.temperature_c.size() == n && r.error_bits.size() == n &&
+         r.stale.size() == n && r.clamp_bits.size() == n;
+}
+
+std::string errno_text() {
+  return std::strerror(errno);
+}
+
+}  // namespace
+
+std::string Recorder::csv_header(const RecorderConfig& config) {
+  std::string h = "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns";
+  for (const std::string_view name : kBaseParams) {
+    h += ',';
+    h += name;
+  }
+  h += ",extra_params";
+  for (const std::string_view group : kModuleGroups) {
+    for (std::size_t n = 0; n < config.modules; ++n) {
+      h += ',';
+      h += group;
+      append_uint(h, n);
+    }
+  }
+  h += ",events";
+  return h;
+}
+
+std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& error) {
+  if (config.param_names.size() != config.gait_names.size()) {
+    error = "recorder: " + std::to_string(config.param_names.size()) +
+            " parameter name lists for " + std::to_string(config.gait_names.size()) + " gaits";
+    return nullptr;
+  }
+  for (std::size_t g = 0; g < config.param_names.size(); ++g) {
+    if (config.param_names[g].size() > kMaxRecordedParams) {
+      error = "recorder: gait '" + config.gait_names[g] + "' has " +
+              std::to_string(config.param_names[g].size()) + " parameters, at most " +
+              std::to_string(kMaxRecordedParams) + " can be recorded";
+      return nullptr;
+    }
+  }
+  if (config.capacity_ticks == 0) {
+    error = "recorder: capacity_ticks must be at least 1";
+    return nullptr;
+  }
+  const bool beside_csv = config.flight_dir.empty();
+  if (beside_csv) {
+    const std::filesystem::path parent = std::filesystem::path(config.path).parent_path();
+    config.flight_dir = parent.empty() ? std::string(".") : parent.string();
+  }
+  // Found out now rather than at the moment of a fault, when the dump is needed.
+  std::error_code ec;
+  if (!std::filesystem::is_directory(config.flight_dir, ec)) {
+    error = beside_csv && !config.path.empty()
+                ? "cannot create recording '" + config.path + "': folder '" + config.flight_dir +
+                      "' does not exist"
+                : "recorder: flight recorder folder '" + config.flight_dir + "' does not exist";
+    return nullptr;
+  }
+
+  std::unique_ptr<Recorder> recorder(new Recorder(std::move(config)));
+  const RecorderConfig& c = recorder->config_;
+  if (!c.path.empty()) {
+    recorder->csv_ = std::fopen(c.path.c_str(), "w");
+    if (recorder->csv_ == nullptr) {
+      error = "cannot create recording '" + c.path + "': " + errno_text();
+      return nullptr;
+    }
+    const std::string line = recorder->header_ + '\n';
+    // Flushed at once so a viewer started right away sees the columns.
+    if (std::fwrite(line.data(), 1, line.size(), recorder->csv_) != line.size() ||
+        std::fflush(recorder->csv_) != 0) {
+      error = "cannot write recording '" + c.path + "': " + errno_text();
+      return nullptr;
+    }
+  }
+  recorder->last_flush_ns_ = steady_ns();
+  if (c.start_writer) recorder->writer_ = std::thread([r = recorder.get()] { r->writer_main(); });
+  return recorder;
+}
+
+Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
+  header_ = csv_header(config_);
+  columns_.resize(config_.param_names.size());
+  for (std::size_t g = 0; g < columns_.size(); ++g) {
+    const std::vector<std::string>& names = config_.param_names[g];
+    GaitColumns& cols = columns_[g];
+    std::vector<bool> is_base(names.size(), false);
+    for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
+      const auto it = std::find(names.begin(), names.end(), kBaseParams[b]);
+      cols.base[b] = it == names.end() ? -1 : static_cast<int>(it - names.begin());
+      if (it != names.end()) is_base[static_cast<std::size_t>(it - names.begin())] = true;
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (!is_base[i]) cols.extra.push_back(i);
+    }
+  }
+  slots_.resize(config_.capacity_ticks);
+  for (TickRecord& slot : slots_) slot.resize(config_.modules);
+  history_.resize(config_.flight_ticks);
+  history_ticks_.resize(config_.flight_ticks);
+  // A row is about 10 characters per number; reserving spares the writer regrowing strings.
+  const std::size_t row_guess = 256 + config_.modules * 80;
+  for (std::string& row : history_) row.reserve(row_guess);
+  scratch_row_.reserve(row_guess);
+  buffer_.reserve(kWriteChunk + row_guess);
+  pending_events_.reserve(kEventCapacity);
+}
+
+Recorder::~Recorder() {
+  close();
+}
+
+bool Recorder::record(const TickRecord& record) {
+  if (closed_.load(std::memory_order_relaxed) || !sized_for(record, config_.modules)) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  const std::size_t head = head_.load(std::memory_order_relaxed);
+  if (head - tail_.load(std::memory_order_acquire) == slots_.size()) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  // Same-sized vectors: copy-assignment reuses their storage, no allocation.
+  slots_[head % slots_.size()] = record;
+  head_.store(head + 1, std::memory_order_release);
+  return true;
+}
+
+bool Recorder::record_event(const ControlEvent& event) {
+  if (closed_.load(std::memory_order_relaxed) || !events_.push(event)) {
+    events_dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  return true;
+}
+
+void Recorder::request_flight_dump(std::string_view reason) {
+  if (closed_.load(std::memory_order_relaxed)) return;
+  ControlEvent request;
+  request.set_text(reason);
+  // A full queue means dumps are already pending; the next one written holds these ticks too.
+  (void)flight_requests_.push(request);
+}
+
+std::uint64_t Recorder::close() {
+  if (closed_.exchange(true, std::memory_order_acq_rel)) return ticks_written();
+  stop_.store(true, std::memory_order_release);
+  if (writer_.joinable()) writer_.join();
+  service(true);
+  if (csv_ != nullptr) {
+    if (std::fclose(csv_) != 0 && !csv_failed_) {
+      fail("cannot write recording '" + config_.path + "': " + errno_text());
+    }
+    csv_ = nullptr;
+  }
+  return ticks_written();
+}
+
+std::string Recorder::last_flight_path() const {
+  const std::lock_guard lock(status_mutex_);
+  return last_flight_path_;
+}
+
+std::string Recorder::error() const {
+  const std::lock_guard lock(status_mutex_);
+  return error_;
+}
+
+void Recorder::writer_main() {
+  // Polling keeps the producer free of any lock or notify; 2 ms is well under a tick's budget
+  // of lag and costs nothing measurable.
+  while (!stop_.load(std::memory_order_acquire)) {
+    if (!service(false)) std::this_thread::sleep_for(kIdlePoll);
+  }
+}
+
+bool Recorder::service(bool final) {
+  bool busy = drain_ticks() > 0;
+  while (const std::optional<ControlEvent> request = flight_requests_.pop()) {
+    // Ticks recorded before the request was served belong in the dump.
+    drain_ticks();
+    write_flight_file(request->text_view());
+    busy = true;
+  }
+  write_buffer();
+  const std::int64_t now = steady_ns();
+  if (csv_ != nullptr && unflushed_ && (final || now - last_flush_ns_ >= kFlushIntervalNs)) {
+    if (std::fflush(csv_) != 0 && !csv_failed_) {
+      csv_failed_ = true;
+      fail("cannot write recording '" + config_.path + "': " + errno_text());
+    }
+    unflushed_ = false;
+    last_flush_ns_ = now;
+  }
+  if (final) {
+    // Events whose tick never came have no row to go on.
+    drain_events();
+    events_dropped_.fetch_add(pending_events_.size(), std::memory_order_relaxed);
+    pending_events_.clear();
+  }
+  return busy;
+}
+
+std::size_t Recorder::drain_ticks() {
+  const std::size_t head = head_.load(std::memory_order_acquire);
+  // The producer queues a tick's events before the tick, so every event up to the newest tick
+  // below is visible now.
+  drain_events();
+  std::size_t tail = tail_.load(std::memory_order_relaxed);
+  std::size_t taken = 0;
+  for (; tail != head; ++taken) {
+    const TickRecord& record = slots_[tail % slots_.size()];
+    std::string& row = history_.empty() ? scratch_row_ : history_[history_next_];
+    format_row(record, row);
+    if (!history_.empty()) {
+      history_ticks_[history_next_] = record.tick;
+      history_next_ = (history_next_ + 1) % history_.size();
+      history_size_ = std::min(history_size_ + 1, history_.size());
+    }
+    tail_.store(++tail, std::memory_order_release);
+    if (csv_ != nullptr) {
+      buffer_ += row;
+      ++rows_in_buffer_;
+      if (buffer_.size() >= kWriteChunk) write_buffer();
+    } else {
+      ticks_written_.fetch_add(1, std::memory_order_release);
+    }
+  }
+  return taken;
+}
+
+void Recorder::drain_events() {
+  while (const std::optional<ControlEvent> event = events_.pop()) pending_events_.push_back(*event);
+}
+
+void Recorder::format_row(const TickRecord& r, std::string& out) {
+  out.clear();
+  append_fixed(out, r.t_s, kTimeDecimals);
+  out += ',';
+  append_uint(out, r.tick);
+  out += ',';
+  out += motion_state_name(r.state);
+  out += ',';
+  if (r.gait < config_.gait_names.size()) {
+    append_field(out, config_.gait_names[r.gait]);
+  } else {
+    append_uint(out, r.gait);
+  }
+  out += ',';
+  append_fixed(out, r.gait_time_s, kTimeDecimals);
+  out += ',';
+  append_fixed(out, r.speed, kParamDecimals);
+  out += ',';
+  append_int(out, r.direction);
+  out += r.on_side ? ",1," : ",0,";
+  append_fixed(out, r.late_s * 1000.0, kLateMsDecimals);
+  out += ',';
+  append_uint(out, r.overruns);
+
+  const std::size_t count = std::min<std::size_t>(r.param_count, kMaxRecordedParams);
+  const GaitColumns* cols = r.gait < columns_.size() ? &columns_[r.gait] : nullptr;
+  for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
+    out += ',';
+    if (cols != nullptr && cols->base[b] >= 0 && static_cast<std::size_t>(cols->base[b]) < count) {
+      append_fixed(out, r.params[static_cast<std::size_t>(cols->base[b])], kParamDecimals);
+    }
+  }
+  out += ",\"";
+  bool first = true;
+  auto add_param = [&](auto&& append_name, std::size_t i) {
+    if (!first) out += ';';
+    first = false;
+    append_name();
+    out += '=';
+    append_fixed(out, r.params[i], kParamDecimals);
+  };
+  std::size_t named = 0;
+  if (cols != nullptr) {
+    const std::vector<std::string>& names = config_.param_names[r.gait];
+    named = std::min(names.size(), count);
+    for (const std::size_t i : cols->extra) {
+      if (i < count) add_param([&] { append_escaped(out, names[i]); }, i);
+    }
+  }
+  // Values without a name are still data: keep them under their index.
+  for (std::size_t i = named; i < count; ++i) {
+    add_param(
+        [&] {
+          out += "param";
+          append_uint(out, i);
+        },
+        i);
+  }
+  out += '"';
+
+  append_doubles(out, r.desired_deg, kAngleDecimals);
+  append_doubles(out, r.goal_deg, kAngleDecimals);
+  append_doubles(out, r.present_deg, kAngleDecimals);
+  append_doubles(out, r.current_ma, kCurrentDecimals);
+  append_doubles(out, r.temperature_c, kTemperatureDecimals);
+  append_bytes(out, r.error_bits);
+  append_bytes(out, r.stale);
+  append_bytes(out, r.clamp_bits);
+
+  out += ',';
+  // Ticks that never arrive (a renumbered tick counter) must not hold events back forever.
+  const bool flush_all = pending_events_.size() >= kEventCapacity;
+  bool any = false;
+  for (const ControlEvent& e : pending_events_) {
+    if (!flush_all && e.tick > r.tick) continue;
+    out += any ? " | " : "\"";
+    any = true;
+    out += event_kind_name(e.kind);
+    out += ": ";
+    append_escaped(out, e.text_view());
+  }
+  if (any) {
+    out += '"';
+    std::erase_if(pending_events_,
+                  [&](const ControlEvent& e) { return flush_all || e.tick <= r.tick; });
+  }
+  out += '\n';
+}
+
+void Recorder::write_flight_file(std::string_view reason) {
+  const std::size_t cap = history_.size();
+  const std::uint64_t last_tick =
+      history_size_ == 0 ? 0 : history_ticks_[(history_next_ + cap - 1) % cap];
+  std::string name = "flight-";
+  append_int(name, static_cast<std::int64_t>(std::time(nullptr)));
+  name += "-tick";
+  append_uint(name, last_tick);
+  const std::filesystem::path dir(config_.flight_dir);
+  std::string path;
+  std::FILE* file = nullptr;
+  // Two dumps in the same second of the same tick must not overwrite each other.
+  for (int k = 0; k < 100 && file == nullptr; ++k) {
+    std::string file_name = name;
+    if (k > 0) {
+      file_name += '-';
+      append_int(file_name, k);
+    }
+    file_name += ".csv";
+    path = (dir / file_name).string();
+    file = std::fopen(path.c_str(), "wx");
+    if (file == nullptr && errno != EEXIST) break;
+  }
+  if (file == nullptr) {
+    fail("cannot create flight recorder file '" + path + "': " + errno_text());
+    return;
+  }
+  std::string text = "# flight recorder: ";
+  // A comment, not a field: written as given, kept on its one line.
+  for (const char c : reason) text += c == '\n' || c == '\r' ? ' ' : c;
+  text += '\n';
+  text += header_;
+  text += '\n';
+  for (std::size_t i = 0; i < history_size_; ++i)
+    text += history_[(history_next_ + cap - history_size_ + i) % cap];
+  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !written) {
+    fail("cannot write flight recorder file '" + path + "': " + errno_text());
+    return;
+  }
+  {
+    const std::lock_guard lock(status_mutex_);
+    last_flight_path_ = path;
+  }
+  flight_dumps_.fetch_add(1, std::memory_order_release);
+}
+
+void Recorder::write_buffer() {
+  if (buffer_.empty()) return;
+  if (csv_ != nullptr && !csv_failed_) {
+    if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_) == buffer_.size()) {
+      ticks_written_.fetch_add(rows_in_buffer_, std::memory_order_release);
+      unflushed_ = true;
+    } else {
+      csv_failed_ = true;
+      fail("cannot write recording '" + config_.path + "': " + errno_text());
+    }
+  }
+  buffer_.clear();
+  rows_in_buffer_ = 0;
+}
+
+void Recorder::fail(std::string message) {
+  const std::lock_guard lock(status_mutex_);
+  if (error_.empty()) error_ = std::move(message);
+}
+
+}  // namespace snake

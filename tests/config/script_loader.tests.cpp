@@ -1,0 +1,197 @@
+// Scripts for repeatable runs: a good one loads step by step, and every mistake gets its own exact
+// diagnostic at the offending value.
+
+#include "snake/config/script_loader.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "snake/config/file_check.hpp"
+
+using namespace snake;
+
+namespace {
+
+const std::string kScript = R"(schema = 1
+description = "a test run"
+
+[[step]]
+at_s = 0
+action = "gait.select"
+args = ["sidewinding"]
+
+[[step]]
+at_s = 0.5
+action = "motion.start"
+
+[[step]]
+at_s = 4
+action = "gait.set"
+args = ["lateral.amplitude_deg", 35.5]
+
+[[step]]
+at_s = 10
+action = "motion.stop"
+)";
+
+using Errors = std::vector<std::string>;
+
+/// `base` with the first occurrence of `from` replaced by `to`.
+std::string edit(const std::string& base, const std::string& from, const std::string& to) {
+  const auto at = base.find(from);
+  REQUIRE(at != std::string::npos);
+  std::string out = base;
+  out.replace(at, from.size(), to);
+  return out;
+}
+
+Errors script_errors(const std::string& text) {
+  const Loaded<Script> s = load_script_text(text, "s.toml");
+  CHECK_FALSE(s.value.has_value());
+  Errors out;
+  for (const Diagnostic& d : s.diagnostics) out.push_back(format_diagnostic(d));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A good script loads with its steps in file order", "[config]") {
+  const Loaded<Script> s = load_script_text(kScript, "s.toml");
+  for (const Diagnostic& d : s.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(s.ok());
+  const Script& script = *s.value;
+  CHECK(script.description == "a test run");
+  REQUIRE(script.steps.size() == 4);
+  CHECK(script.steps[0].at_s == 0.0);
+  CHECK(script.steps[0].command.action == ActionId::GaitSelect);
+  CHECK(script.steps[0].command.text_view() == "sidewinding");
+  CHECK(script.steps[0].line == 7);
+  CHECK(script.steps[1].at_s == 0.5);
+  CHECK(script.steps[1].command.action == ActionId::MotionStart);
+  CHECK(script.steps[1].line == 11);
+  CHECK(script.steps[2].command.action == ActionId::GaitSet);
+  CHECK(script.steps[2].command.text_view() == "lateral.amplitude_deg");
+  CHECK(script.steps[2].command.value == 35.5);
+  CHECK(describe_command(script.steps[2].command) == "gait.set lateral.amplitude_deg 35.5");
+  CHECK(script.steps[3].command.action == ActionId::MotionStop);
+  CHECK(script.end_s() == 10.0);
+}
+
+TEST_CASE("Numbers in args read as their shortest text", "[config]") {
+  const Loaded<Script> s =
+      load_script_text(edit(kScript, "35.5]",
+                            "35]\n\n[[step]]\nat_s = 5\naction = \"servo.reboot\""
+                            "\nargs = [6]"),
+                       "s.toml");
+  REQUIRE(s.ok());
+  CHECK(describe_command(s.value->steps[2].command) == "gait.set lateral.amplitude_deg 35");
+  CHECK(s.value->steps[3].command.servo_id == 6);
+}
+
+TEST_CASE("Steps at the same time keep their file order", "[config]") {
+  const Loaded<Script> s = load_script_text(edit(kScript, "at_s = 0.5", "at_s = 0"), "s.toml");
+  REQUIRE(s.ok());
+  CHECK(s.value->steps[0].command.action == ActionId::GaitSelect);
+  CHECK(s.value->steps[1].command.action == ActionId::MotionStart);
+}
+
+TEST_CASE("A script without steps ends at 0 s", "[config]") {
+  CHECK(Script{}.end_s() == 0.0);
+}
+
+TEST_CASE("A misspelt key in a step is unknown with a suggestion", "[config]") {
+  CHECK(script_errors(edit(kScript, "args = [\"sidewinding\"]", "arg = [\"sidewinding\"]")) ==
+        Errors{"s.toml:6:10: error: 'gait.select' takes NAME",
+               "s.toml:7:1: error: unknown key 'arg' in [[step]] #1 (did you mean 'args'?)"});
+}
+
+TEST_CASE("An unknown action is an error at the action with a suggestion", "[config]") {
+  CHECK(script_errors(edit(kScript, "\"motion.start\"", "\"motion.strat\"")) ==
+        Errors{"s.toml:11:10: error: unknown action 'motion.strat' (did you mean "
+               "'motion.start'?)"});
+}
+
+TEST_CASE("A wrong number of arguments is an error at the args", "[config]") {
+  CHECK(script_errors(edit(kScript, "args = [\"lateral.amplitude_deg\", 35.5]",
+                           "args = [\"lateral.amplitude_deg\"]")) ==
+        Errors{"s.toml:16:8: error: 'gait.set' takes AXIS.KEY VALUE"});
+}
+
+TEST_CASE("A value that is not a number is an error at the args", "[config]") {
+  CHECK(script_errors(edit(kScript, "35.5]", "\"fast\"]")) ==
+        Errors{"s.toml:16:8: error: 'gait.set' VALUE must be a number, not 'fast'"});
+}
+
+TEST_CASE("An argument that is neither text nor a number is an error at it", "[config]") {
+  CHECK(script_errors(edit(kScript, "35.5]", "true]")) ==
+        Errors{"s.toml:16:34: error: 'args' in [[step]] #3 holds strings and numbers, not a "
+               "boolean"});
+}
+
+TEST_CASE("Steps going back in time are an error at the later step", "[config]") {
+  CHECK(script_errors(edit(kScript, "at_s = 10", "at_s = 2")) ==
+        Errors{"s.toml:19:8: error: steps must be in time order: 2 s comes after 4 s"});
+}
+
+TEST_CASE("A negative time is an error at the time", "[config]") {
+  CHECK(script_errors(edit(kScript, "at_s = 0\n", "at_s = -1\n")) ==
+        Errors{"s.toml:5:8: error: 'at_s' in [[step]] #1 must be 0 or more, not -1"});
+}
+
+TEST_CASE("A step without an action or time is an error at the step", "[config]") {
+  CHECK(script_errors(edit(kScript, "action = \"motion.start\"\n", "")) ==
+        Errors{"s.toml:9:1: error: missing key 'action' in [[step]] #2"});
+  CHECK(script_errors(edit(kScript, "at_s = 0.5\n", "")) ==
+        Errors{"s.toml:9:1: error: missing key 'at_s' in [[step]] #2"});
+}
+
+TEST_CASE("A script without its schema is an error", "[config]") {
+  CHECK(script_errors(edit(kScript, "schema = 1\n", "")) ==
+        Errors{"s.toml:1:1: error: missing key 'schema' in the top level"});
+}
+
+TEST_CASE("Every script problem is reported at once in file order", "[config]") {
+  std::string text = edit(kScript, "schema = 1", "schema = 2");
+  text = edit(text, "description", "descripton");
+  text = edit(text, "\"gait.select\"", "\"gait.selct\"");
+  text = edit(text, "at_s = 0.5", "at_s = 0.5\nrepeat = 3");
+  text = edit(text, "35.5]", "\"wide\"]");
+  text = edit(text, "at_s = 10", "at_s = 3");
+  CHECK(script_errors(text) ==
+        Errors{
+            "s.toml:1:10: error: 'schema' in the top level is 2, outside [1, 1]",
+            "s.toml:2:1: error: unknown key 'descripton' in the top level (did you mean "
+            "'description'?)",
+            "s.toml:6:10: error: unknown action 'gait.selct' (did you mean 'gait.select'?)",
+            "s.toml:11:1: error: unknown key 'repeat' in [[step]] #2",
+            "s.toml:17:8: error: 'gait.set' VALUE must be a number, not 'wide'",
+            "s.toml:20:8: error: steps must be in time order: 3 s comes after 4 s",
+        });
+}
+
+TEST_CASE("The example script loads and passes --check as a script", "[config]") {
+  const std::string path = std::string(SNAKE_SOURCE_DIR) + "/tests/data/sidewinding_script.toml";
+  const Loaded<Script> s = load_script_file(path);
+  for (const Diagnostic& d : s.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(s.ok());
+  const Script& script = *s.value;
+  REQUIRE(script.steps.size() == 6);
+  const std::vector<std::string> expected = {
+      "gait.select sidewinding",
+      "motion.arm",
+      "motion.start",
+      "gait.set lateral.amplitude_deg 35",
+      "record.mark amplitude 35 deg reached",
+      "motion.stop",
+  };
+  const std::vector<double> times = {0.0, 0.0, 0.5, 4.0, 6.0, 10.0};
+  for (std::size_t i = 0; i < script.steps.size(); ++i) {
+    CHECK(describe_command(script.steps[i].command) == expected[i]);
+    CHECK(script.steps[i].at_s == times[i]);
+  }
+  CHECK(script.end_s() == 10.0);
+
+  const FileCheck check = check_file(path);
+  CHECK(check.kind == FileKind::Script);
+  CHECK(check.diagnostics.empty());
+  CHECK(std::string(file_kind_name(FileKind::Script)) == "script");
+}

@@ -1,0 +1,528 @@
+#include "snake/control/recorder.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <new>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "snake/control/tick_record.hpp"
+
+using namespace snake;
+using Catch::Matchers::WithinAbs;
+
+// Counts heap allocations made by the thread that opened a window, so the writer thread's own
+// allocations do not count. Replacing the global operator new covers every container.
+namespace {
+thread_local bool t_counting = false;
+thread_local std::size_t t_allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (t_counting) ++t_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return ::operator new(size);
+}
+// Catch allocates with the nothrow form: it must come from the same malloc as the deletes below.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  if (t_counting) ++t_allocations;
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
+  return ::operator new(size, tag);
+}
+// GCC pairs the inlined free() with the operator new it can see and warns of a mismatch that is
+// not there: both replacements use malloc and free.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+#pragma GCC diagnostic pop
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder under the system's temp dir, removed with everything in it.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path = fs::temp_directory_path() /
+           ("snake-recorder-" + std::to_string(stamp) + "-" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// RFC 4180 fields of one line (the recorder never puts a line break inside a field).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+/// Data rows as column name -> field.
+std::vector<std::map<std::string, std::string>> read_rows(const std::string& path,
+                                                          std::size_t header_line = 0) {
+  const std::vector<std::string> lines = read_lines(path);
+  REQUIRE(lines.size() > header_line);
+  const std::vector<std::string> header = split_csv(lines[header_line]);
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::size_t l = header_line + 1; l < lines.size(); ++l) {
+    const std::vector<std::string> fields = split_csv(lines[l]);
+    REQUIRE(fields.size() == header.size());
+    std::map<std::string, std::string> row;
+    for (std::size_t f = 0; f < fields.size(); ++f) row[header[f]] = fields[f];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+template <class Predicate>
+bool wait_for(Predicate done, std::chrono::milliseconds limit = std::chrono::seconds(5)) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+RecorderConfig config_for(std::string path, std::size_t modules) {
+  RecorderConfig c;
+  c.path = std::move(path);
+  c.modules = modules;
+  c.gait_names = {"lateral_undulation"};
+  c.param_names = {{"lateral.amplitude_deg", "vertical.offset_deg", "head.lateral.phase_deg"}};
+  return c;
+}
+
+std::unique_ptr<Recorder> open_or_fail(RecorderConfig config) {
+  std::string error;
+  std::unique_ptr<Recorder> r = Recorder::open(std::move(config), error);
+  INFO(error);
+  REQUIRE(r != nullptr);
+  return r;
+}
+
+TickRecord tick_record(std::size_t modules, std::uint64_t tick) {
+  TickRecord r;
+  r.resize(modules);
+  r.tick = tick;
+  r.t_s = static_cast<double>(tick) * 0.01;
+  r.state = MotionState::Running;
+  r.param_count = 3;
+  r.params[0] = 30.0;
+  r.params[1] = -5.0;
+  r.params[2] = 45.0;
+  return r;
+}
+
+ControlEvent event_at(std::uint64_t tick, EventKind kind, std::string_view text) {
+  ControlEvent e;
+  e.tick = tick;
+  e.t_s = static_cast<double>(tick) * 0.01;
+  e.kind = kind;
+  e.set_text(text);
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("The header names every column in order for two modules", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 2));
+  recorder->record(tick_record(2, 0));
+  recorder->close();
+  const std::vector<std::string> lines = read_lines(path);
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0] ==
+        "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns,"
+        "vertical.offset_deg,vertical.amplitude_deg,vertical.spatial_freq_deg,"
+        "vertical.temporal_freq_deg_s,vertical.phase_deg,lateral.offset_deg,"
+        "lateral.amplitude_deg,lateral.spatial_freq_deg,lateral.temporal_freq_deg_s,"
+        "lateral.phase_deg,extra_params,desired_deg_0,desired_deg_1,goal_deg_0,goal_deg_1,"
+        "present_deg_0,present_deg_1,current_ma_0,current_ma_1,temperature_c_0,temperature_c_1,"
+        "error_0,error_1,stale_0,stale_1,clamp_0,clamp_1,events");
+  CHECK(lines[1].rfind("0.000000,0,running,lateral_undulation,", 0) == 0);
+}
+
+TEST_CASE("Every accepted record becomes exactly one row", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 4));
+  constexpr std::uint64_t kTicks = 3000;
+  std::uint64_t accepted = 0;
+  for (std::uint64_t t = 0; t < kTicks; ++t) {
+    if (recorder->record(tick_record(4, t))) ++accepted;
+    if (t % 100 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  CHECK(accepted == kTicks);
+  CHECK(recorder->close() == kTicks);
+  CHECK(recorder->ticks_written() == kTicks);
+  CHECK(recorder->dropped() == 0);
+  CHECK(recorder->error().empty());
+  const auto rows = read_rows(path);
+  REQUIRE(rows.size() == kTicks);
+  for (std::uint64_t t = 0; t < kTicks; ++t) {
+    if (rows[t].at("tick") != std::to_string(t))
+      FAIL("row " << t << " is tick " << rows[t].at("tick"));
+  }
+}
+
+TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  RecorderConfig config;
+  config.path = path;
+  config.modules = 3;
+  config.gait_names = {"linear", "side, winding"};
+  config.param_names = {{"lateral.amplitude_deg"},
+                        {"vertical.amplitude_deg", "lateral.amplitude_deg", "lateral.phase_deg",
+                         "rear.lateral.phase_deg", "corner_bend.angle_deg"}};
+  auto recorder = open_or_fail(config);
+
+  TickRecord r;
+  r.resize(3);
+  r.t_s = 1.2345671;
+  r.tick = 123;
+  r.state = MotionState::Stopping;
+  r.gait = 1;
+  r.gait_time_s = 0.5;
+  r.speed = 0.75;
+  r.direction = -1;
+  r.on_side = true;
+  r.late_s = 0.0015;
+  r.overruns = 3;
+  r.param_count = 5;
+  r.params = {12.5, 30.25, -90.0, 45.125, 7.0};
+  for (std::size_t n = 0; n < 3; ++n) {
+    const double k = static_cast<double>(n + 1);
+    r.desired_deg[n] = 10.12345 * k;
+    r.goal_deg[n] = -20.5432 * k;
+    r.present_deg[n] = 33.3333 * k;
+    r.current_ma[n] = 101.25 * k;
+    r.temperature_c[n] = 40.0 + k;
+  }
+  r.stale[1] = 1;
+  r.error_bits[2] = 36;
+  r.clamp_bits[0] = 3;
+  REQUIRE(recorder->record(r));
+
+  TickRecord unnamed = tick_record(3, 124);
+  unnamed.gait = 0;
+  unnamed.param_count = 2;
+  unnamed.params[0] = 1.0;
+  unnamed.params[1] = 2.0;
+  REQUIRE(recorder->record(unnamed));
+  recorder->close();
+
+  const auto rows = read_rows(path);
+  REQUIRE(rows.size() == 2);
+  const auto& row = rows[0];
+  CHECK(row.at("t_s") == "1.234567");
+  CHECK(row.at("tick") == "123");
+  CHECK(row.at("state") == "stopping");
+  CHECK(row.at("gait") == "side, winding");
+  CHECK(row.at("gait_time_s") == "0.500000");
+  CHECK(std::stod(row.at("speed")) == 0.75);
+  CHECK(row.at("direction") == "-1");
+  CHECK(row.at("on_side") == "1");
+  CHECK_THAT(std::stod(row.at("late_ms")), WithinAbs(1.5, 1e-9));
+  CHECK(row.at("overruns") == "3");
+  CHECK(row.at("vertical.offset_deg").empty());
+  CHECK(row.at("vertical.amplitude_deg") == "12.5000");
+  CHECK(row.at("lateral.amplitude_deg") == "30.2500");
+  CHECK(row.at("lateral.phase_deg") == "-90.0000");
+  CHECK(row.at("lateral.offset_deg").empty());
+  CHECK(row.at("extra_params") == "rear.lateral.phase_deg=45.1250;corner_bend.angle_deg=7.0000");
+  for (std::size_t n = 0; n < 3; ++n) {
+    const std::string i = std::to_string(n);
+    const double k = static_cast<double>(n + 1);
+    CHECK_THAT(std::stod(row.at("desired_deg_" + i)), WithinAbs(10.12345 * k, 5.1e-5));
+    CHECK_THAT(std::stod(row.at("goal_deg_" + i)), WithinAbs(-20.5432 * k, 5.1e-5));
+    // A stale reading keeps its last value: never a zero that looks like a real angle.
+    CHECK_THAT(std::stod(row.at("present_deg_" + i)), WithinAbs(33.3333 * k, 5.1e-5));
+    CHECK_THAT(std::stod(row.at("current_ma_" + i)), WithinAbs(101.25 * k, 0.051));
+    CHECK_THAT(std::stod(row.at("temperature_c_" + i)), WithinAbs(40.0 + k, 0.051));
+  }
+  CHECK(row.at("stale_0") == "0");
+  CHECK(row.at("stale_1") == "1");
+  CHECK(row.at("stale_2") == "0");
+  CHECK(row.at("error_2") == "36");
+  CHECK(row.at("clamp_0") == "3");
+  CHECK(row.at("events").empty());
+
+  CHECK(rows[1].at("gait") == "linear");
+  CHECK(rows[1].at("lateral.amplitude_deg") == "1.0000");
+  CHECK(rows[1].at("extra_params") == "param1=2.0000");
+}
+
+TEST_CASE("Events land on the row of their tick with quotes escaped", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 2));
+  for (std::uint64_t t = 0; t < 3; ++t) REQUIRE(recorder->record(tick_record(2, t)));
+  REQUIRE(wait_for([&] { return recorder->ticks_written() == 3; }));
+  // Tick 1 is already written: this one goes on the next row written.
+  REQUIRE(recorder->record_event(event_at(1, EventKind::Warning, "late one")));
+  REQUIRE(recorder->record_event(event_at(3, EventKind::Mark, "started to \"slip\"")));
+  REQUIRE(recorder->record_event(event_at(3, EventKind::Action, "lateral.amplitude_deg 30")));
+  REQUIRE(recorder->record(tick_record(2, 3)));
+  REQUIRE(recorder->record(tick_record(2, 4)));
+  REQUIRE(recorder->record_event(event_at(5, EventKind::Fault, "servo 6: overheating")));
+  REQUIRE(recorder->record(tick_record(2, 5)));
+  recorder->close();
+
+  const std::vector<std::string> lines = read_lines(path);
+  REQUIRE(lines.size() == 7);
+  CHECK(lines[4].ends_with(
+      ",\"warning: late one | mark: started to \"\"slip\"\" | action: lateral.amplitude_deg 30\""));
+  CHECK(lines[6].ends_with(",\"fault: servo 6: overheating\""));
+  const auto rows = read_rows(path);
+  CHECK(rows[0].at("events").empty());
+  CHECK(rows[3].at("events") ==
+        "warning: late one | mark: started to \"slip\" | action: lateral.amplitude_deg 30");
+  CHECK(rows[4].at("events").empty());
+  CHECK(rows[5].at("events") == "fault: servo 6: overheating");
+  CHECK(recorder->events_dropped() == 0);
+}
+
+TEST_CASE("A flight dump holds the last 200 ticks and the reason", "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for("", 2);
+  config.flight_dir = dir.path.string();
+  auto recorder = open_or_fail(config);
+  for (std::uint64_t t = 0; t < 500; ++t) {
+    if (t == 450) REQUIRE(recorder->record_event(event_at(t, EventKind::Fault, "overload")));
+    REQUIRE(recorder->record(tick_record(2, t)));
+  }
+  recorder->request_flight_dump("servo 6 \"overheating\"");
+  REQUIRE(wait_for([&] { return recorder->flight_dumps() == 1; }));
+  const std::string path = recorder->last_flight_path();
+  const std::string name = fs::path(path).filename().string();
+  CHECK(fs::path(path).parent_path() == dir.path);
+  CHECK(name.starts_with("flight-"));
+  CHECK(name.ends_with("-tick499.csv"));
+  CHECK(name.find_first_not_of("0123456789", 7) ==
+        name.size() - std::string("-tick499.csv").size());
+
+  const std::vector<std::string> lines = read_lines(path);
+  REQUIRE(lines.size() == 202);
+  CHECK(lines[0] == "# flight recorder: servo 6 \"overheating\"");
+  CHECK(lines[1] == Recorder::csv_header(config));
+  const auto rows = read_rows(path, 1);
+  REQUIRE(rows.size() == 200);
+  CHECK(rows.front().at("tick") == "300");
+  CHECK(rows.back().at("tick") == "499");
+  CHECK(rows[150].at("tick") == "450");
+  CHECK(rows[150].at("events") == "fault: overload");
+  CHECK(recorder->close() == 500);
+  CHECK(recorder->error().empty());
+}
+
+TEST_CASE("Flight files go beside the CSV and never overwrite each other", "[control]") {
+  TempDir dir;
+  const std::string csv = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(csv, 1));
+  for (std::uint64_t t = 0; t < 10; ++t) REQUIRE(recorder->record(tick_record(1, t)));
+  recorder->request_flight_dump("first");
+  recorder->request_flight_dump("second");
+  recorder->close();
+  CHECK(recorder->flight_dumps() == 2);
+  std::vector<std::string> flights;
+  for (const auto& entry : fs::directory_iterator(dir.path)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("flight-")) flights.push_back(entry.path().string());
+  }
+  REQUIRE(flights.size() == 2);
+  for (const std::string& f : flights) CHECK(read_lines(f).size() == 12);
+  CHECK(read_lines(csv).size() == 11);
+}
+
+TEST_CASE("A full ring refuses records and counts them", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  RecorderConfig config = config_for(path, 2);
+  config.capacity_ticks = 4;
+  config.start_writer = false;
+  auto recorder = open_or_fail(config);
+  for (std::uint64_t t = 0; t < 4; ++t) CHECK(recorder->record(tick_record(2, t)));
+  CHECK_FALSE(recorder->record(tick_record(2, 4)));
+  CHECK_FALSE(recorder->record(tick_record(2, 5)));
+  CHECK(recorder->dropped() == 2);
+  // A record of the wrong size would have to allocate: refused and counted as well.
+  CHECK_FALSE(recorder->record(tick_record(3, 6)));
+  CHECK(recorder->dropped() == 3);
+
+  for (std::size_t e = 0; e < Recorder::kEventCapacity; ++e) {
+    CHECK(recorder->record_event(event_at(0, EventKind::Info, "x")));
+  }
+  CHECK_FALSE(recorder->record_event(event_at(0, EventKind::Info, "one too many")));
+  CHECK(recorder->events_dropped() == 1);
+
+  CHECK(recorder->close() == 4);
+  const auto rows = read_rows(path);
+  REQUIRE(rows.size() == 4);
+  CHECK(rows[3].at("tick") == "3");
+  // Every accepted event found its row.
+  CHECK(recorder->events_dropped() == 1);
+}
+
+TEST_CASE("Events whose tick never comes are counted at close", "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for(dir.file("run.csv"), 1);
+  config.start_writer = false;
+  auto recorder = open_or_fail(config);
+  REQUIRE(recorder->record(tick_record(1, 0)));
+  REQUIRE(recorder->record_event(event_at(1, EventKind::Info, "orphan")));
+  recorder->close();
+  CHECK(recorder->events_dropped() == 1);
+}
+
+TEST_CASE("close is idempotent and later records are refused", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 2));
+  for (std::uint64_t t = 0; t < 10; ++t) REQUIRE(recorder->record(tick_record(2, t)));
+  CHECK(recorder->close() == 10);
+  CHECK(recorder->close() == 10);
+  CHECK_FALSE(recorder->record(tick_record(2, 10)));
+  CHECK(recorder->dropped() == 1);
+  recorder.reset();  // the destructor closes again
+  CHECK(read_lines(path).size() == 11);
+}
+
+TEST_CASE("Rows reach the file while recording without waiting for close", "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 2));
+  CHECK(read_lines(path).size() == 1);  // the header is there at once
+  for (std::uint64_t t = 0; t < 5; ++t) REQUIRE(recorder->record(tick_record(2, t)));
+  // The writer flushes at least every 100 ms; allow a loaded machine some slack.
+  CHECK(wait_for([&] { return read_lines(path).size() == 6; }, std::chrono::milliseconds(1000)));
+  recorder->close();
+}
+
+TEST_CASE("open reports a recording that cannot be created", "[control]") {
+  TempDir dir;
+  std::string error;
+  const std::string missing = dir.file("no/such/folder/run.csv");
+  CHECK(Recorder::open(config_for(missing, 2), error) == nullptr);
+  CHECK(error.find(missing) != std::string::npos);
+
+  RecorderConfig config = config_for(dir.file("run.csv"), 2);
+  config.flight_dir = dir.file("missing");
+  error.clear();
+  CHECK(Recorder::open(config, error) == nullptr);
+  CHECK(error.find("missing") != std::string::npos);
+
+  config = config_for(dir.file("run.csv"), 2);
+  config.gait_names.push_back("sidewinding");
+  error.clear();
+  CHECK(Recorder::open(config, error) == nullptr);
+  CHECK(error == "recorder: 1 parameter name lists for 2 gaits");
+}
+
+TEST_CASE("record does not allocate after open", "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for(dir.file("run.csv"), 16);
+  auto recorder = open_or_fail(config);
+  TickRecord r = tick_record(16, 0);
+  const ControlEvent e = event_at(0, EventKind::Mark, "a mark");
+
+  // The counter itself must see an allocation, or this test could not fail.
+  t_allocations = 0;
+  t_counting = true;
+  std::vector<double> probe(16);
+  t_counting = false;
+  REQUIRE(t_allocations > 0);
+
+  std::uint64_t accepted = 0;
+  t_allocations = 0;
+  t_counting = true;
+  for (std::uint64_t t = 0; t < 1000; ++t) {
+    r.tick = t;
+    r.goal_deg[t % 16] = static_cast<double>(t);
+    if (t % 100 == 0) recorder->record_event(e);
+    if (recorder->record(r)) ++accepted;
+  }
+  recorder->request_flight_dump("allocation check");
+  t_counting = false;
+  CHECK(t_allocations == 0);
+  CHECK(accepted == 1000);
+  CHECK(recorder->close() == 1000);
+  CHECK(recorder->flight_dumps() == 1);
+}
+
+TEST_CASE("Event text is truncated to fit without splitting a character", "[control]") {
+  ControlEvent e;
+  e.set_text(std::string(500, 'a'));
+  CHECK(e.text_view().size() == ControlEvent::kTextCapacity - 1);
+  // 158 ASCII bytes then a two-byte character that does not fit whole.
+  e.set_text(std::string(158, 'a') + "\xc3\xa9" + "tail");
+  CHECK(e.text_view() == std::string(158, 'a'));
+  e.set_text("short");
+  CHECK(e.text_view() == "short");
+  CHECK(std::string(motion_state_name(MotionState::EStop)) == "estop");
+  CHECK(std::string(event_kind_name(EventKind::Mark)) == "mark");
+}

@@ -1,0 +1,328 @@
+// The real Dynamixel path end to end: snake-servo-sim on a pseudo-terminal, the console's
+// DynamixelBus over open_transport and the steady clock, built as snake-console builds it. Real
+// time, so the checks count cycles and allow generous margins; they never bound wall time
+// tightly.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "emulator_process.hpp"
+#include "snake/bus/dynamixel_bus.hpp"
+#include "snake/bus/protocol.hpp"
+#include "snake/config/robot_loader.hpp"
+#include "snake/serial/open_transport.hpp"
+
+using namespace snake;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double kPeriodS = 0.01;  // 100 Hz, the console's default rate
+
+RobotModel snake16() {
+  Loaded<RobotModel> loaded =
+      load_robot_file(std::string(SNAKE_SOURCE_DIR) + "/robots/snake16.toml");
+  REQUIRE(loaded.ok());
+  return *loaded.value;
+}
+
+/// snake-servo-sim with `args`, its link up.
+struct Emulator : testing::EmulatorProcess {
+  explicit Emulator(const std::vector<std::string>& args = {})
+      : EmulatorProcess(SNAKE_SERVO_SIM, args) {
+    INFO(error());
+    REQUIRE(ok());
+  }
+};
+
+/// A console's side: the bus exactly as snake-console's make_bus() builds it for --port, and
+/// the same clock for the timestamps it is given.
+class Console {
+ public:
+  explicit Console(const std::string& port) : robot_(snake16()), start_(Clock::now()) {
+    const int baud = robot_.baud;
+    const auto start = start_;
+    bus_ = std::make_unique<DynamixelBus>(
+        robot_,
+        [port, baud](std::string& error) -> std::unique_ptr<Transport> {
+          OpenResult<Transport> opened = open_transport(port, baud);
+          if (!opened) error = opened.error.message;
+          return std::move(opened.transport);
+        },
+        [start] { return std::chrono::duration<double>(Clock::now() - start).count(); });
+  }
+
+  DynamixelBus& bus() { return *bus_; }
+  const RobotModel& robot() const { return robot_; }
+  double now_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  const ServoFeedback& feedback(std::size_t module) const { return bus_->feedback()[module]; }
+
+  /// One 100 Hz tick as the console's loop does it: wait for the tick, read, then write.
+  BusResult tick(const std::vector<double>* goals = nullptr) {
+    next_tick_ = std::max(next_tick_ + std::chrono::milliseconds(10), Clock::now());
+    std::this_thread::sleep_until(next_tick_);
+    BusResult read = bus_->read_feedback(now_s());
+    if (goals != nullptr && read.status != BusStatus::Fault) {
+      const BusResult written = bus_->write_goals(*goals);
+      if (written.status == BusStatus::Fault) return written;
+    }
+    return read;
+  }
+
+ private:
+  RobotModel robot_;
+  Clock::time_point start_;
+  Clock::time_point next_tick_ = Clock::now();
+  std::unique_ptr<DynamixelBus> bus_;
+};
+
+std::string findings(const ScanReport& report) {
+  std::string all;
+  for (const auto& f : report.findings) all += f.message + "\n";
+  return all;
+}
+
+bool has_overheating(const ServoFeedback& f) {
+  return (f.hardware_error & static_cast<std::uint8_t>(dxl2::HardwareError::Overheating)) != 0;
+}
+
+}  // namespace
+
+TEST_CASE("The emulator links a pseudo-terminal and names its servos", "[emulator]") {
+  Emulator sim;
+  CHECK_THAT(sim.link_target(), StartsWith("/dev/pts/"));
+  REQUIRE(sim.wait_for_output("\n"));
+  CHECK_THAT(sim.output(), StartsWith("snake-servo-sim: 16 servos (ids 1-16, xm430-w350) at "
+                                      "1000000 baud on /dev/pts/") &&
+                               Contains(", linked at " + sim.link()));
+}
+
+TEST_CASE("The emulator removes its link and exits 0 on SIGTERM", "[emulator]") {
+  Emulator sim;
+  CHECK(sim.stop() == 0);
+  CHECK_FALSE(sim.link_exists());
+  CHECK_THAT(sim.output(), Contains("snake-servo-sim: stopped after"));
+}
+
+TEST_CASE("A scan over the emulator finds 16 of 16 servos", "[emulator]") {
+  Emulator sim;
+  Console console(sim.link());
+  const ScanReport report = console.bus().open();
+  INFO(findings(report));
+  CHECK(report.servos_found == 16);
+  CHECK(report.all_found());
+  CHECK_THAT(findings(report), Contains("found 16 of 16 servos on " + sim.link()));
+  CHECK(console.bus().using_fast_sync_read());
+  CHECK(console.bus().health().connected);
+}
+
+TEST_CASE("Goals written to the emulator come back as positions within a degree", "[emulator]") {
+  Emulator sim;
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  REQUIRE(console.bus().configure().ok());
+  REQUIRE(console.bus().set_torque(true).ok());
+  std::vector<double> goals;
+  for (std::size_t n = 0; n < 16; ++n)
+    goals.push_back((n % 2 == 0 ? 1.0 : -1.0) * (10.0 + static_cast<double>(n)));
+  int complete = 0;
+  for (int tick = 0; tick < 100; ++tick) complete += console.tick(&goals).ok() ? 1 : 0;
+  console.tick();
+  // A loaded machine may make the odd reply late; most cycles must be complete.
+  CHECK(complete >= 50);
+  for (std::size_t n = 0; n < 16; ++n) {
+    INFO("module " << n);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+    CHECK_THAT(console.feedback(n).position_deg, Catch::Matchers::WithinAbs(goals[n], 1.0));
+  }
+  CHECK(console.feedback(0).voltage_v == Approx(12.0).margin(0.2));
+}
+
+TEST_CASE("A silent servo is named in the scan and goes stale while the others update",
+          "[emulator]") {
+  Emulator sim({"--silent", "9"});
+  Console console(sim.link());
+  const ScanReport report = console.bus().open();
+  CHECK(report.servos_found == 15);
+  CHECK_THAT(findings(report), Contains("servo id 9 (module 8) did not answer"));
+  int partial = 0;
+  std::vector<int> fresh(16, 0);
+  for (int tick = 0; tick < 50; ++tick) {
+    partial += console.tick().status == BusStatus::Partial ? 1 : 0;
+    for (std::size_t n = 0; n < 16; ++n) fresh[n] += console.feedback(n).stale ? 0 : 1;
+  }
+  CHECK(partial == 50);
+  const ServoFeedback& silent = console.feedback(8);
+  CHECK(silent.stale);
+  CHECK_FALSE(silent.ever_read);
+  CHECK(silent.timeouts >= 50);
+  for (std::size_t n = 0; n < 16; ++n) {
+    if (n == 8) continue;
+    INFO("module " << n);
+    CHECK(fresh[n] >= 25);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+  }
+}
+
+TEST_CASE("Corrupted replies are counted while feedback keeps arriving", "[emulator]") {
+  Emulator sim({"--corrupt", "0.2", "--seed", "3"});
+  Console console(sim.link());
+  console.bus().open();
+  std::size_t fresh = 0;
+  for (int tick = 0; tick < 100; ++tick) {
+    REQUIRE(console.tick().status != BusStatus::Fault);
+    for (std::size_t n = 0; n < 16; ++n) {
+      const ServoFeedback& f = console.feedback(n);
+      if (f.stale) continue;
+      ++fresh;
+      CHECK(std::abs(f.position_deg) < 10.0);  // the emulator's seeded start pose, never garbage
+    }
+  }
+  CHECK(console.bus().health().crc_errors >= 10);
+  CHECK(fresh >= 100 * 16 / 2);
+  for (std::size_t n = 0; n < 16; ++n) CHECK(console.feedback(n).ever_read);
+}
+
+TEST_CASE("An overheating servo raises its alert within a cycle and reboot clears it once cool",
+          "[emulator]") {
+  Emulator sim({"--overheat", "6"});
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  REQUIRE(console.bus().configure().ok());
+  // Forced heating takes the servo past its 80 C limit in a little over 2 s.
+  const double give_up = console.now_s() + 6.0;
+  while (!console.feedback(5).alert && console.now_s() < give_up) console.tick();
+  const ServoFeedback& hot = console.feedback(5);
+  REQUIRE(hot.alert);
+  // Decoded in the cycle that saw the alert unless that extra read was lost.
+  for (int tick = 0; tick < 5 && !has_overheating(hot); ++tick) console.tick();
+  CHECK(has_overheating(hot));
+  CHECK(hot.temperature_c > 80.0);
+  for (std::size_t n = 0; n < 16; ++n) {
+    if (n != 5) CHECK_FALSE(console.feedback(n).alert);
+  }
+
+  // As the firmware does: a servo rebooted while still too hot latches the error again.
+  REQUIRE(console.bus().reboot(5).ok());
+  console.tick();
+  CHECK(console.feedback(5).alert);
+
+  // Cooling with a 300 s time constant takes it under the limit within about 10 s.
+  const double cool_by = console.now_s() + 20.0;
+  while (console.feedback(5).temperature_c > 80.0 && console.now_s() < cool_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    console.tick();
+  }
+  REQUIRE(console.feedback(5).temperature_c <= 80.0);
+  REQUIRE(console.bus().reboot(5).ok());
+  console.tick();
+  CHECK_FALSE(console.feedback(5).alert);
+  CHECK(console.feedback(5).hardware_error == 0);
+  CHECK_FALSE(console.feedback(5).stale);
+}
+
+TEST_CASE("An unplugged adapter is a fault within a cycle and the bus reconnects when it is back",
+          "[emulator]") {
+  // Unplugged 1 s after start, after the scan (about 0.2 s); back 1 s later.
+  Emulator sim({"--unplug-after", "1", "--unplug-for", "1"});
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+
+  // The emulator closes the pseudo-terminal and then removes the link: the bus must see the
+  // fault no later than the cycle after the link is seen gone.
+  int fault_at = -1;
+  int gone_at = -1;
+  const double give_up = console.now_s() + 5.0;
+  for (int tick = 0; fault_at < 0 && console.now_s() < give_up; ++tick) {
+    if (console.tick().status == BusStatus::Fault) fault_at = tick;
+    if (gone_at < 0 && !sim.link_exists()) gone_at = tick;
+  }
+  REQUIRE(fault_at >= 0);
+  INFO("fault at tick " << fault_at << ", link seen gone after tick " << gone_at);
+  CHECK(fault_at > 20);  // the scan and the first cycles ran before the unplug
+  CHECK((gone_at < 0 || fault_at - gone_at <= 1));
+  CHECK_FALSE(console.bus().health().connected);
+  for (std::size_t n = 0; n < 16; ++n) CHECK(console.feedback(n).stale);
+  CHECK(sim.wait_for_output("adapter unplugged"));
+
+  // While unplugged every call fails at once: nothing blocks, so the loop keeps its rate.
+  const auto before = Clock::now();
+  for (int i = 0; i < 10; ++i)
+    CHECK(console.bus().read_feedback(console.now_s()).status == BusStatus::Fault);
+  CHECK(Clock::now() - before < std::chrono::seconds(2));
+
+  bool back = false;
+  const double reconnect_by = console.now_s() + 6.0;
+  while (!back && console.now_s() < reconnect_by) {
+    back = console.bus().try_reconnect(console.now_s());
+    if (!back) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(back);
+  CHECK(sim.output().find("adapter re-plugged") != std::string::npos);
+  CHECK(console.bus().health().reconnects == 1);
+  const double reconnected_s = console.now_s();
+  int ok = 0;
+  for (int tick = 0; tick < 20; ++tick) ok += console.tick().ok() ? 1 : 0;
+  CHECK(ok >= 10);
+  for (std::size_t n = 0; n < 16; ++n) CHECK(console.feedback(n).last_ok_s > reconnected_s);
+}
+
+TEST_CASE("A second console on the same link is refused while the first is open", "[emulator]") {
+  Emulator sim;
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  OpenResult<Transport> second = open_transport(sim.link(), 1000000);
+  CHECK_FALSE(second);
+  CHECK(second.error.kind == OpenErrorKind::InUse);
+  CHECK_THAT(second.error.message, Contains(sim.link() + " is in use by another program"));
+  console.bus().close();
+  OpenResult<Transport> after = open_transport(sim.link(), 1000000);
+  CHECK(after);
+}
+
+TEST_CASE("A console killed while holding the link does not lock out the next one", "[emulator]") {
+  Emulator sim;
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    // Opened (flock and exclusive mode taken), then killed before it can release them.
+    OpenResult<Transport> opened = open_transport(sim.link(), 1000000);
+    if (opened) ::raise(SIGKILL);
+    ::_exit(1);
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFSIGNALED(status));
+
+  // The emulator notices the orphaned exclusive mode and clears it (root ignores exclusive mode
+  // when opening, so it is read back rather than only tried).
+  const int fd = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  REQUIRE(fd >= 0);
+  int exclusive = 1;
+  const auto give_up = Clock::now() + std::chrono::seconds(3);
+  while (Clock::now() < give_up) {
+    REQUIRE(::ioctl(fd, TIOCGEXCL, &exclusive) == 0);
+    if (exclusive == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::close(fd);
+  CHECK(exclusive == 0);
+  CHECK_THAT(sim.output(), Contains("cleared its exclusive mode"));
+  Console console(sim.link());
+  CHECK(console.bus().open().all_found());
+}
