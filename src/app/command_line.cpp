@@ -52,6 +52,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->check(CLI::Range(0, 252));
   cli.add_option("--script", o.script,
                  "play timed operator actions from this TOML file (schema = 1, [[step]] tables)");
+  cli.add_option("--keymap", o.keymap, "key bindings of the console (TOML)")->capture_default_str();
   cli.add_flag("--list-actions", o.list_actions,
                "list the operator actions (keymaps, scripts) and exit");
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");

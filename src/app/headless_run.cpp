@@ -6,30 +6,11 @@
 #include <cmath>
 #include <thread>
 
+#include "session.hpp"
 #include "snake/control/recorder.hpp"
 
 namespace snake::app {
 namespace {
-
-void print_angles(double t_s, const RobotModel& robot, Orientation orientation,
-                  const LoopSnapshot& s) {
-  std::string line = fmt::format("t={:5.2f} s {:<9}", t_s, motion_state_name(s.state));
-  for (std::size_t n = 0; n < s.goal_deg.size(); ++n) {
-    // Rounded first so that -0.3 prints as 0, not -0.
-    const double shown = std::round(s.goal_deg[n]) + 0.0;
-    line += fmt::format(" {}{:+4.0f}", axis_letter(robot.axis_of(n, orientation)),
-                        shown == 0.0 ? 0.0 : shown);
-  }
-  fmt::print("{}\n", line);
-  std::fflush(stdout);
-}
-
-Command simple(ActionId id, std::string_view text = {}) {
-  Command c;
-  c.action = id;
-  c.set_text(text);
-  return c;
-}
 
 /// Prints events the loop emitted since `seen`, so a headless run tells what happened.
 void print_new_events(const LoopSnapshot& s, std::uint64_t& seen) {
@@ -50,15 +31,9 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   loop_config.rate_hz = config.rate_hz;
   ControlLoop loop(robot, std::move(gaits), bus, loop_config);
 
-  RecorderConfig rc;
-  rc.path = config.record.value_or("");
-  rc.modules = robot.module_count();
-  for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
-    rc.gait_names.push_back(loop.gaits()[g].name);
-    rc.param_names.push_back(loop.param_paths(g));
-  }
   std::string error;
-  std::unique_ptr<Recorder> recorder = Recorder::open(rc, error);
+  std::unique_ptr<Recorder> recorder =
+      open_recorder(loop, robot.module_count(), config.record, error);
   if (!recorder) {
     fmt::print(stderr, "snake-console: error: {}\n", error);
     return 1;
@@ -75,18 +50,13 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
     return 1;
   }
 
-  std::vector<TimedCommand> script;
-  if (config.gait) script.push_back({0.0, simple(ActionId::GaitSelect, *config.gait)});
-  if (config.orientation == Orientation::OnSide) {
-    script.push_back({0.0, simple(ActionId::BodySwapAxes)});
+  // Without a script, a headless run plays its gait: arm and start at once.
+  std::vector<TimedCommand> script = config.script;
+  if (script.empty()) {
+    script.push_back({0.0, simple_command(ActionId::MotionArm)});
+    script.push_back({0.0, simple_command(ActionId::MotionStart)});
   }
-  if (config.script.empty()) {
-    script.push_back({0.0, simple(ActionId::MotionArm)});
-    script.push_back({0.0, simple(ActionId::MotionStart)});
-  } else {
-    script.insert(script.end(), config.script.begin(), config.script.end());
-  }
-  loop.set_script(std::move(script));
+  loop.set_script(opening_commands(config.gait, config.orientation, script));
   const double end_s = config.duration_s.value_or(loop.script_end_s());
 
   const double period_s = 1.0 / config.rate_hz;
@@ -104,11 +74,6 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
         bus.simulated() ? ideal : std::chrono::duration<double>(Clock::now() - epoch).count();
     loop.tick(now, period_s, bus.simulated() ? 0.0 : std::max(0.0, now - ideal));
     ++k;
-    if (config.print_every_s) {
-      const auto every = std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(*config.print_every_s * config.rate_hz)));
-      if (k % every == 1) print_angles(ideal, robot, config.orientation, loop.last_snapshot());
-    }
     print_new_events(loop.last_snapshot(), events_seen);
   };
 
@@ -127,14 +92,14 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
     step();
   } else {
     // The end of the run: ramp the gait to rest, then disarm.
-    loop.submit(simple(ActionId::MotionStop));
+    loop.submit(simple_command(ActionId::MotionStop));
     for (int i = 0; i < 5 * static_cast<int>(config.rate_hz) &&
                     (loop.state() == MotionState::Running || loop.state() == MotionState::Stopping);
          ++i) {
       step();
     }
     if (loop.state() != MotionState::Fault && loop.state() != MotionState::EStop) {
-      loop.submit(simple(ActionId::MotionDisarm));
+      loop.submit(simple_command(ActionId::MotionDisarm));
       step();
     }
   }

@@ -22,8 +22,6 @@ struct HeadlessRunConfig {
   /// The gait to select first; with no script, it is armed and started at once.
   std::optional<std::string> gait;
   std::vector<TimedCommand> script;
-  /// When set, a line of joint angles is printed this often (the demo).
-  std::optional<double> print_every_s;
 };
 
 /// Exit status of a run that ended latched in Fault or EStop (the run itself worked).

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <unistd.h>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "console_run.hpp"
 #include "file_locator.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
@@ -16,6 +18,7 @@
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/bus/sim_bus.hpp"
 #include "snake/config/gait_loader.hpp"
+#include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
 #include "snake/control/actions.hpp"
@@ -198,6 +201,20 @@ int run(const app::Options& o) {
     script = std::move(*loaded);
   }
 
+  Loaded<Keymap> keymap;
+  if (!o.headless) {
+    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+      fmt::print(stderr,
+                 "snake-console: error: the console needs a terminal; use --headless to "
+                 "run without one\n");
+      return kUsageError;
+    }
+    keymap = load_keymap_file(app::locate(o.keymap));
+    if (!keymap.ok()) {
+      app::print_diagnostics(keymap.diagnostics);
+      return kUsageError;
+    }
+  }
   if (o.baud) robot.value->baud = *o.baud;
   const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o);
 
@@ -210,20 +227,21 @@ int run(const app::Options& o) {
   // With a script, --gait only preselects; without one, the run plays that gait.
   config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
   if (config.gait->empty()) config.gait.reset();
+  install_signal_handlers();
   if (o.headless) {
     config.duration_s = o.duration_s;
     if (!o.script && !config.duration_s) config.duration_s = 10.0;
-  } else {
-    // The interactive console is not built yet: show a short demo of the gait engine instead.
-    fmt::print(
-        "snake-console {}: {}, {} ({} modules). The interactive console is not built "
-        "yet;\nshowing {} for 3 s (V = vertical, L = lateral joint angle in degrees).\n",
-        SNAKE_VERSION, bus->describe(), robot.value->name, robot.value->module_count(), gait.name);
-    config.duration_s = o.duration_s.value_or(3.0);
-    config.print_every_s = 0.25;
+    return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
   }
-  install_signal_handlers();
-  return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
+
+  app::ConsoleRunConfig console;
+  console.rate_hz = o.rate_hz;
+  console.orientation = config.orientation;
+  console.record = o.record;
+  console.gait = o.gait;
+  console.script = script;
+  return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
+                              g_keep_going);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct Options {
   std::vector<int> sim_overheat;
 
   std::optional<std::string> script;
+  std::string keymap = "keymaps/default.toml";
   bool list_actions = false;
   bool list_gaits = false;
   std::optional<std::string> describe_gait;

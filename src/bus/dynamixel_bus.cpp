@@ -110,11 +110,16 @@ bool DynamixelBus::transact(std::size_t expected, double timeout_s, OnStatus&& o
   // Whatever is left from an earlier transaction (a late reply) must not pass for this one's.
   transport_->discard_input();
   parser_.reset();
+  // write() returns once the bytes are queued: a packet sent just before (the goals' SYNC_WRITE)
+  // may still be on the wire, and this one goes out after it. At 57600 baud a 16-servo SYNC_WRITE
+  // takes 16 ms, far more than the reply margin.
+  const double start = std::max(clock_(), wire_busy_until_s_);
   if (!send()) return false;
+  wire_busy_until_s_ = start + wire_s(tx_.size());
   ++health_.transactions;
   if (expected == 0) return true;
   const std::uint64_t crc_before = parser_.stats().crc_errors;
-  const double deadline = clock_() + timeout_s;
+  const double deadline = start + timeout_s;
   std::size_t received = 0;
   while (received < expected) {
     const double remaining = deadline - clock_();
@@ -247,7 +252,14 @@ ScanReport DynamixelBus::open() {
     report.warning("ids " + id_list(wrong_mode) +
                    " are not in position mode (3): snake-console sets it (torque off)");
   }
-  if (report.servos_found > 0 && !fast_supported_) {
+  // The combined FAST reply grows 25 bytes per servo: past 40 servos it is longer than a packet
+  // may be.
+  const bool fast_fits = 8 + ids_.size() * (kBlockLength + 4) <= dxl2::kMaxPacketBytes;
+  if (fast_supported_ && !fast_fits) {
+    fast_supported_ = false;
+    report.info("more than 40 servos: one FAST_SYNC_READ reply cannot hold them; using SYNC_READ");
+  }
+  if (report.servos_found > 0 && !fast_supported_ && fast_fits) {
     report.info("some servos lack FAST_SYNC_READ (X-series firmware 45+): using SYNC_READ");
   }
   report.info("found " + std::to_string(report.servos_found) + " of " +
@@ -487,7 +499,9 @@ BusResult DynamixelBus::read_block_fast(double now_s) {
       })) {
     return fault("the bus failed: " + transport_name_);
   }
-  if (!got_packet) return {BusStatus::Partial, "FAST_SYNC_READ reply lost"};
+  // No message: this runs every tick, and a message longer than the string's small buffer would
+  // allocate.
+  if (!got_packet) return {BusStatus::Partial, {}};
   return BusResult::success();
 }
 
@@ -522,17 +536,23 @@ BusResult DynamixelBus::read_feedback(double now_s) {
   std::fill(answered_.begin(), answered_.end(), 0);
   BusResult r;
   bool done = false;
+  bool fast_lost = false;
   if (using_fast_sync_read() && fast_backoff_ <= 0) {
     r = read_block_fast(now_s);
     if (r.status == BusStatus::Fault) return r;
     done = r.ok();
-    if (!done) fast_backoff_ = kFastBackoffCycles;
+    fast_lost = !done;
+    if (fast_lost) fast_backoff_ = kFastBackoffCycles;
   }
   if (!done) {
     if (fast_backoff_ > 0) --fast_backoff_;
     std::fill(answered_.begin(), answered_.end(), 0);
     r = read_block_sync(now_s);
     if (r.status == BusStatus::Fault) return r;
+    // Every servo answered the SYNC_READ: the FAST reply was lost to noise or a late reply, not
+    // to a silent servo, so FAST is tried again next cycle instead of 100 slower cycles.
+    const bool everyone = std::find(answered_.begin(), answered_.end(), 0) == answered_.end();
+    if (fast_lost && everyone) fast_backoff_ = 0;
   }
   std::vector<std::uint8_t>& missing = missing_;
   missing.clear();
@@ -543,7 +563,8 @@ BusResult DynamixelBus::read_feedback(double now_s) {
     }
   }
   read_hardware_errors();
-  if (!missing.empty()) return {BusStatus::Partial, "no reply from ids " + id_list(missing)};
+  // Which servos are missing is in their feedback (stale); a message would allocate every tick.
+  if (!missing.empty()) return {BusStatus::Partial, {}};
   return BusResult::success();
 }
 

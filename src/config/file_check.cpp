@@ -1,6 +1,7 @@
 #include "snake/config/file_check.hpp"
 
 #include "snake/config/gait_loader.hpp"
+#include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
 #include "toml_reader.hpp"
@@ -15,6 +16,8 @@ const char* file_kind_name(FileKind kind) {
       return "gait";
     case FileKind::Script:
       return "script";
+    case FileKind::Keymap:
+      return "keymap";
     case FileKind::Unknown:
       break;
   }
@@ -36,11 +39,14 @@ FileCheck check_file(const std::string& path) {
   } else if (doc->contains("step")) {
     out.kind = FileKind::Script;
     out.diagnostics = load_script_text(*text, path).diagnostics;
+  } else if (doc->contains("bind")) {
+    out.kind = FileKind::Keymap;
+    out.diagnostics = load_keymap_text(*text, path).diagnostics;
   } else {
     out.diagnostics.push_back({path, 1, 1,
                                "cannot tell what kind of file this is: a robot profile has "
                                "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
-                               "script has [[step]] tables"});
+                               "script has [[step]] tables, a keymap has [[bind]] tables"});
   }
   return out;
 }

@@ -73,7 +73,12 @@ void read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
                   const std::string& path) {
   const toml::array* modules = root.table_array("module", true);
   if (modules == nullptr) return;
-  if (modules->size() > 253) root.error("a robot has at most 253 modules (servo ids 0..252)");
+  // One SYNC_WRITE of 4-byte goals (14 + 5 per servo bytes) must fit a 1024-byte packet.
+  if (modules->size() > 202) {
+    root.error(
+        "a robot has at most 202 modules: one Dynamixel SYNC_WRITE carries at most 202 "
+        "goals");
+  }
   std::map<std::int64_t, std::size_t> first_with_id;
   std::size_t index = 0;
   for (const toml::node& node : *modules) {

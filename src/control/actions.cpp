@@ -52,7 +52,7 @@ constexpr std::array kActions = {
     ActionInfo{ActionId::SteerRight, "steer.right", None, "steer.right",
                "steer right by a step (the lateral offset bends the body into an arc)"},
     ActionInfo{ActionId::SteerCenter, "steer.center", None, "steer.center",
-               "go straight again (lateral offset back to zero)"},
+               "go straight again (the lateral offset back to the gait file's value)"},
     ActionInfo{ActionId::BodySwapAxes, "body.swap_axes", None, "body.swap_axes",
                "the robot has rolled onto its side: swap vertical and lateral modules"},
     ActionInfo{ActionId::ServoReboot, "servo.reboot", ServoId, "servo.reboot ID",
@@ -61,6 +61,21 @@ constexpr std::array kActions = {
                "drop an annotation into the recording"},
     ActionInfo{ActionId::AppQuit, "app.quit", None, "app.quit",
                "stop the robot and leave the console"},
+    ActionInfo{ActionId::UiHelp, "ui.help", None, "ui.help", "show or hide the keymap help"},
+    ActionInfo{ActionId::UiGaitPicker, "ui.gait_picker", None, "ui.gait_picker",
+               "open the gait picker (choose with the parameter keys, confirm with start)"},
+    ActionInfo{ActionId::UiParamNext, "ui.param_next", None, "ui.param_next",
+               "move the parameter cursor down"},
+    ActionInfo{ActionId::UiParamPrev, "ui.param_prev", None, "ui.param_prev",
+               "move the parameter cursor up"},
+    ActionInfo{ActionId::UiParamIncrease, "ui.param_increase", None, "ui.param_increase",
+               "raise the parameter under the cursor by its step"},
+    ActionInfo{ActionId::UiParamDecrease, "ui.param_decrease", None, "ui.param_decrease",
+               "lower the parameter under the cursor by its step"},
+    ActionInfo{ActionId::UiScrollUp, "ui.scroll_up", None, "ui.scroll_up",
+               "scroll the servo table up"},
+    ActionInfo{ActionId::UiScrollDown, "ui.scroll_down", None, "ui.scroll_down",
+               "scroll the servo table down"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -68,7 +83,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::AppQuit;
+  return kActions.back().id == ActionId::UiScrollDown;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 

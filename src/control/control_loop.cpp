@@ -422,6 +422,15 @@ void ControlLoop::handle(const Command& c, double now_s) {
       log_action();
       request_quit();
       break;
+    case ActionId::UiHelp:
+    case ActionId::UiGaitPicker:
+    case ActionId::UiParamNext:
+    case ActionId::UiParamPrev:
+    case ActionId::UiParamIncrease:
+    case ActionId::UiParamDecrease:
+    case ActionId::UiScrollUp:
+    case ActionId::UiScrollDown:
+      break;  // the console's own: nothing for the robot
   }
 }
 
@@ -635,8 +644,11 @@ void ControlLoop::publish(double now_s, double late_s) {
   late_history_[late_count_ % late_history_.size()] = late_s;
   ++late_count_;
   if (last_tick_s_ >= 0.0 && now_s > last_tick_s_) {
-    const double rate = 1.0 / (now_s - last_tick_s_);
-    measured_rate_hz_ = measured_rate_hz_ == 0.0 ? rate : measured_rate_hz_ * 0.95 + rate * 0.05;
+    // Average the interval, then invert: averaging 1/dt would let one late tick followed by an
+    // early one read as a burst of speed.
+    const double dt = now_s - last_tick_s_;
+    mean_interval_s_ = mean_interval_s_ == 0.0 ? dt : mean_interval_s_ * 0.95 + dt * 0.05;
+    measured_rate_hz_ = 1.0 / mean_interval_s_;
   }
   last_tick_s_ = now_s;
   LoopSnapshot& s = snapshot_;

@@ -20,6 +20,10 @@ namespace {
 
 /// Big enough for anything a console sends in one go (a 16-servo SYNC_WRITE is 94 bytes).
 constexpr std::size_t kReadChunk = 4096;
+/// The most the loop wakes before a reply is due (then polls without sleeping until it is).
+constexpr double kMaxEarlyWakeS = 100e-6;
+/// Timer lateness is averaged over about this many wake-ups.
+constexpr double kLatenessSmoothing = 16.0;
 
 timespec timespec_of(double seconds) {
   const double s = std::max(seconds, 0.0);
@@ -160,12 +164,19 @@ int ServoEmulator::serve(const volatile std::sig_atomic_t& stop, const sigset_t&
     }
 
     double wake_s = next_advance_s;
-    if (const std::optional<double> ready = chain_.next_ready_s())
-      wake_s = std::min(wake_s, *ready);
+    const std::optional<double> ready = chain_.next_ready_s();
+    if (ready) wake_s = std::min(wake_s, *ready);
     if (unplug_at_s_) wake_s = std::min(wake_s, *unplug_at_s_);
     if (replug_at_s_) wake_s = std::min(wake_s, *replug_at_s_);
     if (pty_) wake_s = std::min(wake_s, next_exclusive_check_s);
-    const timespec timeout = timespec_of(wake_s - now_s());
+    const double asleep_s = now_s();
+    double wait_s = wake_s - asleep_s;
+    // A reply is due: wake early by what the timer usually adds and poll without sleeping for
+    // the rest, so the reply leaves on time (a servo answers when the wire says, and at 4 Mbps
+    // the timer's tens of microseconds are several percent of a cycle). Bounded by
+    // kMaxEarlyWakeS, so this never turns into a busy loop.
+    if (ready && *ready <= wake_s) wait_s -= timer_lateness_s_;
+    const timespec timeout = timespec_of(wait_s);
     pollfd pfd{};
     pfd.fd = pty_ ? pty_->master_fd() : -1;
     pfd.events = POLLIN;
@@ -174,6 +185,10 @@ int ServoEmulator::serve(const volatile std::sig_atomic_t& stop, const sigset_t&
       if (errno == EINTR) continue;
       report_errno("waiting on the pseudo-terminal (ppoll)", errno);
       return 1;
+    }
+    if (rc == 0 && wait_s > 0.0) {
+      const double late_s = std::clamp(now_s() - (asleep_s + wait_s), 0.0, kMaxEarlyWakeS);
+      timer_lateness_s_ += (late_s - timer_lateness_s_) / kLatenessSmoothing;
     }
     if (rc == 0) continue;
     if ((pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {

@@ -80,6 +80,7 @@ class ServoEmulator {
   std::unique_ptr<PseudoTerminal> pty_;
   std::string linked_target_;  ///< what the link points at, for removing only our own
   double rx_line_free_s_ = 0.0;
+  double timer_lateness_s_ = 0.0;  ///< how late timed wake-ups come, on average
   std::optional<double> unplug_at_s_;
   std::optional<double> replug_at_s_;
   std::vector<std::uint8_t> rx_;

@@ -54,9 +54,19 @@ bool bench(const RobotModel& profile, int baud, double seconds, Result& result) 
       },
       now_s);
   const ScanReport scan = bus.open();
-  if (!scan.all_found() || !bus.configure().ok() || !bus.set_torque(true).ok()) {
-    std::fprintf(stderr, "bus_cycle_bench: the emulator at %d baud did not come up: %zu of %zu\n",
-                 baud, scan.servos_found, scan.servos_expected);
+  if (!scan.all_found()) {
+    std::fprintf(stderr, "bus_cycle_bench: %zu of %zu servos found at %d baud\n", scan.servos_found,
+                 scan.servos_expected, baud);
+    return false;
+  }
+  // On a loaded machine a reply may come too late; each step is asked for again.
+  BusResult ready = bus.configure();
+  for (int attempt = 0; attempt < 3 && !ready.ok(); ++attempt) ready = bus.configure();
+  if (ready.ok()) ready = bus.set_torque(true);
+  for (int attempt = 0; attempt < 3 && !ready.ok(); ++attempt) ready = bus.set_torque(true);
+  if (!ready.ok()) {
+    std::fprintf(stderr, "bus_cycle_bench: setting up the servos at %d baud: %s\n", baud,
+                 ready.message.c_str());
     return false;
   }
 

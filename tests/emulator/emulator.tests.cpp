@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -32,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr double kPeriodS = 0.01;  // 100 Hz, the console's default rate
+constexpr auto kPeriod = std::chrono::milliseconds(10);  // 100 Hz, the console's default rate
 
 RobotModel snake16() {
   Loaded<RobotModel> loaded =
@@ -68,13 +69,12 @@ class Console {
   }
 
   DynamixelBus& bus() { return *bus_; }
-  const RobotModel& robot() const { return robot_; }
   double now_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   const ServoFeedback& feedback(std::size_t module) const { return bus_->feedback()[module]; }
 
   /// One 100 Hz tick as the console's loop does it: wait for the tick, read, then write.
   BusResult tick(const std::vector<double>* goals = nullptr) {
-    next_tick_ = std::max(next_tick_ + std::chrono::milliseconds(10), Clock::now());
+    next_tick_ = std::max(next_tick_ + kPeriod, Clock::now());
     std::this_thread::sleep_until(next_tick_);
     BusResult read = bus_->read_feedback(now_s());
     if (goals != nullptr && read.status != BusStatus::Fault) {
@@ -218,7 +218,9 @@ TEST_CASE("An overheating servo raises its alert within a cycle and reboot clear
   }
 
   // As the firmware does: a servo rebooted while still too hot latches the error again.
-  REQUIRE(console.bus().reboot(5).ok());
+  const BusResult hot_reboot = console.bus().reboot(5);
+  INFO(hot_reboot.message);
+  REQUIRE(hot_reboot.ok());
   console.tick();
   CHECK(console.feedback(5).alert);
 
@@ -229,8 +231,11 @@ TEST_CASE("An overheating servo raises its alert within a cycle and reboot clear
     console.tick();
   }
   REQUIRE(console.feedback(5).temperature_c <= 80.0);
-  REQUIRE(console.bus().reboot(5).ok());
+  const BusResult rebooted = console.bus().reboot(5);
+  INFO(rebooted.message);
+  REQUIRE(rebooted.ok());
   console.tick();
+  for (int tick = 0; tick < 5 && console.feedback(5).stale; ++tick) console.tick();
   CHECK_FALSE(console.feedback(5).alert);
   CHECK(console.feedback(5).hardware_error == 0);
   CHECK_FALSE(console.feedback(5).stale);
@@ -309,18 +314,21 @@ TEST_CASE("A console killed while holding the link does not lock out the next on
   REQUIRE(::waitpid(child, &status, 0) == child);
   REQUIRE(WIFSIGNALED(status));
 
-  // The emulator notices the orphaned exclusive mode and clears it (root ignores exclusive mode
-  // when opening, so it is read back rather than only tried).
-  const int fd = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  REQUIRE(fd >= 0);
+  // The emulator notices the orphaned exclusive mode and clears it. Root may open a tty in
+  // exclusive mode anyway, so the mode itself is read back; others are refused (EBUSY) until it
+  // is cleared.
   int exclusive = 1;
   const auto give_up = Clock::now() + std::chrono::seconds(3);
-  while (Clock::now() < give_up) {
-    REQUIRE(::ioctl(fd, TIOCGEXCL, &exclusive) == 0);
-    if (exclusive == 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (exclusive != 0 && Clock::now() < give_up) {
+    const int fd = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) {
+      REQUIRE(::ioctl(fd, TIOCGEXCL, &exclusive) == 0);
+      ::close(fd);
+    } else {
+      REQUIRE(errno == EBUSY);
+    }
+    if (exclusive != 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ::close(fd);
   CHECK(exclusive == 0);
   CHECK_THAT(sim.output(), Contains("cleared its exclusive mode"));
   Console console(sim.link());

@@ -115,6 +115,7 @@ class DynamixelBus : public ServoBus {
   bool fast_supported_ = false;
   int fast_backoff_ = 0;  ///< cycles left on SYNC_READ after a lost FAST reply
   double last_reconnect_attempt_s_ = -1e9;
+  double wire_busy_until_s_ = 0.0;  ///< when our last packet is through the wire (bus clock)
   BusHealth health_;
 };
 

@@ -97,7 +97,8 @@ class ServoBus {
 
   /// Reads every servo's state in as few transactions as the servos allow. `now_s` is the
   /// caller's clock (seconds), stamped on successful readings. A servo that does not answer keeps
-  /// its old values, marked stale.
+  /// its old values, marked stale; the result is then Partial, without a message (the feedback
+  /// says which): this runs every control tick and must not allocate.
   virtual BusResult read_feedback(double now_s) = 0;
 
   /// The state of every module after the last read_feedback().

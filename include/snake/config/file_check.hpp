@@ -6,7 +6,7 @@
 
 namespace snake {
 
-enum class FileKind { Robot, Gait, Script, Unknown };
+enum class FileKind { Robot, Gait, Script, Keymap, Unknown };
 
 const char* file_kind_name(FileKind kind);
 
@@ -16,7 +16,8 @@ struct FileCheck {
 };
 
 /// Validates any of the console's files, telling its kind from its content (a robot profile has
-/// [[module]] tables, a gait [vertical]/[lateral] tables, a script [[step]] tables).
+/// [[module]] tables, a gait [vertical]/[lateral] tables, a script [[step]] tables, a keymap
+/// [[bind]] tables).
 FileCheck check_file(const std::string& path);
 
 }  // namespace snake

@@ -36,7 +36,20 @@ enum class ActionId : std::uint8_t {
   ServoReboot,
   RecordMark,
   AppQuit,
+  // The console's own actions: they change what the screen shows, never the robot (the control
+  // loop ignores them).
+  UiHelp,
+  UiGaitPicker,
+  UiParamNext,
+  UiParamPrev,
+  UiParamIncrease,
+  UiParamDecrease,
+  UiScrollUp,
+  UiScrollDown,
 };
+
+/// True for the ui.* actions, which only the console handles.
+constexpr bool is_ui_action(ActionId id) { return id >= ActionId::UiHelp; }
 
 /// What arguments an action takes.
 enum class ActionArgs : std::uint8_t {

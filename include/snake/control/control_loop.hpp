@@ -235,6 +235,7 @@ class ControlLoop {
   std::array<double, 512> late_history_{};
   std::size_t late_count_ = 0;
   double measured_rate_hz_ = 0.0;
+  double mean_interval_s_ = 0.0;
   double last_tick_s_ = -1.0;
 };
 

@@ -1,0 +1,94 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "snake/control/control_loop.hpp"
+#include "snake/gait/gait_spec.hpp"
+#include "snake/model/robot_model.hpp"
+#include "snake/view/text_canvas.hpp"
+
+namespace snake {
+
+/// One line of the help overlay and the footer, generated from the active keymap.
+struct KeyHelp {
+  std::string chord;        ///< "space", "a", "ctrl+c", "up"
+  std::string action;       ///< "motion.estop" (with its arguments when bound with some)
+  std::string description;  ///< from the action table
+  bool hold = false;        ///< a momentary binding (renews the input lease)
+};
+
+/// What does not change while the console runs: built once at start-up.
+struct ConsoleInfo {
+  const RobotModel* robot = nullptr;
+  std::vector<const GaitSpec*> gaits;                ///< the loop's gaits, in its order
+  std::vector<std::vector<std::string>> param_paths;  ///< per gait, in snapshot order
+  std::vector<std::vector<ParamRange>> param_ranges;  ///< per gait, same order
+  std::string bus;        ///< "DRY RUN: 16 simulated servos" or "/dev/ttyUSB0 at 1000000 baud"
+  bool dry_run = true;
+  std::string recording;  ///< the --record path, empty when not recording
+  double target_rate_hz = 100.0;
+  std::vector<KeyHelp> keys;  ///< the keymap, in file order
+  std::string footer;  ///< "? help  space STOP  a arm ..." from the keymap
+  bool ascii = false;  ///< draw with ASCII only (TERM=vt100, NO_COLOR terminals that lack UTF-8)
+};
+
+/// Short history per module for the sparklines, kept by the UI thread from snapshots.
+class ServoHistory {
+ public:
+  static constexpr std::size_t kSamples = 64;
+
+  explicit ServoHistory(std::size_t modules = 0);
+  /// Adds one sample per module (tracking error |goal - present|, degrees); stale ones are
+  /// skipped for that module.
+  void add(const LoopSnapshot& snapshot);
+  /// The newest `count` samples of a module, oldest first (fewer when not yet recorded).
+  std::vector<double> recent(std::size_t module, std::size_t count) const;
+
+ private:
+  std::vector<std::array<double, kSamples>> samples_;
+  std::vector<std::size_t> counts_;
+};
+
+/// Which overlay covers the screen.
+enum class Overlay : std::uint8_t { None, Help, GaitPicker };
+
+/// What the operator's cursor keys move: the UI thread owns it.
+struct UiState {
+  std::size_t param_cursor = 0;
+  std::size_t table_scroll = 0;  ///< first module row shown
+  std::size_t picker_cursor = 0;
+  Overlay overlay = Overlay::None;
+  bool color = true;
+};
+
+/// The smallest terminal the console draws in; below it a clear message instead.
+inline constexpr int kMinWidth = 80;
+inline constexpr int kMinHeight = 24;
+
+/// The whole screen, a pure function of its inputs: status bar, lamps, gait panel, body-shape
+/// view, servo table with sparklines, log pane and footer, with an overlay on top. Uses the space
+/// of larger terminals; below kMinWidth x kMinHeight it says the terminal is too small.
+TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
+                          const ServoHistory& history, const UiState& ui, int width, int height);
+
+// The pieces, for tests and for layouts that place them differently. Each draws into the given
+// rectangle of `canvas` and nothing outside it.
+void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot);  ///< two lines
+void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot, const UiState& ui);
+void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                      const LoopSnapshot& snapshot, const ServoHistory& history,
+                      const UiState& ui);
+void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot);
+void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LoopSnapshot& snapshot);
+void draw_help(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info);
+void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                      const LoopSnapshot& snapshot, const UiState& ui);
+
+}  // namespace snake

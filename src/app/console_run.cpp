@@ -1,0 +1,111 @@
+#include "console_run.hpp"
+
+#include <fmt/core.h>
+
+#include <optional>
+
+#include "session.hpp"
+#include "snake/gait/gait_params.hpp"
+#include "snake/tui/console_app.hpp"
+
+namespace snake::app {
+namespace {
+
+/// The footer: the keys an operator needs first, as the active keymap binds them.
+std::string footer(const Keymap& keymap) {
+  // Pairs of opposite actions share one entry: "up/down param".
+  struct Entry {
+    ActionId action;
+    std::optional<ActionId> pair;
+    const char* label;
+  };
+  static const Entry kEntries[] = {
+      {ActionId::UiHelp, {}, "help"},
+      {ActionId::MotionEstop, {}, "STOP"},
+      {ActionId::MotionArm, {}, "arm"},
+      {ActionId::MotionStart, {}, "start"},
+      {ActionId::MotionStop, {}, "stop"},
+      {ActionId::UiGaitPicker, {}, "gait"},
+      {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
+      {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
+      {ActionId::GaitReverse, {}, "reverse"},
+      {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
+      {ActionId::MotionClearFault, {}, "clear"},
+      {ActionId::RecordMark, {}, "mark"},
+      {ActionId::AppQuit, {}, "quit"},
+  };
+  std::string out;
+  for (const Entry& e : kEntries) {
+    std::string chord = keymap.chord_for(e.action);
+    if (chord.empty()) continue;
+    if (e.pair) {
+      const std::string other = keymap.chord_for(*e.pair);
+      if (!other.empty()) chord += "/" + other;
+    }
+    out += fmt::format("{}{} {}", out.empty() ? " " : "  ", chord, e.label);
+  }
+  return out;
+}
+
+ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const ServoBus& bus,
+                         const Keymap& keymap, const ConsoleRunConfig& config) {
+  ConsoleInfo info;
+  info.robot = &robot;
+  for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
+    info.gaits.push_back(&loop.gaits()[g]);
+    info.param_paths.push_back(loop.param_paths(g));
+    GaitSpec copy = loop.gaits()[g];
+    std::vector<ParamRange> ranges;
+    for (const ParamRef& p : gait_params(copy)) ranges.push_back(p.range);
+    info.param_ranges.push_back(std::move(ranges));
+  }
+  info.bus = bus.describe();
+  info.dry_run = bus.simulated();
+  info.recording = config.record.value_or("");
+  info.target_rate_hz = config.rate_hz;
+  for (const Binding& b : keymap.bindings) {
+    info.keys.push_back({b.chord, b.action_text,
+                         std::string(action_info(b.command.action).description),
+                         b.mode == BindingMode::Hold});
+  }
+  info.footer = footer(keymap);
+  return info;
+}
+
+}  // namespace
+
+int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
+                    const Keymap& keymap, const ConsoleRunConfig& config,
+                    const std::atomic<bool>& keep_going) {
+  LoopConfig loop_config;
+  loop_config.rate_hz = config.rate_hz;
+  ControlLoop loop(robot, std::move(gaits), bus, loop_config);
+  std::string error;
+  std::unique_ptr<Recorder> recorder =
+      open_recorder(loop, robot.module_count(), config.record, error);
+  if (!recorder) {
+    fmt::print(stderr, "snake-console: error: {}\n", error);
+    return 1;
+  }
+  loop.set_recorder(recorder.get());
+  // The self-test's findings go to the log pane: the console opens even with servos missing,
+  // observing only, so the operator sees which ones.
+  loop.start(0.0);
+  loop.set_script(opening_commands(config.gait, config.orientation, config.script));
+
+  const int status =
+      run_console(loop, console_info(robot, loop, bus, keymap, config), keymap, keep_going);
+  bus.close();
+  const std::uint64_t written = recorder->close();
+  fmt::print(
+      stderr, "snake-console: {} ticks; ended {}{}\n", loop.ticks(),
+      motion_state_name(loop.state()),
+      config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "");
+  if (recorder->dropped() != 0) {
+    fmt::print(stderr, "snake-console: error: {} ticks were not recorded\n", recorder->dropped());
+    return 1;
+  }
+  return status;
+}
+
+}  // namespace snake::app

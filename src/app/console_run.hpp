@@ -1,0 +1,28 @@
+#pragma once
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "snake/bus/servo_bus.hpp"
+#include "snake/control/control_loop.hpp"
+#include "snake/input/keymap.hpp"
+
+namespace snake::app {
+
+struct ConsoleRunConfig {
+  double rate_hz = 100.0;
+  Orientation orientation = Orientation::Upright;
+  std::optional<std::string> record;
+  std::optional<std::string> gait;  ///< preselected
+  std::vector<TimedCommand> script;
+};
+
+/// The interactive console: the start-up self-test, then the control loop on its thread and the
+/// screen on this one until the operator quits or a signal arrives. Returns the exit status.
+int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
+                    const Keymap& keymap, const ConsoleRunConfig& config,
+                    const std::atomic<bool>& keep_going);
+
+}  // namespace snake::app

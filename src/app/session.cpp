@@ -1,0 +1,37 @@
+#include "session.hpp"
+
+namespace snake::app {
+
+std::unique_ptr<Recorder> open_recorder(const ControlLoop& loop, std::size_t modules,
+                                        const std::optional<std::string>& path,
+                                        std::string& error) {
+  RecorderConfig rc;
+  rc.path = path.value_or("");
+  rc.modules = modules;
+  for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
+    rc.gait_names.push_back(loop.gaits()[g].name);
+    rc.param_names.push_back(loop.param_paths(g));
+  }
+  return Recorder::open(rc, error);
+}
+
+Command simple_command(ActionId id, std::string_view text) {
+  Command c;
+  c.action = id;
+  c.set_text(text);
+  return c;
+}
+
+std::vector<TimedCommand> opening_commands(const std::optional<std::string>& gait,
+                                           Orientation orientation,
+                                           const std::vector<TimedCommand>& script) {
+  std::vector<TimedCommand> steps;
+  if (gait) steps.push_back({0.0, simple_command(ActionId::GaitSelect, *gait)});
+  if (orientation == Orientation::OnSide) {
+    steps.push_back({0.0, simple_command(ActionId::BodySwapAxes)});
+  }
+  steps.insert(steps.end(), script.begin(), script.end());
+  return steps;
+}
+
+}  // namespace snake::app

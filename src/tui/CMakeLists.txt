@@ -1,0 +1,11 @@
+# tui: the curses adapter and the UI loop; the only code that includes curses.h.
+set(CURSES_NEED_NCURSES TRUE)
+set(CURSES_NEED_WIDE TRUE)
+find_package(Curses REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(snake_tui console_app.cpp)
+target_link_libraries(snake_tui PUBLIC snake_view snake_input snake_control
+                                PRIVATE ${CURSES_LIBRARIES} Threads::Threads snake_warnings)
+target_include_directories(snake_tui PRIVATE ${CURSES_INCLUDE_DIRS})
+target_compile_definitions(snake_tui PRIVATE _XOPEN_SOURCE_EXTENDED NCURSES_WIDECHAR=1)

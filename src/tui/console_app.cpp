@@ -1,0 +1,368 @@
+// The curses adapter: the only code that includes curses.h. It turns key presses into actions of
+// the active keymap, and copies the pure views' text canvas to the terminal at most 30 times a
+// second. The control loop runs on its own thread; nothing here can stall it.
+
+#include "snake/tui/console_app.hpp"
+
+#include <curses.h>
+#include <langinfo.h>
+
+#include <chrono>
+#include <clocale>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+
+namespace snake {
+namespace {
+
+constexpr auto kFrame = std::chrono::milliseconds(33);  // at most ~30 redraws per second
+constexpr int kEscDelayMs = 25;  // ncurses waits a full second after ESC by default
+
+/// Colour pairs, one per role, defined in one place.
+enum Pair : short { kPairOk = 1, kPairWarn, kPairFault, kPairStale, kPairTitle, kPairHighlight };
+
+bool g_curses_active = false;
+
+/// Restores the terminal on the way out of a crash, then lets the signal do what it does.
+extern "C" void restore_and_reraise(int sig) {
+  if (g_curses_active) endwin();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+/// Owns curses: initialised in the constructor, always ended in the destructor (normal return,
+/// exception, or signal-driven quit).
+class Screen {
+ public:
+  explicit Screen(bool want_colour) {
+    std::setlocale(LC_ALL, "");
+    initscr();
+    g_curses_active = true;
+    for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE}) std::signal(sig, restore_and_reraise);
+    cbreak();  // Ctrl-C still raises SIGINT: the console stops and restores the terminal
+    noecho();
+    keypad(stdscr, TRUE);
+    nodelay(stdscr, FALSE);
+    curs_set(0);
+    set_escdelay(kEscDelayMs);
+    colour_ = want_colour && has_colors();
+    if (colour_) {
+      start_color();
+      use_default_colors();
+      init_pair(kPairOk, COLOR_GREEN, -1);
+      init_pair(kPairWarn, COLOR_YELLOW, -1);
+      init_pair(kPairFault, COLOR_RED, -1);
+      init_pair(kPairStale, COLOR_BLUE, -1);
+      init_pair(kPairTitle, COLOR_CYAN, -1);
+      init_pair(kPairHighlight, COLOR_BLACK, COLOR_CYAN);
+    }
+  }
+  ~Screen() {
+    endwin();
+    g_curses_active = false;
+  }
+  Screen(const Screen&) = delete;
+  Screen& operator=(const Screen&) = delete;
+
+  bool colour() const { return colour_; }
+
+  /// Waits up to `timeout` for a key; ERR when none.
+  int key(std::chrono::milliseconds timeout) {
+    ::timeout(static_cast<int>(timeout.count()));
+    return getch();
+  }
+
+  void size(int& w, int& h) const { getmaxyx(stdscr, h, w); }
+
+  void draw(const TextCanvas& canvas) {
+    int w = 0, h = 0;
+    size(w, h);
+    for (int y = 0; y < canvas.height() && y < h; ++y) {
+      for (int x = 0; x < canvas.width() && x < w; ++x) {
+        // The bottom-right cell scrolls some terminals: leave it.
+        if (y == h - 1 && x == w - 1) continue;
+        const TextCanvas::Cell& c = canvas.at(x, y);
+        wchar_t text[2] = {static_cast<wchar_t>(c.ch), L'\0'};
+        cchar_t cell;
+        short pair = 0;
+        const attr_t attr = attributes(c.role, pair);
+        setcchar(&cell, text, attr, pair, nullptr);
+        mvadd_wch(y, x, &cell);
+      }
+    }
+    refresh();
+  }
+
+ private:
+  /// Every role must read without colour too: attributes carry the meaning, colour adds to it.
+  attr_t attributes(Role role, short& pair) const {
+    pair = 0;
+    switch (role) {
+      case Role::Normal:
+        return A_NORMAL;
+      case Role::Dim:
+        return A_DIM;
+      case Role::Title:
+        pair = colour_ ? kPairTitle : 0;
+        return A_BOLD;
+      case Role::Ok:
+        pair = colour_ ? kPairOk : 0;
+        return A_BOLD;
+      case Role::Warn:
+        pair = colour_ ? kPairWarn : 0;
+        return A_BOLD;
+      case Role::Fault:
+        pair = colour_ ? kPairFault : 0;
+        return A_BOLD | (colour_ ? A_NORMAL : A_UNDERLINE);
+      case Role::Stale:
+        pair = colour_ ? kPairStale : 0;
+        return A_DIM;
+      case Role::Highlight:
+        pair = colour_ ? kPairHighlight : 0;
+        return colour_ ? A_NORMAL : A_REVERSE;
+      case Role::Inverse:
+        return A_REVERSE | A_BOLD;
+    }
+    return A_NORMAL;
+  }
+
+  bool colour_ = false;
+};
+
+/// The chord name of a curses key, as keymaps write it; empty for keys no keymap can name.
+std::string chord_of(int key) {
+  switch (key) {
+    case ' ':
+      return "space";
+    case '\n':
+    case '\r':
+    case KEY_ENTER:
+      return "enter";
+    case '\t':
+      return "tab";
+    case 27:
+      return "esc";
+    case KEY_BACKSPACE:
+    case 127:
+    case 8:
+      return "backspace";
+    case KEY_DC:
+      return "delete";
+    case KEY_IC:
+      return "insert";
+    case KEY_HOME:
+      return "home";
+    case KEY_END:
+      return "end";
+    case KEY_PPAGE:
+      return "pgup";
+    case KEY_NPAGE:
+      return "pgdn";
+    case KEY_UP:
+      return "up";
+    case KEY_DOWN:
+      return "down";
+    case KEY_LEFT:
+      return "left";
+    case KEY_RIGHT:
+      return "right";
+    default:
+      break;
+  }
+  // Built by appending: `"f" + std::to_string(n)` trips a false -Wrestrict in g++ 12.
+  std::string name;
+  for (int f = 1; f <= 12; ++f) {
+    if (key == KEY_F(f)) return name.append("f").append(std::to_string(f));
+  }
+  if (key >= 1 && key <= 26)
+    return name.append("ctrl+").append(1, static_cast<char>('a' + key - 1));
+  if (key > 32 && key < 127) return std::string(1, static_cast<char>(key));
+  return {};
+}
+
+Command action(ActionId id, std::string_view text = {}) {
+  Command c;
+  c.action = id;
+  c.set_text(text);
+  return c;
+}
+
+/// Everything the UI thread does with one key press.
+class KeyHandler {
+ public:
+  KeyHandler(ControlLoop& loop, const ConsoleInfo& info, const Keymap& keymap, UiState& ui)
+      : loop_(loop), info_(info), keymap_(keymap), ui_(ui) {}
+
+  void handle(int key, const LoopSnapshot& snapshot) {
+    const std::string chord = chord_of(key);
+    const Binding* binding = chord.empty() ? nullptr : keymap_.find(chord);
+    if (binding == nullptr) {
+      // Unbound keys close an overlay, so the operator is never stuck in one.
+      if (ui_.overlay != Overlay::None && (chord == "esc" || chord == "enter"))
+        close_overlay(chord);
+      return;
+    }
+    const Command& c = binding->command;
+    // The stop comes first, in every overlay: an atomic flag, never a queued message.
+    if (c.action == ActionId::MotionEstop) {
+      loop_.request_estop();
+      return;
+    }
+    if (ui_.overlay == Overlay::Help) {
+      // Any key closes the help; quit also quits.
+      ui_.overlay = Overlay::None;
+      if (c.action == ActionId::AppQuit) loop_.submit(c);
+      return;
+    }
+    if (ui_.overlay == Overlay::GaitPicker && picker_key(c, snapshot)) return;
+    if (is_ui_action(c.action)) {
+      ui_action(c.action, snapshot);
+      return;
+    }
+    loop_.submit(c);
+  }
+
+ private:
+  void close_overlay(const std::string& chord) {
+    if (ui_.overlay == Overlay::GaitPicker && chord == "enter") choose_picked();
+    ui_.overlay = Overlay::None;
+  }
+
+  void choose_picked() {
+    if (ui_.picker_cursor < info_.gaits.size()) {
+      loop_.submit(action(ActionId::GaitSelect, info_.gaits[ui_.picker_cursor]->name));
+    }
+  }
+
+  /// In the gait picker the parameter keys move its cursor and start picks.
+  bool picker_key(const Command& c, const LoopSnapshot& snapshot) {
+    const std::size_t count = info_.gaits.size();
+    switch (c.action) {
+      case ActionId::UiParamNext:
+      case ActionId::GaitNext:
+        ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + 1) % count;
+        return true;
+      case ActionId::UiParamPrev:
+      case ActionId::GaitPrev:
+        ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + count - 1) % count;
+        return true;
+      case ActionId::UiGaitPicker:
+        ui_.overlay = Overlay::None;
+        return true;
+      case ActionId::MotionStart:
+        choose_picked();
+        ui_.overlay = Overlay::None;
+        return false;  // and start it
+      default:
+        (void)snapshot;
+        return false;
+    }
+  }
+
+  void ui_action(ActionId id, const LoopSnapshot& snapshot) {
+    const std::vector<std::string>& paths = info_.param_paths[snapshot.gait];
+    switch (id) {
+      case ActionId::UiHelp:
+        ui_.overlay = Overlay::Help;
+        break;
+      case ActionId::UiGaitPicker:
+        ui_.overlay = Overlay::GaitPicker;
+        ui_.picker_cursor = snapshot.gait;
+        break;
+      case ActionId::UiParamNext:
+        if (!paths.empty()) ui_.param_cursor = (ui_.param_cursor + 1) % paths.size();
+        break;
+      case ActionId::UiParamPrev:
+        if (!paths.empty()) ui_.param_cursor = (ui_.param_cursor + paths.size() - 1) % paths.size();
+        break;
+      case ActionId::UiParamIncrease:
+      case ActionId::UiParamDecrease:
+        if (ui_.param_cursor < paths.size()) {
+          Command c = action(
+              id == ActionId::UiParamIncrease ? ActionId::GaitIncrease : ActionId::GaitDecrease,
+              paths[ui_.param_cursor]);
+          loop_.submit(c);
+        }
+        break;
+      case ActionId::UiScrollUp:
+        ui_.table_scroll = ui_.table_scroll > 4 ? ui_.table_scroll - 4 : 0;
+        break;
+      case ActionId::UiScrollDown: {
+        const std::size_t modules = snapshot.goal_deg.size();
+        ui_.table_scroll = std::min(ui_.table_scroll + 4, modules > 0 ? modules - 1 : 0);
+        break;
+      }
+      default:
+        break;
+    }
+  }
+
+  ControlLoop& loop_;
+  const ConsoleInfo& info_;
+  const Keymap& keymap_;
+  UiState& ui_;
+};
+
+}  // namespace
+
+int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
+                const std::atomic<bool>& keep_going) {
+  const char* no_color = std::getenv("NO_COLOR");
+  const bool want_colour = no_color == nullptr || no_color[0] == '\0';
+  std::setlocale(LC_ALL, "");
+  const char* codeset = nl_langinfo(CODESET);
+  // Box drawing and block characters need a UTF-8 terminal; anything else gets plain ASCII.
+  info.ascii = info.ascii || codeset == nullptr || std::strcmp(codeset, "UTF-8") != 0;
+
+  std::thread control([&] { loop.run(keep_going); });
+  int status = 0;
+  try {
+    Screen screen(want_colour);
+    UiState ui;
+    ui.color = screen.colour();
+    ServoHistory history(info.robot != nullptr ? info.robot->module_count() : 0);
+    KeyHandler keys(loop, info, keymap, ui);
+    auto snapshots = &loop.snapshots();
+    auto next_frame = std::chrono::steady_clock::now();
+    bool dirty = true;
+    while (keep_going.load(std::memory_order_acquire) && !loop.quit_requested()) {
+      const auto now = std::chrono::steady_clock::now();
+      const auto wait =
+          next_frame > now ? std::chrono::duration_cast<std::chrono::milliseconds>(next_frame - now)
+                           : std::chrono::milliseconds(0);
+      const int key = screen.key(wait);
+      if (key == KEY_RESIZE) {
+        dirty = true;  // ncurses handles SIGWINCH itself; we only redraw at the new size
+      } else if (key != ERR) {
+        keys.handle(key, snapshots->front());
+        dirty = true;
+      }
+      if (std::chrono::steady_clock::now() < next_frame && !dirty) continue;
+      if (snapshots->refresh()) {
+        history.add(snapshots->front());
+        dirty = true;
+      }
+      if (!dirty) {
+        next_frame = std::chrono::steady_clock::now() + kFrame;
+        continue;
+      }
+      int w = 0, h = 0;
+      screen.size(w, h);
+      screen.draw(render_console(info, snapshots->front(), history, ui, w, h));
+      dirty = false;
+      next_frame = std::chrono::steady_clock::now() + kFrame;
+    }
+  } catch (...) {
+    loop.request_quit();
+    control.join();
+    throw;
+  }
+  loop.request_quit();
+  control.join();
+  return status;
+}
+
+}  // namespace snake

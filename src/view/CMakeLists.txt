@@ -1,0 +1,16 @@
+# view: pure views, Snapshot -> text canvas (status bar, gait panel, shape, servo table, log,
+# overlays). No curses and no fmt: numbers go through to_chars, so a curses program's locale
+# never turns a decimal point into a comma.
+add_library(snake_view
+  text_canvas.cpp
+  view_text.cpp
+  console_view.cpp
+  status_bar.cpp
+  gait_panel.cpp
+  servo_table.cpp
+  servo_history.cpp
+  shape_view.cpp
+  log_pane.cpp
+  overlays.cpp)
+target_link_libraries(snake_view PUBLIC snake_control snake_model snake_gait snake_bus
+                                 PRIVATE snake_kinematics snake_warnings)

@@ -1,0 +1,256 @@
+// The status bar: what the robot is doing, whether it is safe, whether the loop keeps up.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "snake/view/console_view.hpp"
+#include "view_text.hpp"
+
+namespace snake {
+namespace view {
+
+const char* state_word(MotionState state) {
+  switch (state) {
+    case MotionState::Disarmed:
+      return "DISARMED";
+    case MotionState::Armed:
+      return "ARMED";
+    case MotionState::Running:
+      return "RUNNING";
+    case MotionState::Stopping:
+      return "STOPPING";
+    case MotionState::Fault:
+      return "FAULT";
+    case MotionState::EStop:
+      return "STOP";
+  }
+  return "?";
+}
+
+bool wants_banner(const LoopSnapshot& snapshot) {
+  return snapshot.state == MotionState::Fault || snapshot.state == MotionState::EStop;
+}
+
+void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                 const LoopSnapshot& snapshot) {
+  Area area(canvas, x, y, w, 1);
+  area.fill(0, 0, w, 1, U' ', Role::Fault);
+  const std::string_view reason(snapshot.reason.data());
+  const std::string why = reason.empty() ? std::string("no reason given") : std::string(reason);
+  const std::string labelled = cat({state_word(snapshot.state), ": ", why});
+  const std::string_view chord = chord_for(info, "motion.clear_fault");
+  const std::string hint = cat({chord.empty() ? "motion.clear_fault" : chord, " clears it"});
+  const Glyphs& g = glyphs(info.ascii);
+  // The whole reason matters most, then its label (the badge says it too), then the hint.
+  const int room = w - 2;
+  const std::string& text = text_width(labelled) <= room ? labelled : why;
+  area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
+  if (text_width(text) + 2 + text_width(hint) <= room) area.put_right(0, hint, Role::Fault, 1);
+}
+
+}  // namespace view
+
+namespace {
+
+using view::fixed;
+using view::integer;
+using view::Piece;
+using view::Shrink;
+
+constexpr int kBadgeWidth = 10;  ///< the widest word plus a space each side: nothing shifts
+
+std::string badge_text(MotionState state) {
+  const std::string word = view::state_word(state);
+  const int pad = kBadgeWidth - static_cast<int>(word.size());
+  const int left = pad / 2;
+  return std::string(static_cast<std::size_t>(left), ' ') + word +
+         std::string(static_cast<std::size_t>(pad - left), ' ');
+}
+
+std::string speed_text(double speed) {
+  std::string s = fixed(speed, 2);
+  if (s.size() > 3 && s.back() == '0') s.pop_back();
+  return view::cat({"x", s});
+}
+
+Piece piece(Role role, std::vector<Piece::Form> forms) {
+  Piece p;
+  p.forms = std::move(forms);
+  p.role = role;
+  return p;
+}
+
+Piece dropped() {
+  return piece(Role::Normal, {{"", ""}});
+}
+
+void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
+  const view::Glyphs& g = view::glyphs(info.ascii);
+  const std::string gait = s.gait < info.gaits.size() && info.gaits[s.gait] != nullptr
+                               ? info.gaits[s.gait]->name
+                               : std::string("no gait");
+  std::string bus_short = info.bus;
+  if (info.dry_run) {
+    bus_short = "DRY RUN";
+  } else if (const auto at = info.bus.find(" at "); at != std::string::npos) {
+    bus_short = info.bus.substr(0, at);
+  }
+  const std::string phase = integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +
+                            std::string(info.ascii ? "" : g.degree);
+  std::string rate = s.measured_rate_hz > 0.0
+                         ? integer(static_cast<long long>(std::lround(s.measured_rate_hz)))
+                         : std::string("--");
+  const std::string target = integer(static_cast<long long>(std::lround(info.target_rate_hz)));
+  Role rate_role = Role::Ok;
+  if (s.measured_rate_hz <= 0.0) {
+    rate_role = Role::Dim;
+  } else if (s.measured_rate_hz < 0.8 * info.target_rate_hz) {
+    rate_role = Role::Fault;
+  } else if (s.measured_rate_hz < 0.95 * info.target_rate_hz) {
+    rate_role = Role::Warn;
+  }
+
+  std::vector<Piece> pieces;
+  pieces.push_back(piece(Role::Title, {{"", "snake-console"}, {"", ""}}));
+  pieces.push_back(
+      piece(info.dry_run ? Role::Highlight : Role::Normal, {{"", info.bus}, {"", bus_short}}));
+  pieces.push_back(piece(Role::Inverse, {{"", badge_text(s.state)}}));
+  pieces.push_back(piece(Role::Title, {{"", gait}}));
+  pieces.push_back(piece(
+      Role::Normal, {{"", std::string(s.direction < 0 ? "rev " : "fwd ") + speed_text(s.speed)}}));
+  pieces.push_back(piece(Role::Normal, {{"phase", phase}, {"", phase}, {"", ""}}));
+  pieces.push_back(s.on_side ? piece(Role::Warn, {{"", "ON SIDE"}}) : dropped());
+  pieces.push_back(s.blending ? piece(Role::Warn, {{"", "blending"}, {"", ""}}) : dropped());
+  pieces.push_back(piece(Role::Dim, {{"t", fixed(s.t_s, 1) + "s"}, {"", ""}}));
+  Piece rate_piece = piece(rate_role, {{"", rate + "/" + target + " Hz"}, {"", rate + " Hz"}});
+  rate_piece.right = true;
+  pieces.push_back(rate_piece);
+
+  // Least useful first: the run time, the long bus text, the program's own name, labels.
+  static constexpr std::array<Shrink, 7> kShrinks{
+      {{8, 1}, {1, 1}, {7, 1}, {0, 1}, {5, 1}, {5, 2}, {9, 1}}};
+  view::draw_pieces(area, 0, pieces, kShrinks, 2);
+}
+
+void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
+  const view::Glyphs& g = view::glyphs(info.ascii);
+  std::vector<Piece> pieces;
+
+  // The operator-input lease: held keys keep the robot moving only while they keep coming.
+  if (s.state == MotionState::Running && s.lease_required) {
+    const long long ms = std::lround(s.lease_left_s * 1e3);
+    pieces.push_back(piece(ms < 100 ? Role::Warn : Role::Ok, {{"input", integer(ms) + " ms"},
+                                                              {"input", integer(ms) + "ms"},
+                                                              {"in", integer(ms) + "ms"}}));
+  } else if (s.state == MotionState::Running) {
+    pieces.push_back(piece(Role::Normal, {{"input", "latched"}, {"in", "latched"}}));
+  } else {
+    pieces.push_back(piece(Role::Dim, {{"input", "off"}, {"in", "off"}}));
+  }
+
+  const auto stale = static_cast<std::size_t>(std::count_if(
+      s.feedback.begin(), s.feedback.end(), [](const ServoFeedback& f) { return f.stale; }));
+  if (stale == 0) {
+    pieces.push_back(piece(Role::Ok, {{"feedback", "ok"}, {"fb", "ok"}}));
+  } else {
+    const std::string v = integer(stale) + " stale";
+    pieces.push_back(piece(s.torque_on ? Role::Fault : Role::Warn, {{"feedback", v}, {"fb", v}}));
+  }
+
+  const std::string why = view::truncate(view::short_reason(s.reason.data()), 28, g.ellipsis);
+  if (s.state == MotionState::Fault || s.state == MotionState::EStop) {
+    pieces.push_back(piece(
+        Role::Fault, {{"stop", why.empty() ? "yes" : view::cat({"yes: ", why})}, {"stop", "yes"}}));
+  } else if (s.state == MotionState::Stopping) {
+    pieces.push_back(piece(
+        Role::Warn,
+        {{"stop", why.empty() ? "ramping" : view::cat({"ramping: ", why})}, {"stop", "ramping"}}));
+  } else if (s.state == MotionState::Armed && !why.empty()) {
+    pieces.push_back(
+        piece(Role::Dim, {{"stop", view::cat({"no (last: ", why, ")"})}, {"stop", "no"}}));
+  } else {
+    pieces.push_back(piece(Role::Dim, {{"stop", "no"}}));
+  }
+
+  pieces.push_back(
+      piece(s.clamp_count > 0 ? Role::Warn : Role::Dim, {{"clamp", integer(s.clamp_count)}}));
+
+  if (s.derate < 0.995 || s.thermal_warning || s.current_warning) {
+    std::string v = view::cat({"x", fixed(s.derate, 2)});
+    const std::string short_v = v;
+    if (s.thermal_warning) v += " hot";
+    if (s.current_warning) v += " load";
+    pieces.push_back(piece(Role::Warn, {{"derate", v}, {"derate", short_v}}));
+  } else {
+    pieces.push_back(piece(Role::Dim, {{"derate", "off"}}));
+  }
+
+  const BusHealth& b = s.bus;
+  if (!b.connected) {
+    pieces.push_back(piece(Role::Fault, {{"bus", "DOWN"}}));
+  } else {
+    const std::uint64_t errors = b.timeouts + b.crc_errors + b.faults;
+    auto count = [](std::uint64_t v) { return integer(static_cast<long long>(v)); };
+    std::string counts = view::cat({count(b.timeouts), " timeouts ", count(b.crc_errors), " crc"});
+    if (b.faults > 0) counts += view::cat({" ", count(b.faults), " faults"});
+    const std::string brief = view::cat({count(b.timeouts), " to ", count(b.crc_errors), " crc"});
+    const std::string total = errors == 0 ? "ok" : view::cat({count(errors), " err"});
+    pieces.push_back(piece(errors > 0 ? Role::Warn : Role::Ok,
+                           {{"bus", view::cat({count(b.replies), " replies ", counts})},
+                            {"bus", counts},
+                            {"bus", brief},
+                            {"bus", total}}));
+  }
+
+  const double period_s = info.target_rate_hz > 0.0 ? 1.0 / info.target_rate_hz : 0.01;
+  const std::string p99 = fixed(s.jitter_p99_s * 1e3, 2);
+  pieces.push_back(
+      piece(s.jitter_p99_s > 0.2 * period_s ? Role::Warn : Role::Normal,
+            {{"jitter p99", view::cat({p99, " ms"})}, {"p99", view::cat({p99, "ms"})}}));
+
+  const std::string over = integer(static_cast<long long>(s.overruns));
+  pieces.push_back(piece(s.overruns > 0 ? Role::Warn : Role::Dim,
+                         {{"overruns", over},
+                          {"ovr", over},
+                          s.overruns > 0 ? Piece::Form{"ovr", over} : Piece::Form{"", ""}}));
+
+  if (!info.recording.empty()) {
+    const auto slash = info.recording.rfind('/');
+    const std::string base =
+        slash == std::string::npos ? info.recording : info.recording.substr(slash + 1);
+    pieces.push_back(piece(Role::Highlight, {{"rec", info.recording}, {"rec", base}, {"", "rec"}}));
+  } else {
+    pieces.push_back(dropped());
+  }
+
+  // Safety lamps keep their words longest; the bus and timing details give way first.
+  static constexpr std::array<Shrink, 13> kShrinks{{{5, 1},
+                                                    {1, 1},
+                                                    {6, 1},
+                                                    {7, 1},
+                                                    {5, 2},
+                                                    {8, 1},
+                                                    {4, 1},
+                                                    {7, 2},
+                                                    {5, 3},
+                                                    {8, 2},
+                                                    {0, 1},
+                                                    {0, 2},
+                                                    {2, 1}}};
+  view::draw_pieces(area, 0, pieces, kShrinks, 2);
+}
+
+}  // namespace
+
+void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot) {
+  // One cell of margin each side, as in htop: the badge never touches the terminal's edge.
+  view::Area line1(canvas, x + 1, y, w - 2, 1);
+  view::Area line2(canvas, x + 1, y + 1, w - 2, 1);
+  draw_line1(line1, info, snapshot);
+  draw_line2(line2, info, snapshot);
+}
+
+}  // namespace snake

@@ -1,0 +1,123 @@
+#pragma once
+
+// Private to the view: UTF-8, locale-independent number formatting, padding counted in cells, the
+// glyph set (Unicode or ASCII), a clipping rectangle, and a row of pieces that shrink to fit.
+
+#include <cstddef>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "snake/view/console_view.hpp"
+#include "snake/view/text_canvas.hpp"
+
+namespace snake::view {
+
+inline constexpr char32_t kReplacement = U'\uFFFD';
+
+/// Decodes the code point at `i` and advances `i` past it. A malformed sequence gives U+FFFD and
+/// advances past its maximal invalid prefix (Unicode's recommended practice), so one bad byte
+/// costs one cell and never swallows the valid text after it.
+char32_t decode_utf8(std::string_view s, std::size_t& i);
+void append_utf8(std::string& out, char32_t ch);
+
+/// The parts joined. Also sidesteps GCC 12's false -Wrestrict on "literal" + std::string&&.
+std::string cat(std::initializer_list<std::string_view> parts);
+
+/// `value` with `decimals` digits after the point, never "-0.0". Uses to_chars, so a curses
+/// program that called setlocale() still gets a decimal point.
+std::string fixed(double value, int decimals);
+std::string integer(long long value);
+std::string integer(std::size_t value);
+
+/// `s` cut to `width` cells, ending in `ellipsis` when cut.
+std::string truncate(std::string_view s, int width, std::string_view ellipsis);
+std::string pad_left(std::string_view s, int width);   ///< right-aligned in `width` cells
+std::string pad_right(std::string_view s, int width);  ///< left-aligned in `width` cells
+
+/// Everything the views draw that is not ASCII, with its ASCII stand-in.
+struct Glyphs {
+  std::string_view arrow;  ///< a parameter ramping toward its target
+  std::string_view degree;
+  std::string_view up, down;  ///< more rows above / below
+  std::string_view ellipsis;
+  std::string_view head_to_tail;
+  std::string_view approx;
+  std::string_view separator;  ///< between items in a title or hint
+  std::string_view cursor;     ///< the cursor row of a list
+  std::string_view current;    ///< the gait in use, in the picker
+  char32_t desired, actual, head;
+  std::span<const char32_t> spark;  ///< sparkline levels, lowest first
+};
+const Glyphs& glyphs(bool ascii);
+
+/// The first chord the keymap binds to `action` ("" when unbound); arguments are ignored.
+std::string_view chord_for(const ConsoleInfo& info, std::string_view action);
+
+/// The short reason shown in a lamp: parenthesised asides dropped, cut at the first ':'.
+std::string short_reason(std::string_view reason);
+
+/// A rectangle of the canvas; everything drawn through it is clipped to it, which is how each
+/// piece of the screen keeps its promise not to draw outside its rectangle.
+class Area {
+ public:
+  Area(TextCanvas& canvas, int x, int y, int w, int h);
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+  /// As TextCanvas::put in local coordinates; returns the cells written.
+  int put(int col, int row, std::string_view text, Role role = Role::Normal, int max_width = -1);
+  void put_char(int col, int row, char32_t ch, Role role = Role::Normal);
+  void fill(int col, int row, int w, int h, char32_t ch = U' ', Role role = Role::Normal);
+  void box(std::string_view title, bool ascii, Role role = Role::Dim);
+  /// `text` right-aligned so that it ends at the right edge of the row (minus `margin`).
+  void put_right(int row, std::string_view text, Role role, int margin = 0);
+
+ private:
+  TextCanvas& canvas_;
+  int x_, y_, w_, h_;
+};
+
+/// One item of a status line in its alternative forms, widest first; an empty form drops it.
+struct Piece {
+  struct Form {
+    std::string label;  ///< drawn dim before the value
+    std::string value;
+  };
+  std::vector<Form> forms;
+  Role role = Role::Normal;
+  bool right = false;  ///< aligned to the right end of the row
+  std::size_t form = 0;
+
+  int width() const;
+};
+
+/// The next piece to shrink while a row is too wide: forms[form] of pieces[piece].
+struct Shrink {
+  std::size_t piece;
+  std::size_t form;
+};
+
+/// Draws `pieces` on `row` of `area`, `gap` cells apart, applying `shrinks` in order until they
+/// fit (left pieces are clipped should they still not).
+void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<const Shrink> shrinks,
+                 int gap);
+
+}  // namespace snake::view
+
+namespace snake::view {
+
+/// The state as the badge shows it: "DISARMED", "ARMED", "RUNNING", "STOPPING", "FAULT", "STOP".
+const char* state_word(MotionState state);
+
+/// Whether the screen needs a banner line under the status bar (a latched fault or stop, whose
+/// reason must be readable in full).
+bool wants_banner(const LoopSnapshot& snapshot);
+/// The banner: the full reason, and the key that clears it.
+void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                 const LoopSnapshot& snapshot);
+
+}  // namespace snake::view
