@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -19,6 +20,9 @@ namespace snake {
 namespace {
 
 constexpr auto kFrame = std::chrono::milliseconds(33);  // at most ~30 redraws per second
+// With nothing moving, the screen changes slowly (a clock, a temperature): 10 redraws a second
+// keep it current and keep an idle console cheap.
+constexpr auto kIdleFrame = std::chrono::milliseconds(100);
 constexpr int kEscDelayMs = 25;  // ncurses waits a full second after ESC by default
 
 /// Colour pairs, one per role, defined in one place.
@@ -80,11 +84,19 @@ class Screen {
   void draw(const TextCanvas& canvas) {
     int w = 0, h = 0;
     size(w, h);
+    // Only cells that changed since the last frame go to curses: most of the screen is the same
+    // from one frame to the next, and an idle console should cost next to nothing.
+    const bool full = last_.width() != canvas.width() || last_.height() != canvas.height();
+    if (full) erase();
     for (int y = 0; y < canvas.height() && y < h; ++y) {
       for (int x = 0; x < canvas.width() && x < w; ++x) {
         // The bottom-right cell scrolls some terminals: leave it.
         if (y == h - 1 && x == w - 1) continue;
         const TextCanvas::Cell& c = canvas.at(x, y);
+        if (!full) {
+          const TextCanvas::Cell& before = last_.at(x, y);
+          if (before.ch == c.ch && before.role == c.role) continue;
+        }
         wchar_t text[2] = {static_cast<wchar_t>(c.ch), L'\0'};
         cchar_t cell;
         short pair = 0;
@@ -94,6 +106,7 @@ class Screen {
       }
     }
     refresh();
+    last_ = canvas;
   }
 
  private:
@@ -130,6 +143,7 @@ class Screen {
   }
 
   bool colour_ = false;
+  TextCanvas last_{0, 0};  ///< what the terminal shows now
 };
 
 /// The chord name of a curses key, as keymaps write it; empty for keys no keymap can name.
@@ -351,9 +365,12 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
       }
       int w = 0, h = 0;
       screen.size(w, h);
-      screen.draw(render_console(info, snapshots->front(), history, ui, w, h));
+      const LoopSnapshot& shown = snapshots->front();
+      screen.draw(render_console(info, shown, history, ui, w, h));
       dirty = false;
-      next_frame = std::chrono::steady_clock::now() + kFrame;
+      const bool moving =
+          shown.state == MotionState::Running || shown.state == MotionState::Stopping;
+      next_frame = std::chrono::steady_clock::now() + (moving ? kFrame : kIdleFrame);
     }
   } catch (...) {
     loop.request_quit();
