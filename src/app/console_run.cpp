@@ -80,14 +80,9 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   LoopConfig loop_config;
   loop_config.rate_hz = config.rate_hz;
   ControlLoop loop(robot, std::move(gaits), bus, loop_config);
-  std::string error;
-  std::unique_ptr<Recorder> recorder =
-      open_recorder(loop, robot.module_count(), config.record, error);
-  if (!recorder) {
-    fmt::print(stderr, "snake-console: error: {}\n", error);
-    return 1;
-  }
-  loop.set_recorder(recorder.get());
+  const std::unique_ptr<Recorder> recorder =
+      attach_recorder(loop, robot.module_count(), config.record);
+  if (!recorder) return 1;
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.
   loop.start(0.0);

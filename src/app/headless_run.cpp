@@ -31,14 +31,9 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   loop_config.rate_hz = config.rate_hz;
   ControlLoop loop(robot, std::move(gaits), bus, loop_config);
 
-  std::string error;
-  std::unique_ptr<Recorder> recorder =
-      open_recorder(loop, robot.module_count(), config.record, error);
-  if (!recorder) {
-    fmt::print(stderr, "snake-console: error: {}\n", error);
-    return 1;
-  }
-  loop.set_recorder(recorder.get());
+  const std::unique_ptr<Recorder> recorder =
+      attach_recorder(loop, robot.module_count(), config.record);
+  if (!recorder) return 1;
 
   std::uint64_t events_seen = 0;
   const ScanReport scan = loop.start(0.0);
@@ -104,7 +99,9 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
     }
   }
   const MotionState final_state = loop.state();
-  const std::string reason(loop.reason());
+  // The reason matters when the run ended latched; otherwise it is only the last stop's.
+  const bool latched = final_state == MotionState::Fault || final_state == MotionState::EStop;
+  const std::string reason(latched ? loop.reason() : std::string_view());
   bus.close();
   const std::uint64_t written = recorder->close();
   const std::uint64_t lost = recorder->dropped();

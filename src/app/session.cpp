@@ -1,10 +1,11 @@
 #include "session.hpp"
 
+#include <fmt/core.h>
+
 namespace snake::app {
 
-std::unique_ptr<Recorder> open_recorder(const ControlLoop& loop, std::size_t modules,
-                                        const std::optional<std::string>& path,
-                                        std::string& error) {
+std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,
+                                          const std::optional<std::string>& path) {
   RecorderConfig rc;
   rc.path = path.value_or("");
   rc.modules = modules;
@@ -12,7 +13,14 @@ std::unique_ptr<Recorder> open_recorder(const ControlLoop& loop, std::size_t mod
     rc.gait_names.push_back(loop.gaits()[g].name);
     rc.param_names.push_back(loop.param_paths(g));
   }
-  return Recorder::open(rc, error);
+  std::string error;
+  std::unique_ptr<Recorder> recorder = Recorder::open(rc, error);
+  if (!recorder) {
+    fmt::print(stderr, "snake-console: error: {}\n", error);
+    return nullptr;
+  }
+  loop.set_recorder(recorder.get());
+  return recorder;
 }
 
 Command simple_command(ActionId id, std::string_view text) {

@@ -10,9 +10,10 @@
 
 namespace snake::app {
 
-/// The recorder of a run: the CSV at `path` if given, and always the flight recorder.
-std::unique_ptr<Recorder> open_recorder(const ControlLoop& loop, std::size_t modules,
-                                        const std::optional<std::string>& path, std::string& error);
+/// Opens the recorder of a run (the CSV at `path` if given, and always the flight recorder) and
+/// attaches it to `loop`. Null, with the reason printed, when it cannot.
+std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,
+                                          const std::optional<std::string>& path);
 
 /// What a run does first: preselect the gait, say the robot is on its side, then the script.
 std::vector<TimedCommand> opening_commands(const std::optional<std::string>& gait,

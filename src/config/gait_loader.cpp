@@ -252,20 +252,11 @@ class GaitReader {
 }  // namespace
 
 Loaded<GaitSpec> load_gait_text(std::string_view text, const std::string& path) {
-  Loaded<GaitSpec> out;
-  auto doc = config::parse_toml(text, path, out.diagnostics);
-  if (!doc) return out;
-  GaitReader reader(path, out.diagnostics);
-  out.value = reader.read(*doc);
-  config::sort_by_position(out.diagnostics);
-  return out;
+  return config::load_text_with<GaitSpec, GaitReader>(text, path);
 }
 
 Loaded<GaitSpec> load_gait_file(const std::string& path) {
-  Loaded<GaitSpec> out;
-  auto text = config::read_text_file(path, out.diagnostics);
-  if (!text) return out;
-  return load_gait_text(*text, path);
+  return config::load_file_with<GaitSpec>(path, load_gait_text);
 }
 
 const GaitSpec* GaitLibrary::find(std::string_view name) const {

@@ -155,20 +155,11 @@ class KeymapReader {
 }  // namespace
 
 Loaded<Keymap> load_keymap_text(std::string_view text, const std::string& path) {
-  Loaded<Keymap> out;
-  auto doc = config::parse_toml(text, path, out.diagnostics);
-  if (!doc) return out;
-  KeymapReader reader(path, out.diagnostics);
-  out.value = reader.read(*doc);
-  config::sort_by_position(out.diagnostics);
-  return out;
+  return config::load_text_with<Keymap, KeymapReader>(text, path);
 }
 
 Loaded<Keymap> load_keymap_file(const std::string& path) {
-  Loaded<Keymap> out;
-  auto text = config::read_text_file(path, out.diagnostics);
-  if (!text) return out;
-  return load_keymap_text(*text, path);
+  return config::load_file_with<Keymap>(path, load_keymap_text);
 }
 
 }  // namespace snake

@@ -163,10 +163,7 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
 }
 
 Loaded<RobotModel> load_robot_file(const std::string& path) {
-  Loaded<RobotModel> out;
-  auto text = config::read_text_file(path, out.diagnostics);
-  if (!text) return out;
-  return load_robot_text(*text, path);
+  return config::load_file_with<RobotModel>(path, load_robot_text);
 }
 
 }  // namespace snake

@@ -72,20 +72,11 @@ double Script::end_s() const {
 }
 
 Loaded<Script> load_script_text(std::string_view text, const std::string& path) {
-  Loaded<Script> out;
-  auto doc = config::parse_toml(text, path, out.diagnostics);
-  if (!doc) return out;
-  ScriptReader reader(path, out.diagnostics);
-  out.value = reader.read(*doc);
-  config::sort_by_position(out.diagnostics);
-  return out;
+  return config::load_text_with<Script, ScriptReader>(text, path);
 }
 
 Loaded<Script> load_script_file(const std::string& path) {
-  Loaded<Script> out;
-  auto text = config::read_text_file(path, out.diagnostics);
-  if (!text) return out;
-  return load_script_text(*text, path);
+  return config::load_file_with<Script>(path, load_script_text);
 }
 
 }  // namespace snake

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "snake/config/loaded.hpp"
 #include "snake/core/diagnostic.hpp"
 
 namespace snake::config {
@@ -85,5 +86,28 @@ class TableReader {
 
 /// Formats a number for messages without trailing zeros ("90", "0.5").
 std::string format_number(double value);
+
+/// The shape every loader shares: parse `text`, let `Reader(path, diagnostics).read(doc)` build
+/// the value, report problems in file order.
+template <class T, class Reader>
+Loaded<T> load_text_with(std::string_view text, const std::string& path) {
+  Loaded<T> out;
+  auto doc = parse_toml(text, path, out.diagnostics);
+  if (!doc) return out;
+  Reader reader(path, out.diagnostics);
+  out.value = reader.read(*doc);
+  sort_by_position(out.diagnostics);
+  return out;
+}
+
+/// Reads `path` and hands its text to `from_text`; a file that cannot be read is a diagnostic.
+template <class T>
+Loaded<T> load_file_with(const std::string& path,
+                         Loaded<T> (*from_text)(std::string_view, const std::string&)) {
+  Loaded<T> out;
+  auto text = read_text_file(path, out.diagnostics);
+  if (!text) return out;
+  return from_text(*text, path);
+}
 
 }  // namespace snake::config
