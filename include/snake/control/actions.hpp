@@ -49,7 +49,9 @@ enum class ActionId : std::uint8_t {
 };
 
 /// True for the ui.* actions, which only the console handles.
-constexpr bool is_ui_action(ActionId id) { return id >= ActionId::UiHelp; }
+constexpr bool is_ui_action(ActionId id) {
+  return id >= ActionId::UiHelp;
+}
 
 /// What arguments an action takes.
 enum class ActionArgs : std::uint8_t {

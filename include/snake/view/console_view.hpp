@@ -24,15 +24,15 @@ struct KeyHelp {
 /// What does not change while the console runs: built once at start-up.
 struct ConsoleInfo {
   const RobotModel* robot = nullptr;
-  std::vector<const GaitSpec*> gaits;                ///< the loop's gaits, in its order
+  std::vector<const GaitSpec*> gaits;                 ///< the loop's gaits, in its order
   std::vector<std::vector<std::string>> param_paths;  ///< per gait, in snapshot order
   std::vector<std::vector<ParamRange>> param_ranges;  ///< per gait, same order
-  std::string bus;        ///< "DRY RUN: 16 simulated servos" or "/dev/ttyUSB0 at 1000000 baud"
+  std::string bus;  ///< "DRY RUN: 16 simulated servos" or "/dev/ttyUSB0 at 1000000 baud"
   bool dry_run = true;
   std::string recording;  ///< the --record path, empty when not recording
   double target_rate_hz = 100.0;
   std::vector<KeyHelp> keys;  ///< the keymap, in file order
-  std::string footer;  ///< "? help  space STOP  a arm ..." from the keymap
+  std::string footer;         ///< "? help  space STOP  a arm ..." from the keymap
   bool ascii = false;  ///< draw with ASCII only (TERM=vt100, NO_COLOR terminals that lack UTF-8)
 };
 
@@ -82,8 +82,7 @@ void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo&
 void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const UiState& ui);
 void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
-                      const LoopSnapshot& snapshot, const ServoHistory& history,
-                      const UiState& ui);
+                      const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui);
 void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LoopSnapshot& snapshot);
