@@ -26,6 +26,14 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
+  cli.add_option("--stale-timeout", o.stale_timeout_ms,
+                 "ms: a servo's feedback older than this, with torque on, stops the robot")
+      ->check(CLI::Range(10.0, 2000.0))
+      ->capture_default_str();
+  cli.add_option("--input-lease", o.input_lease_ms,
+                 "ms: motion started by a held key stops this long after the last key repeat")
+      ->check(CLI::Range(50.0, 5000.0))
+      ->capture_default_str();
   cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
   cli.add_flag("--on-side", o.on_side,
                "the robot lies on its side: swap the roles of vertical and lateral modules");

@@ -62,7 +62,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
   info.bus = bus.describe();
   info.dry_run = bus.simulated();
   info.recording = config.record.value_or("");
-  info.target_rate_hz = config.rate_hz;
+  info.target_rate_hz = config.loop.rate_hz;
   for (const Binding& b : keymap.bindings) {
     info.keys.push_back({b.chord, b.action_text,
                          std::string(action_info(b.command.action).description),
@@ -77,9 +77,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
 int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                     const Keymap& keymap, const ConsoleRunConfig& config,
                     const std::atomic<bool>& keep_going) {
-  LoopConfig loop_config;
-  loop_config.rate_hz = config.rate_hz;
-  ControlLoop loop(robot, std::move(gaits), bus, loop_config);
+  ControlLoop loop(robot, std::move(gaits), bus, config.loop);
   const std::unique_ptr<Recorder> recorder =
       attach_recorder(loop, robot.module_count(), config.record);
   if (!recorder) return 1;

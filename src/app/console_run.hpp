@@ -12,7 +12,7 @@
 namespace snake::app {
 
 struct ConsoleRunConfig {
-  double rate_hz = 100.0;
+  LoopConfig loop;  ///< rate and watchdog limits
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;
   std::optional<std::string> gait;  ///< preselected

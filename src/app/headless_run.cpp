@@ -27,9 +27,7 @@ void print_new_events(const LoopSnapshot& s, std::uint64_t& seen) {
 
 int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                  const HeadlessRunConfig& config, const std::atomic<bool>& keep_going) {
-  LoopConfig loop_config;
-  loop_config.rate_hz = config.rate_hz;
-  ControlLoop loop(robot, std::move(gaits), bus, loop_config);
+  ControlLoop loop(robot, std::move(gaits), bus, config.loop);
 
   const std::unique_ptr<Recorder> recorder =
       attach_recorder(loop, robot.module_count(), config.record);
@@ -54,7 +52,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   loop.set_script(opening_commands(config.gait, config.orientation, script));
   const double end_s = config.duration_s.value_or(loop.script_end_s());
 
-  const double period_s = 1.0 / config.rate_hz;
+  const double period_s = 1.0 / config.loop.rate_hz;
   using Clock = std::chrono::steady_clock;
   const auto epoch = Clock::now();
   const auto period =
@@ -72,7 +70,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
     print_new_events(loop.last_snapshot(), events_seen);
   };
 
-  const auto main_ticks = static_cast<std::uint64_t>(std::llround(end_s * config.rate_hz));
+  const auto main_ticks = static_cast<std::uint64_t>(std::llround(end_s * config.loop.rate_hz));
   bool interrupted = false;
   while (k < main_ticks && !loop.quit_requested()) {
     if (!keep_going.load(std::memory_order_acquire)) {
@@ -88,7 +86,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   } else {
     // The end of the run: ramp the gait to rest, then disarm.
     loop.submit(simple_command(ActionId::MotionStop));
-    for (int i = 0; i < 5 * static_cast<int>(config.rate_hz) &&
+    for (int i = 0; i < 5 * static_cast<int>(config.loop.rate_hz) &&
                     (loop.state() == MotionState::Running || loop.state() == MotionState::Stopping);
          ++i) {
       step();
@@ -106,8 +104,8 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   const std::uint64_t written = recorder->close();
   const std::uint64_t lost = recorder->dropped();
 
-  fmt::print(stderr, "{} ticks at {:g} Hz on {}; ended {}{}{}{}{}\n", loop.ticks(), config.rate_hz,
-             bus.describe(), motion_state_name(final_state),
+  fmt::print(stderr, "{} ticks at {:g} Hz on {}; ended {}{}{}{}{}\n", loop.ticks(),
+             config.loop.rate_hz, bus.describe(), motion_state_name(final_state),
              reason.empty() ? "" : fmt::format(" ({})", reason),
              interrupted ? " after a signal" : "",
              config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "",

@@ -15,7 +15,7 @@ namespace snake::app {
 struct HeadlessRunConfig {
   /// Run length; without it a scripted run ends with its script.
   std::optional<double> duration_s;
-  double rate_hz = 100.0;
+  LoopConfig loop;    ///< rate and watchdog limits
   bool fast = false;  ///< skip the real-time sleeps (dry run only)
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path

@@ -219,7 +219,9 @@ int run(const app::Options& o) {
   const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o);
 
   app::HeadlessRunConfig config;
-  config.rate_hz = o.rate_hz;
+  config.loop.rate_hz = o.rate_hz;
+  config.loop.stale_timeout_s = o.stale_timeout_ms / 1e3;
+  config.loop.input_lease_s = o.input_lease_ms / 1e3;
   config.fast = o.fast;
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
@@ -235,7 +237,7 @@ int run(const app::Options& o) {
   }
 
   app::ConsoleRunConfig console;
-  console.rate_hz = o.rate_hz;
+  console.loop = config.loop;
   console.orientation = config.orientation;
   console.record = o.record;
   console.gait = o.gait;

@@ -16,6 +16,8 @@ struct Options {
   bool headless = false;
   std::optional<double> duration_s;
   double rate_hz = 100.0;
+  double stale_timeout_ms = 100.0;  ///< feedback older than this, with torque on, is a fault
+  double input_lease_ms = 300.0;    ///< held motion stops this long after the last repeat
   bool fast = false;
   bool on_side = false;  ///< the robot has rolled onto its side
   std::optional<std::string> record;

@@ -111,6 +111,13 @@ stale_rows_changed=$(paste -d' ' <(column stale_4 lossy.csv) <(column present_de
   awk '$1 == 1 && $2 != previous { changed++ } { previous = $2 } END { print changed + 0 }')
 check "stale readings keep the last good value" test "$stale_rows_changed" -eq 0
 
+# The feedback watchdog is configurable: on a lossy bus a 10 ms limit trips where 100 ms does not.
+run --headless --gait sidewinding --duration 2 --fast --sim-drop 0.15 --seed 2
+check "a lossy bus within the default watchdog ends normally" test "$status" -eq 0
+run --headless --gait sidewinding --duration 2 --fast --sim-drop 0.15 --seed 2 --stale-timeout 10
+check "a 10 ms watchdog on the same bus ends latched in fault (status 3)" test "$status" -eq 3
+check "the fault names the servo" contains "$err" "no feedback from servo id"
+
 # --fast changes the pace, never the result.
 run --headless --gait rolling --duration 0.3 --record real.csv
 run --headless --gait rolling --duration 0.3 --record fast.csv --fast
