@@ -83,6 +83,7 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   if (!recorder) return 1;
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.
+  for (const std::string& w : config.warnings) loop.note(EventKind::Warning, w);
   loop.start(0.0);
   loop.set_script(opening_commands(config.gait, config.orientation, config.script));
 

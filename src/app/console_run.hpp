@@ -17,6 +17,7 @@ struct ConsoleRunConfig {
   std::optional<std::string> record;
   std::optional<std::string> gait;  ///< preselected
   std::vector<TimedCommand> script;
+  std::vector<std::string> warnings;  ///< start-up findings for the log
 };
 
 /// The interactive console: the start-up self-test, then the control loop on its thread and the

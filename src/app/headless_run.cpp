@@ -34,6 +34,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   if (!recorder) return 1;
 
   std::uint64_t events_seen = 0;
+  for (const std::string& w : config.warnings) loop.note(EventKind::Warning, w);
   const ScanReport scan = loop.start(0.0);
   print_new_events(loop.last_snapshot(), events_seen);
   if (!scan.all_found()) {

@@ -22,6 +22,7 @@ struct HeadlessRunConfig {
   /// The gait to select first; with no script, it is armed and started at once.
   std::optional<std::string> gait;
   std::vector<TimedCommand> script;
+  std::vector<std::string> warnings;  ///< start-up findings for the log
 };
 
 /// Exit status of a run that ended latched in Fault or EStop (the run itself worked).

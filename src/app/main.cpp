@@ -128,7 +128,6 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
   if (o.port) {
     const std::string port = *o.port;
     const int baud = o.baud.value_or(robot.baud);
-    if (auto warning = latency_warning(port)) fmt::print(stderr, "bus: warning: {}\n", *warning);
     DynamixelBusOptions options;
     options.fix_return_delay = o.fix_return_delay;
     const auto start = std::chrono::steady_clock::now();
@@ -217,6 +216,12 @@ int run(const app::Options& o) {
   }
   if (o.baud) robot.value->baud = *o.baud;
   const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o);
+  // Findings about the adapter go to the log with the scan's (an FTDI latency timer of 16 ms
+  // caps the loop near 60 Hz).
+  std::vector<std::string> notes;
+  if (o.port) {
+    if (auto warning = latency_warning(*o.port)) notes.push_back(*warning);
+  }
 
   app::HeadlessRunConfig config;
   config.loop.rate_hz = o.rate_hz;
@@ -226,6 +231,7 @@ int run(const app::Options& o) {
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
   config.script = script;
+  config.warnings = notes;
   // With a script, --gait only preselects; without one, the run plays that gait.
   config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
   if (config.gait->empty()) config.gait.reset();
@@ -242,6 +248,7 @@ int run(const app::Options& o) {
   console.record = o.record;
   console.gait = o.gait;
   console.script = script;
+  console.warnings = notes;
   return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
                               g_keep_going);
 }

@@ -133,6 +133,10 @@ void ControlLoop::event(EventKind kind, double now_s, const char* format, ...) {
   if (recorder_ != nullptr) recorder_->record_event(e);
 }
 
+void ControlLoop::note(EventKind kind, std::string_view text, double now_s) {
+  event(kind, now_s, "%.*s", static_cast<int>(text.size()), text.data());
+}
+
 ScanReport ControlLoop::start(double now_s) {
   start_s_ = now_s;
   started_ = true;

@@ -132,6 +132,10 @@ class ControlLoop {
   /// Opens the bus and reads it once: the start-up self-test. Observe-only afterwards.
   ScanReport start(double now_s);
 
+  /// Adds a line to the log and the recording (start-up findings from outside the loop, such as
+  /// the USB adapter's latency). Control thread only, or before run().
+  void note(EventKind kind, std::string_view text, double now_s = 0.0);
+
   /// One control tick at time `now_s` (seconds, monotonic) with period `period_s`. `late_s` is
   /// how late the tick started (for the record).
   void tick(double now_s, double period_s, double late_s = 0.0);
