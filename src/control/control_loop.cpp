@@ -702,6 +702,16 @@ void ControlLoop::publish(double now_s, double late_s) {
   s.measured_rate_hz = measured_rate_hz_;
   s.overruns = overruns_;
   s.bus = bus_.health();
+  // Rates over about a second: what the bus is doing now, not since start.
+  const std::uint64_t errors = s.bus.timeouts + s.bus.crc_errors + s.bus.faults;
+  const double window = now_s - bus_window_start_s_;
+  if (window >= 1.0) {
+    s.bus_replies_per_s = static_cast<double>(s.bus.replies - bus_replies_at_window_) / window;
+    s.bus_errors_per_s = static_cast<double>(errors - bus_errors_at_window_) / window;
+    bus_window_start_s_ = now_s;
+    bus_replies_at_window_ = s.bus.replies;
+    bus_errors_at_window_ = errors;
+  }
   snapshots_.back() = s;
   snapshots_.publish();
 

@@ -191,17 +191,17 @@ void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   if (!b.connected) {
     pieces.push_back(piece(Role::Fault, {{"bus", "DOWN"}}));
   } else {
-    const std::uint64_t errors = b.timeouts + b.crc_errors + b.faults;
+    // Rates over the last second say how the bus is now; the totals since start follow.
     auto count = [](std::uint64_t v) { return integer(static_cast<long long>(v)); };
-    std::string counts = view::cat({count(b.timeouts), " timeouts ", count(b.crc_errors), " crc"});
-    if (b.faults > 0) counts += view::cat({" ", count(b.faults), " faults"});
-    const std::string brief = view::cat({count(b.timeouts), " to ", count(b.crc_errors), " crc"});
-    const std::string total = errors == 0 ? "ok" : view::cat({count(errors), " err"});
-    pieces.push_back(piece(errors > 0 ? Role::Warn : Role::Ok,
-                           {{"bus", view::cat({count(b.replies), " replies ", counts})},
-                            {"bus", counts},
-                            {"bus", brief},
-                            {"bus", total}}));
+    auto rate = [](double v) { return integer(static_cast<long long>(std::llround(v))); };
+    const std::string now = view::cat({rate(s.bus_errors_per_s), " err/s"});
+    std::string totals = view::cat({count(b.timeouts), " timeouts ", count(b.crc_errors), " crc"});
+    if (b.faults > 0) totals += view::cat({" ", count(b.faults), " faults"});
+    pieces.push_back(piece(
+        s.bus_errors_per_s > 0.0 ? Role::Warn : Role::Ok,
+        {{"bus", view::cat({rate(s.bus_replies_per_s), " replies/s ", now, " (", totals, ")"})},
+         {"bus", view::cat({now, " (", totals, ")"})},
+         {"bus", now}}));
   }
 
   const double period_s = info.target_rate_hz > 0.0 ? 1.0 / info.target_rate_hz : 0.01;

@@ -65,7 +65,16 @@ class Console {
           if (!opened) error = opened.error.message;
           return std::move(opened.transport);
         },
-        [start] { return std::chrono::duration<double>(Clock::now() - start).count(); });
+        [start] { return std::chrono::duration<double>(Clock::now() - start).count(); },
+        relaxed_timing());
+  }
+
+  /// A generous reply margin: these tests check what the bus does, and a test machine busy with
+  /// other tests can deliver a reply a few milliseconds late (the benchmark measures timing).
+  static DynamixelBusOptions relaxed_timing() {
+    DynamixelBusOptions options;
+    options.reply_margin_s = 0.02;
+    return options;
   }
 
   DynamixelBus& bus() { return *bus_; }

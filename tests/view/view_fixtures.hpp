@@ -187,6 +187,7 @@ inline LoopSnapshot sidewinding_snapshot(const ViewRig& rig, double t = 1.18) {
   s.bus.connected = true;
   s.bus.transactions = 2468;
   s.bus.replies = 19744;
+  s.bus_replies_per_s = 1600.0;  // 16 servos at 100 Hz
   add_event(s, 0.0, EventKind::Info, "DRY RUN: 16 simulated servos: observing only until armed");
   add_event(s, 4.1, EventKind::Action, "armed: holding the present pose");
   add_event(s, 5.2, EventKind::Action, "start sidewinding (while held)");

@@ -91,6 +91,8 @@ struct LoopSnapshot {
   double jitter_p50_s = 0.0, jitter_p99_s = 0.0, jitter_max_s = 0.0;
   std::uint64_t overruns = 0;
   BusHealth bus;
+  double bus_replies_per_s = 0.0;  ///< over the last second
+  double bus_errors_per_s = 0.0;   ///< timeouts, CRC errors and faults over the last second
 
   /// The newest events, oldest first; event_count counts all since start.
   std::array<ControlEvent, kEvents> events{};
@@ -240,6 +242,9 @@ class ControlLoop {
   std::size_t late_count_ = 0;
   double measured_rate_hz_ = 0.0;
   double mean_interval_s_ = 0.0;
+  double bus_window_start_s_ = 0.0;
+  std::uint64_t bus_replies_at_window_ = 0;
+  std::uint64_t bus_errors_at_window_ = 0;
   double last_tick_s_ = -1.0;
 };
 
