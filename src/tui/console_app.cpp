@@ -344,9 +344,11 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
     bool dirty = true;
     while (keep_going.load(std::memory_order_acquire) && !loop.quit_requested()) {
       const auto now = std::chrono::steady_clock::now();
-      const auto wait =
-          next_frame > now ? std::chrono::duration_cast<std::chrono::milliseconds>(next_frame - now)
-                           : std::chrono::milliseconds(0);
+      // Rounded up: rounding down would poll without waiting through the last millisecond of
+      // every frame, a busy loop.
+      const auto wait = next_frame > now
+                            ? std::chrono::ceil<std::chrono::milliseconds>(next_frame - now)
+                            : std::chrono::milliseconds(0);
       const int key = screen.key(wait);
       if (key == KEY_RESIZE) {
         dirty = true;  // ncurses handles SIGWINCH itself; we only redraw at the new size

@@ -20,3 +20,9 @@ target_compile_definitions(control_tick_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_
 # Exported symbols, so that CONTROL_TICK_BENCH_TRACE's call stacks have names.
 set_target_properties(control_tick_bench PROPERTIES ENABLE_EXPORTS ON)
 add_test(NAME "bench: control tick benchmark runs" COMMAND control_tick_bench 50 0.05 16 64)
+
+# The console screen's render cost (pure views, no curses).
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE snake_view snake_warnings)
+target_compile_definitions(render_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
+add_test(NAME "bench: render benchmark runs" COMMAND render_bench 3)
