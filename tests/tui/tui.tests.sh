@@ -20,6 +20,7 @@ check() {
   if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
 }
 screen() { tmux_ capture-pane -p -t console; }
+contains() { [[ "$1" == *"$2"* ]]; }
 # wait_for TEXT [SECONDS]: until the screen shows TEXT.
 wait_for() {
   local deadline=$((SECONDS + ${2:-10}))
@@ -110,6 +111,24 @@ check "resize storm: exits cleanly" exited
 check "resize storm: status 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
 overruns=$(tail -n 1 "$work/storm.csv" | cut -d, -f10)
 check "resize storm: no control overruns" test "${overruns:-1}" -eq 0
+
+# Signals while running: the stop frame, every tick recorded, the terminal restored.
+for sig in INT TERM HUP; do
+  rm -f "$work/status"
+  start 100 30 --record "$work/sig_$sig.csv"
+  wait_for "DISARMED" >/dev/null
+  tmux_ send-keys -t console a s
+  wait_for "RUNNING" >/dev/null
+  # The console is the pane's shell's child: signal that process only.
+  pane=$(tmux_ display-message -p -t console '#{pane_pid}')
+  pkill -"$sig" -P "$pane" -x snake-console
+  check "SIG$sig: the console exits 0" exited
+  check "SIG$sig: status 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
+  ticks=$(grep -o '[0-9]* ticks;' "$work/stderr" | grep -o '[0-9]*')
+  check "SIG$sig: every tick is recorded" test "$(($(wc -l < "$work/sig_$sig.csv") - 1))" -eq "${ticks:-0}"
+  check "SIG$sig: the last tick is the stop" contains "$(tail -n 1 "$work/sig_$sig.csv")" ",estop,"
+  check "SIG$sig: the terminal is restored" test "$(screen | grep -c 'DRY RUN')" -eq 0
+done
 
 # A tiny terminal gets a clear message, not garbage; growing it brings the console back.
 rm -f "$work/status"
