@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "snake/core/did_you_mean.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "toml_reader.hpp"
 
@@ -204,7 +205,7 @@ class GaitReader {
         for (const ParamRef& p : gait_params(gait)) names.push_back(p.path);
         std::string message =
             "[tuning] names '" + path + "', which is not a parameter of this gait";
-        if (auto s = config::did_you_mean(path, names)) message += " (did you mean '" + *s + "'?)";
+        if (auto s = did_you_mean(path, names)) message += " (did you mean '" + *s + "'?)";
         error_at(node, message);
         continue;
       }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command_reader.hpp"
+#include "snake/core/did_you_mean.hpp"
 #include "toml_reader.hpp"
 
 namespace snake {
@@ -42,7 +43,7 @@ std::optional<std::string> suggest_chord(const std::string& written) {
       "f4",    "f5",    "f6",  "f7",   "f8",        "f9",     "f10",    "f11",  "f12"};
   // Short names are a typo away from each other ("f1", "up"): only suggest for longer words.
   if (lower.size() < 4) return std::nullopt;
-  auto suggestion = config::did_you_mean(lower, names);
+  auto suggestion = did_you_mean(lower, names);
   if (suggestion && !normalise_chord(*suggestion)) return std::nullopt;
   return suggestion;
 }

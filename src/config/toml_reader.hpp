@@ -32,10 +32,6 @@ struct Position {
 };
 Position position_of(const toml::node& node);
 
-/// The closest of `candidates` to `word` by edit distance, if it is close enough to be a typo.
-std::optional<std::string> did_you_mean(std::string_view word,
-                                        const std::vector<std::string>& candidates);
-
 /// Reads the keys of one table with strict checking: each accessor records the key as known,
 /// type and range errors become diagnostics at the value, and finish() reports every key that no
 /// accessor asked for as unknown (with a suggestion). Problems are collected, never thrown.

@@ -1,5 +1,7 @@
 #include "snake/control/actions.hpp"
 
+#include "snake/core/did_you_mean.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -91,35 +93,10 @@ static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's 
 constexpr int kMaxServoId = 252;
 constexpr std::size_t kMaxText = Command::kTextCapacity - 1;
 
-// A copy of config's did_you_mean: control must not depend on config.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::optional<std::string_view> closest_action(std::string_view word) {
-  std::optional<std::string_view> best;
-  std::size_t best_distance = 0;
-  for (const ActionInfo& a : kActions) {
-    const std::size_t d = edit_distance(word, a.name);
-    if (!best || d < best_distance) {
-      best = a.name;
-      best_distance = d;
-    }
-  }
-  // A typo changes a few characters; beyond a third of the word it is another word.
-  if (best && best_distance <= std::max<std::size_t>(2, word.size() / 3)) return best;
-  return std::nullopt;
+std::optional<std::string> closest_action(std::string_view word) {
+  std::vector<std::string> names;
+  for (const ActionInfo& a : kActions) names.emplace_back(a.name);
+  return did_you_mean(word, names);
 }
 
 /// "'gait.set' " as messages about an action start.

@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "diagnostic_text.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 
 using namespace snake;
+using namespace snake::testing;
 
 namespace {
 
@@ -68,34 +70,13 @@ zero_offset_deg = 0.0
 direction = 1
 )";
 
-/// `base` with the first occurrence of `from` replaced by `to`.
-std::string edit(const std::string& base, const std::string& from, const std::string& to) {
-  const auto at = base.find(from);
-  REQUIRE(at != std::string::npos);
-  std::string out = base;
-  out.replace(at, from.size(), to);
-  return out;
+Errors gait_errors(const std::string& text) {
+  return errors_of(load_gait_text(text, "g.toml"));
 }
 
-std::vector<std::string> messages(const Diagnostics& diags) {
-  std::vector<std::string> out;
-  for (const Diagnostic& d : diags) out.push_back(format_diagnostic(d));
-  return out;
+Errors robot_errors(const std::string& text) {
+  return errors_of(load_robot_text(text, "r.toml"));
 }
-
-std::vector<std::string> gait_errors(const std::string& text) {
-  const Loaded<GaitSpec> g = load_gait_text(text, "g.toml");
-  CHECK_FALSE(g.value.has_value());
-  return messages(g.diagnostics);
-}
-
-std::vector<std::string> robot_errors(const std::string& text) {
-  const Loaded<RobotModel> r = load_robot_text(text, "r.toml");
-  CHECK_FALSE(r.value.has_value());
-  return messages(r.diagnostics);
-}
-
-using Errors = std::vector<std::string>;
 
 }  // namespace
 

@@ -7,9 +7,11 @@
 
 #include <map>
 
+#include "diagnostic_text.hpp"
 #include "snake/config/file_check.hpp"
 
 using namespace snake;
+using namespace snake::testing;
 
 namespace {
 
@@ -51,23 +53,8 @@ const std::string kKeyList =
     "keys are single characters, space, enter, tab, esc, backspace, delete, insert, home, end, "
     "pgup, pgdn, up, down, left, right, f1..f12, ctrl+LETTER";
 
-using Errors = std::vector<std::string>;
-
-/// `base` with the first occurrence of `from` replaced by `to`.
-std::string edit(const std::string& base, const std::string& from, const std::string& to) {
-  const auto at = base.find(from);
-  REQUIRE(at != std::string::npos);
-  std::string out = base;
-  out.replace(at, from.size(), to);
-  return out;
-}
-
 Errors keymap_errors(const std::string& text) {
-  const Loaded<Keymap> k = load_keymap_text(text, "k.toml");
-  CHECK_FALSE(k.value.has_value());
-  Errors out;
-  for (const Diagnostic& d : k.diagnostics) out.push_back(format_diagnostic(d));
-  return out;
+  return errors_of(load_keymap_text(text, "k.toml"));
 }
 
 Keymap shipped(const std::string& name) {

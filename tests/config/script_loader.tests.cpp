@@ -5,9 +5,11 @@
 
 #include <catch2/catch.hpp>
 
+#include "diagnostic_text.hpp"
 #include "snake/config/file_check.hpp"
 
 using namespace snake;
+using namespace snake::testing;
 
 namespace {
 
@@ -33,23 +35,8 @@ at_s = 10
 action = "motion.stop"
 )";
 
-using Errors = std::vector<std::string>;
-
-/// `base` with the first occurrence of `from` replaced by `to`.
-std::string edit(const std::string& base, const std::string& from, const std::string& to) {
-  const auto at = base.find(from);
-  REQUIRE(at != std::string::npos);
-  std::string out = base;
-  out.replace(at, from.size(), to);
-  return out;
-}
-
 Errors script_errors(const std::string& text) {
-  const Loaded<Script> s = load_script_text(text, "s.toml");
-  CHECK_FALSE(s.value.has_value());
-  Errors out;
-  for (const Diagnostic& d : s.diagnostics) out.push_back(format_diagnostic(d));
-  return out;
+  return errors_of(load_script_text(text, "s.toml"));
 }
 
 }  // namespace
