@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,13 @@ struct ServoFeedback {
   /// ones, kept, never zeroed. Also true before the first successful read.
   bool stale = true;
   bool ever_read = false;
+  /// Torque Enable as the bus last set it: set_torque() sets it for all, a REBOOT clears it for
+  /// that servo (the firmware comes back with torque off).
+  bool torque_enabled = false;
+  /// The last reading was outside what the servo can physically report (a corrupted reply, a
+  /// wrong model): the values above are not trusted, the servo counts as faulty and arming is
+  /// refused until a good reading replaces it.
+  bool implausible = false;
   double last_ok_s = -1.0;  ///< bus time of the last successful read (seconds)
 
   std::uint32_t timeouts = 0;    ///< reads that got no reply in time
@@ -59,6 +67,14 @@ struct ScanReport {
   std::size_t servos_found = 0;
 
   bool all_found() const { return servos_found == servos_expected; }
+  /// Error findings (a missing or duplicated id, a wrong model, an impossible reading) make
+  /// holding the present pose unsafe: the loop refuses to arm while any stands.
+  bool blocks_arming() const {
+    for (const Finding& f : findings) {
+      if (f.level == Finding::Level::Error) return true;
+    }
+    return false;
+  }
   void info(std::string m) { findings.push_back({Finding::Level::Info, std::move(m)}); }
   void warning(std::string m) { findings.push_back({Finding::Level::Warning, std::move(m)}); }
   void error(std::string m) { findings.push_back({Finding::Level::Error, std::move(m)}); }
@@ -105,11 +121,50 @@ class ServoBus {
   virtual std::span<const ServoFeedback> feedback() const = 0;
 
   /// Reboots one module's servo (clears latched hardware errors; torque comes back off).
+  /// Blocking (up to seconds): for tools and tests, never the control tick, which uses
+  /// start_reboot() and step_reboot().
   virtual BusResult reboot(std::size_t module) = 0;
 
+  /// Starts rebooting one module's servo without waiting for it. False (with `why`) when another
+  /// reboot is under way or the module does not exist.
+  virtual bool start_reboot(std::size_t module, double now_s, std::string& why) {
+    (void)now_s;
+    if (pending_reboot_) {
+      why = "another servo is rebooting";
+      return false;
+    }
+    reboot_result_ = reboot(module);
+    pending_reboot_ = true;
+    return true;
+  }
+  /// Advances the reboot under way by a bounded step (at most one short transaction) and returns
+  /// its result once it is over (settings re-applied, goal = present, torque off); nothing while
+  /// it is still under way or when none is. Called once per tick.
+  virtual std::optional<BusResult> step_reboot(double now_s) {
+    (void)now_s;
+    if (!pending_reboot_) return std::nullopt;
+    pending_reboot_ = false;
+    return reboot_result_;
+  }
+  /// The module whose reboot is under way, if any.
+  virtual std::optional<std::size_t> rebooting() const { return std::nullopt; }
+
+  /// Sets every servo's Bus Watchdog (address 98): the firmware stops a servo whose bus has been
+  /// quiet for `timeout_s` (rounded up to its 20 ms units), so that a dead console stops the
+  /// robot. 0 turns it off (and clears a watchdog stop). Set while armed, cleared on disarm.
+  virtual BusResult set_bus_watchdog(double timeout_s) {
+    (void)timeout_s;
+    return {BusStatus::Partial, "this bus has no Bus Watchdog"};
+  }
+
   /// Tries to re-open a bus that faulted (adapter unplugged). Cheap to call every tick: it only
-  /// retries every so often. Returns true once the bus is usable again.
+  /// retries every so often, and each call does a bounded amount of work (one open attempt or
+  /// one short transaction of the re-scan). Returns true once the bus is usable again; the
+  /// re-scan's findings are then in last_scan().
   virtual bool try_reconnect(double now_s) = 0;
+
+  /// The findings of the latest open() or completed reconnect.
+  virtual const ScanReport& last_scan() const { return no_scan_; }
 
   virtual void close() = 0;
 
@@ -118,6 +173,13 @@ class ServoBus {
   /// What the operator sees in the status bar: "DRY RUN: 16 simulated servos" or the port.
   virtual std::string describe() const = 0;
   virtual bool simulated() const = 0;
+
+ private:
+  // State of the default (blocking) start_reboot()/step_reboot(); buses that reboot in steps
+  // override both.
+  bool pending_reboot_ = false;
+  BusResult reboot_result_;
+  ScanReport no_scan_;
 };
 
 }  // namespace snake
