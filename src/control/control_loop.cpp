@@ -69,9 +69,10 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
   // allocates nothing. The vector never grows again: ParamRef pointers stay valid.
   runtime_.reserve(file_gaits_.size());
   for (const GaitSpec& g : file_gaits_) {
-    runtime_.push_back(GaitRuntime{g, {}, {}, {}});
+    runtime_.push_back(GaitRuntime{g, {}, {}, {}, {}});
     GaitRuntime& rt = runtime_.back();
     rt.params = gait_params(rt.working);
+    rt.phase.reset(rt.working);
     for (const ParamRef& p : rt.params) {
       rt.paths.push_back(p.path);
       rt.targets.push_back(*p.value);
@@ -330,6 +331,8 @@ void ControlLoop::handle(const Command& c, double now_s) {
       }
       if (next == gait_) break;
       gait_ = next;
+      // Sized in the constructor: a reset for the same gait reuses its storage.
+      gait().phase.reset(gait().working, clock_.time_s());
       if (state_ == MotionState::Running || state_ == MotionState::Stopping) {
         begin_blend(now_s, transition_s());
       }
@@ -552,8 +555,8 @@ void ControlLoop::compute_targets(double now_s, double period_s) {
     if (state_ == MotionState::Stopping) {
       motion_scale_ = std::max(0.0, motion_scale_ - period_s / config_.stop_ramp_s);
     }
-    clock_.advance(period_s * motion_scale_);
-    sampler_.sample(rt.working, clock_.time_s(), orientation_, frame_, derate_);
+    rt.phase.advance(rt.working, clock_.advance(period_s * motion_scale_));
+    sampler_.sample(rt.working, rt.phase, orientation_, frame_, derate_);
     std::copy(frame_.desired_deg.begin(), frame_.desired_deg.end(), target_.begin());
   } else if (state_ == MotionState::Armed && homing_) {
     std::fill(target_.begin(), target_.end(), 0.0);
@@ -672,8 +675,7 @@ void ControlLoop::publish(double now_s, double late_s) {
   s.reason = reason_;
   s.gait = gait_;
   s.gait_time_s = clock_.time_s();
-  const double temporal = rt.working.axis(Axis::Vertical).base.temporal_freq_deg_s;
-  s.gait_phase_deg = std::fmod(std::fmod(temporal * clock_.time_s(), 360.0) + 360.0, 360.0);
+  s.gait_phase_deg = rt.phase.head_phase_deg();
   s.speed = clock_.speed();
   s.direction = clock_.direction();
   s.on_side = orientation_ == Orientation::OnSide;

@@ -1,56 +1,27 @@
+// Turns a gait and its integrated wave phases into every module's joint angle.
 #include "snake/gait/gait_sampler.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "snake/core/angles.hpp"
+#include "wave_terms.hpp"
 
 namespace snake {
 namespace {
 
-/// The scalar keys of one axis wave after a segment's overrides and negations.
-using WaveValues = std::array<double, kWaveKeyCount>;
+using gait_detail::lerp;
+using gait_detail::value;
+using gait_detail::WaveValues;
 
-double value(const WaveValues& v, WaveKey key) {
-  return v[static_cast<std::size_t>(key)];
+double sine(double amplitude_deg, double spatial_deg, double phase_acc_deg, double phase_deg,
+            double n) {
+  return amplitude_deg * std::sin(deg_to_rad(spatial_deg * n + phase_acc_deg + phase_deg));
 }
 
-WaveValues effective_values(const AxisWave& base, const AxisOverride* ov) {
-  WaveValues v{};
-  for (std::size_t k = 0; k < kWaveKeyCount; ++k) {
-    v[k] = base.field(static_cast<WaveKey>(k));
-    if (ov == nullptr) continue;
-    if (ov->value[k]) v[k] = *ov->value[k];
-    if (ov->negate[k]) v[k] = -v[k];
-  }
-  return v;
-}
-
-double lerp(double a, double b, double s) {
-  return a + (b - a) * s;
-}
-
-double sine(double amplitude_deg, double spatial_deg, double temporal_deg_s, double phase_deg,
-            double n, double t) {
-  return amplitude_deg * std::sin(deg_to_rad(spatial_deg * n + temporal_deg_s * t + phase_deg));
-}
-
-/// Which segment module n belongs to: 0 for none, k + 1 for segments[k] (the last that matches).
-std::size_t segment_slot(const GaitSpec& gait, std::size_t n, std::size_t count) {
-  const double centre = (static_cast<double>(n) + 0.5) / static_cast<double>(count);
-  std::size_t slot = 0;
-  const std::size_t segs = std::min(gait.segments.size(), kMaxSegments);
-  for (std::size_t k = 0; k < segs; ++k) {
-    if (gait.segments[k].contains(centre)) slot = k + 1;
-  }
-  return slot;
-}
-
-/// Where the corner bend is along the body, in modules, at gait time t.
-double corner_position(const CornerBend& bend, const GaitSpec& gait, double t,
-                       std::size_t modules) {
-  const double cycles = gait.axis(Axis::Vertical).base.temporal_freq_deg_s * t / 360.0;
-  double p = bend.start_module + bend.modules_per_cycle * cycles;
+/// Where the corner bend is along the body, in modules, after travelling `travel` modules.
+double corner_position(const CornerBend& bend, double travel, std::size_t modules) {
+  double p = bend.start_module + travel;
   if (bend.repeat) {
     // Off the tail by the bend's half-width, then in again at the head.
     const double span = static_cast<double>(modules) + 2.0;
@@ -64,17 +35,22 @@ double corner_position(const CornerBend& bend, const GaitSpec& gait, double t,
 struct AxisEvaluation {
   WaveValues values{};
   const AxisWave* base = nullptr;
+  double base_phase_deg = 0.0;  ///< the base sine's integrated phase
+  std::size_t slot = 0;
+  Axis axis = Axis::Vertical;
 };
 
-double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::size_t n,
-                std::size_t count, double t, double corner_p, double amplitude_factor) {
+double evaluate(const AxisEvaluation& e, const GaitSpec& gait, const WavePhase& phase,
+                std::size_t n, std::size_t count, double corner_p, double amplitude_factor) {
   const WaveValues& v = e.values;
   const double nd = static_cast<double>(n);
-  const double s = count > 1 ? nd / static_cast<double>(count - 1) : 0.0;
+  const double s = gait_detail::body_fraction(n, count);
   double waves = sine(value(v, WaveKey::Amplitude), value(v, WaveKey::SpatialFreq),
-                      value(v, WaveKey::TemporalFreq), value(v, WaveKey::Phase), nd, t);
-  for (const SineComponent& c : e.base->extra) {
-    waves += sine(c.amplitude_deg, c.spatial_freq_deg, c.temporal_freq_deg_s, c.phase_deg, nd, t);
+                      e.base_phase_deg, value(v, WaveKey::Phase), nd);
+  for (std::size_t c = 0; c < e.base->extra.size(); ++c) {
+    const SineComponent& x = e.base->extra[c];
+    waves += sine(x.amplitude_deg, x.spatial_freq_deg, phase.phase_deg(e.slot, e.axis, c + 1),
+                  x.phase_deg, nd);
   }
   const double amplitude_scale =
       lerp(value(v, WaveKey::AmplitudeScaleHead), value(v, WaveKey::AmplitudeScaleTail), s);
@@ -83,7 +59,7 @@ double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::s
   double angle =
       value(v, WaveKey::Offset) * offset_scale + amplitude_factor * amplitude_scale * waves;
 
-  if (axis == Axis::Lateral && gait.corner_bend) {
+  if (e.axis == Axis::Lateral && gait.corner_bend) {
     // Triangular share of half-width 2 modules: the bend passes from one lateral module to the
     // next (n to n + 2) gradually instead of jumping.
     const double share = std::max(0.0, 1.0 - std::abs(corner_p - nd) / 2.0);
@@ -92,47 +68,56 @@ double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::s
   return angle;
 }
 
-AxisEvaluation evaluation_for(const GaitSpec& gait, std::size_t slot, Axis axis) {
-  const AxisWave& base = gait.axis(axis);
-  const AxisOverride* ov =
-      slot == 0 ? nullptr : &gait.segments[slot - 1].axes[static_cast<std::size_t>(axis)];
-  return {effective_values(base, ov), &base};
+AxisEvaluation evaluation_for(const GaitSpec& gait, const WavePhase& phase, std::size_t slot,
+                              Axis axis) {
+  AxisEvaluation e;
+  e.values = gait_detail::slot_values(gait, slot, axis);
+  e.base = &gait.axis(axis);
+  e.base_phase_deg = phase.phase_deg(slot, axis, 0);
+  e.slot = slot;
+  e.axis = axis;
+  return e;
 }
 
-double corner_or_zero(const GaitSpec& gait, double t, std::size_t count) {
-  return gait.corner_bend ? corner_position(*gait.corner_bend, gait, t, count) : 0.0;
+double corner_or_zero(const GaitSpec& gait, const WavePhase& phase, std::size_t count) {
+  return gait.corner_bend ? corner_position(*gait.corner_bend, phase.corner_travel_modules(), count)
+                          : 0.0;
 }
 
 }  // namespace
 
 GaitSampler::GaitSampler(const RobotModel& robot) : robot_(robot) {}
 
-double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, double t,
+double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, const WavePhase& phase,
                               Orientation orientation) const {
   const std::size_t count = robot_.module_count();
   const Axis axis = robot_.axis_of(n, orientation);
-  const AxisEvaluation e = evaluation_for(gait, segment_slot(gait, n, count), axis);
-  return evaluate(e, axis, gait, n, count, t, corner_or_zero(gait, t, count), 1.0);
+  const AxisEvaluation e =
+      evaluation_for(gait, phase, gait_detail::segment_slot(gait, n, count), axis);
+  return evaluate(e, gait, phase, n, count, corner_or_zero(gait, phase, count), 1.0);
 }
 
-void GaitSampler::sample(const GaitSpec& gait, double t, Orientation orientation, GaitFrame& out,
-                         double amplitude_factor) const {
+void GaitSampler::sample(const GaitSpec& gait, const WavePhase& phase, Orientation orientation,
+                         GaitFrame& out, double amplitude_factor) const {
   const std::size_t count = std::min(robot_.module_count(), out.desired_deg.size());
   // Slot 0 is the base wave, slot k + 1 segment k; on the stack so a tick allocates nothing.
   std::array<std::array<AxisEvaluation, 2>, kMaxSegments + 1> slots;
-  const std::size_t used = std::min(gait.segments.size(), kMaxSegments) + 1;
+  const std::size_t used = gait_detail::slot_count(gait);
   for (std::size_t slot = 0; slot < used; ++slot) {
     for (Axis axis : {Axis::Vertical, Axis::Lateral}) {
-      slots[slot][static_cast<std::size_t>(axis)] = evaluation_for(gait, slot, axis);
+      slots[slot][static_cast<std::size_t>(axis)] = evaluation_for(gait, phase, slot, axis);
     }
   }
-  const double corner_p = corner_or_zero(gait, t, count);
+  // Positions use the robot's module count, as raw_angle does, even if `out` is shorter.
+  const std::size_t modules = robot_.module_count();
+  const double corner_p = corner_or_zero(gait, phase, modules);
   out.clamp_count = 0;
   for (std::size_t n = 0; n < count; ++n) {
     const Axis axis = robot_.axis_of(n, orientation);
-    const std::size_t slot = gait.segments.empty() ? 0 : segment_slot(gait, n, count);
-    const double raw = evaluate(slots[slot][static_cast<std::size_t>(axis)], axis, gait, n, count,
-                                t, corner_p, amplitude_factor);
+    const std::size_t slot =
+        gait.segments.empty() ? 0 : gait_detail::segment_slot(gait, n, modules);
+    const double raw = evaluate(slots[slot][static_cast<std::size_t>(axis)], gait, phase, n,
+                                modules, corner_p, amplitude_factor);
     const ModuleSpec& m = robot_.modules[n];
     const double desired = std::clamp(raw, m.min_deg, m.max_deg);
     out.raw_deg[n] = raw;

@@ -1,3 +1,4 @@
+// The pre-flight check: one full cycle of a gait sampled on a robot, before it runs.
 #include "snake/gait/preflight.hpp"
 
 #include <algorithm>
@@ -70,6 +71,8 @@ PreflightReport preflight(const GaitSpec& gait, const RobotModel& robot, Orienta
   report.samples = samples;
 
   GaitSampler sampler(robot);
+  WavePhase phase;
+  phase.reset(gait);
   GaitFrame frame(modules);
   GaitFrame previous(modules);
   std::vector<std::size_t> clamped_samples(modules, 0);
@@ -77,8 +80,9 @@ PreflightReport preflight(const GaitSpec& gait, const RobotModel& robot, Orienta
 
   // One extra sample closes the cycle so the last interval's speed counts too.
   for (std::size_t i = 0; i <= samples; ++i) {
-    const double t = static_cast<double>(i) * dt;
-    sampler.sample(gait, t, orientation, frame);
+    // Played as the tick plays it: the phase advanced step by step.
+    if (i > 0) phase.advance(gait, dt);
+    sampler.sample(gait, phase, orientation, frame);
     for (std::size_t n = 0; n < modules; ++n) {
       if (i < samples && frame.clamped[n]) {
         ++clamped_samples[n];

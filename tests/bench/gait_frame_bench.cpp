@@ -1,5 +1,6 @@
 // Cost of computing one gait frame (every module's joint angle at one instant) for robots of 16,
-// 64 and 256 modules. Prints one line per case: nanoseconds per frame (best of several runs, the
+// 64 and 256 modules: the tick's gait work, advancing the wave phases by one 10 ms step and
+// sampling. Prints one line per case: nanoseconds per frame (best of several runs, the
 // least disturbed by other load) and per module. scripts/bench also counts instructions with
 // callgrind, which are repeatable on a noisy machine where seconds are not.
 //
@@ -46,6 +47,7 @@ GaitSpec everything() {
   front.name = "front";
   front.to_fraction = 0.3;
   front.axes[1].value[static_cast<std::size_t>(WaveKey::Offset)] = 10.0;
+  front.axes[0].value[static_cast<std::size_t>(WaveKey::TemporalFreq)] = 90.0;  // its own phase
   Segment rear;
   rear.name = "rear";
   rear.from_fraction = 0.5;
@@ -60,11 +62,14 @@ double checksum = 0.0;  // keeps the compiler from dropping the work
 double ns_per_frame(const GaitSpec& gait, const RobotModel& robot, long frames) {
   const GaitSampler sampler(robot);
   GaitFrame frame(robot.module_count());
+  WavePhase phase;
+  phase.reset(gait);
   double best = 1e300;
   for (int run = 0; run < 5; ++run) {
     const auto start = std::chrono::steady_clock::now();
     for (long i = 0; i < frames; ++i) {
-      sampler.sample(gait, static_cast<double>(i) * 0.01, Orientation::Upright, frame);
+      phase.advance(gait, 0.01);
+      sampler.sample(gait, phase, Orientation::Upright, frame);
       checksum += frame.desired_deg[0];
     }
     const auto end = std::chrono::steady_clock::now();

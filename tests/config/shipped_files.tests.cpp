@@ -38,16 +38,26 @@ std::vector<std::vector<double>> sample_cycle(const GaitSpec& gait, const RobotM
                                               int samples = 200, double cycles = 1.0) {
   const double cycle = gait_cycle_s(gait) > 0 ? gait_cycle_s(gait) : 2.0;
   GaitSampler sampler(robot);
+  // Played back as the tick plays it: the wave phases advanced step by step.
+  WavePhase phase;
+  phase.reset(gait);
   std::vector<std::vector<double>> out;
   for (int i = 0; i < samples; ++i) {
-    const double t = cycles * cycle * i / samples;
+    if (i > 0) phase.advance(gait, cycles * cycle / samples);
     std::vector<double> row;
     for (std::size_t n = 0; n < robot.module_count(); ++n) {
-      row.push_back(sampler.raw_angle(gait, n, t, Orientation::Upright));
+      row.push_back(sampler.raw_angle(gait, n, phase, Orientation::Upright));
     }
     out.push_back(row);
   }
   return out;
+}
+
+/// The raw angle of module n at gait time t (the phases of a gait run at constant frequencies).
+double raw_at(const GaitSampler& sampler, const GaitSpec& gait, std::size_t n, double t) {
+  WavePhase phase;
+  phase.reset(gait, t);
+  return sampler.raw_angle(gait, n, phase, Orientation::Upright);
 }
 
 bool is_lateral(const RobotModel& robot, std::size_t n) {
@@ -196,9 +206,8 @@ TEST_CASE("Sidewinding's lateral wave lags the vertical one by delta", "[config]
   vertical_only.axes[1] = vertical_only.axes[0];
   for (double t = 0.0; t < 2.0; t += 0.05) {
     for (std::size_t n = 1; n < 16; n += 2) {
-      CHECK_THAT(
-          sampler.raw_angle(g, n, t, Orientation::Upright),
-          WithinAbs(sampler.raw_angle(vertical_only, n, t + shift_s, Orientation::Upright), 1e-9));
+      CHECK_THAT(raw_at(sampler, g, n, t),
+                 WithinAbs(raw_at(sampler, vertical_only, n, t + shift_s), 1e-9));
     }
   }
 }
@@ -213,10 +222,8 @@ TEST_CASE("Rotate in place strafes its two halves in opposite directions", "[con
   reversed.axis(Axis::Lateral).base.phase_deg = -45.0;
   const GaitSpec forward = shipped("sidewinding");
   for (double t = 0.0; t < 2.0; t += 0.1) {
-    CHECK_THAT(sampler.raw_angle(g, 3, t, Orientation::Upright),
-               WithinAbs(sampler.raw_angle(forward, 3, t, Orientation::Upright), 1e-9));
-    CHECK_THAT(sampler.raw_angle(g, 13, t, Orientation::Upright),
-               WithinAbs(sampler.raw_angle(reversed, 13, t, Orientation::Upright), 1e-9));
+    CHECK_THAT(raw_at(sampler, g, 3, t), WithinAbs(raw_at(sampler, forward, 3, t), 1e-9));
+    CHECK_THAT(raw_at(sampler, g, 13, t), WithinAbs(raw_at(sampler, reversed, 13, t), 1e-9));
   }
 }
 
@@ -260,8 +267,7 @@ TEST_CASE("The corner bend travels from head to tail as the gait runs", "[config
     // The lateral module with the largest deviation carries the bend.
     std::size_t best = 1;
     for (std::size_t n = 1; n < 16; n += 2) {
-      if (std::abs(sampler.raw_angle(g, n, t, Orientation::Upright)) >
-          std::abs(sampler.raw_angle(g, best, t, Orientation::Upright))) {
+      if (std::abs(raw_at(sampler, g, n, t)) > std::abs(raw_at(sampler, g, best, t))) {
         best = n;
       }
     }

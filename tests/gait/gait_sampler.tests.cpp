@@ -16,7 +16,7 @@ namespace {
 double angle(const GaitSpec& gait, std::size_t n, double t, Orientation o = Orientation::Upright,
              std::size_t modules = 16) {
   const RobotModel robot = test_robot(modules);
-  return GaitSampler(robot).raw_angle(gait, n, t, o);
+  return GaitSampler(robot).raw_angle(gait, n, snake::testing::phase_at(gait, t), o);
 }
 
 // offset_v 5, A_v 30, d theta/dn 45, d theta/dt 90; offset_l -10, A_l 20, delta 30.
@@ -58,7 +58,7 @@ TEST_CASE("Joint angles are clamped to each joint's limits and every clamp is re
   robot.modules[2].max_deg = 20.0;  // a narrowed joint
   const GaitSpec gait = two_axis_gait({120, 45, 0, 0}, {0, 0, 0, 0});
   GaitFrame frame(16);
-  GaitSampler(robot).sample(gait, 0.0, Orientation::Upright, frame);
+  GaitSampler(robot).sample(gait, snake::testing::phase_at(gait, 0.0), Orientation::Upright, frame);
   // Vertical modules n = 0, 2, 4...: 120 sin(45 n): 0, 120, 0, -120, 0, 120, 0, -120.
   CHECK(frame.desired_deg[0] == 0.0);
   CHECK(frame.clamped[0] == 0);
@@ -146,7 +146,8 @@ TEST_CASE("Sampling allocates nothing and covers every module", "[gait]") {
   const GaitSpec gait = hand_computed_gait();
   GaitFrame frame(64);
   const double* data_before = frame.desired_deg.data();
-  GaitSampler(robot).sample(gait, 0.37, Orientation::Upright, frame);
+  GaitSampler(robot).sample(gait, snake::testing::phase_at(gait, 0.37), Orientation::Upright,
+                            frame);
   CHECK(frame.desired_deg.data() == data_before);
   for (std::size_t n = 0; n < 64; ++n) {
     CHECK_THAT(frame.desired_deg[n],

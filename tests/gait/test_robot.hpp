@@ -1,6 +1,7 @@
 #pragma once
 
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/wave_phase.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake::testing {
@@ -26,6 +27,13 @@ inline GaitSpec two_axis_gait(SineComponent vertical, SineComponent lateral,
   gait.axis(Axis::Lateral).base = lateral;
   gait.axis(Axis::Lateral).offset_deg = lateral_offset;
   return gait;
+}
+
+/// The phase of `gait` at gait time `time_s`, as if it had run at its present frequencies.
+inline WavePhase phase_at(const GaitSpec& gait, double time_s) {
+  WavePhase phase;
+  phase.reset(gait, time_s);
+  return phase;
 }
 
 }  // namespace snake::testing

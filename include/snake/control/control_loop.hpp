@@ -17,6 +17,7 @@
 #include "snake/gait/gait_clock.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "snake/gait/gait_sampler.hpp"
+#include "snake/gait/wave_phase.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake {
@@ -169,6 +170,7 @@ class ControlLoop {
     std::vector<ParamRef> params;
     std::vector<std::string> paths;
     std::vector<double> targets;
+    WavePhase phase;  ///< the integrated wave phases of `working`
   };
 
   void handle(const Command& command, double now_s);

@@ -6,8 +6,13 @@ namespace snake {
 /// them changes how fast the wave travels but never where it is: the body cannot jump.
 class GaitClock {
  public:
-  /// Advances by `dt_s` seconds of wall time at the current speed and direction.
-  void advance(double dt_s) { time_s_ += dt_s * speed_ * direction_; }
+  /// Advances by `dt_s` seconds of wall time at the current speed and direction; returns the
+  /// signed step of gait time, the one WavePhase::advance takes.
+  double advance(double dt_s) {
+    const double step = dt_s * speed_ * direction_;
+    time_s_ += step;
+    return step;
+  }
 
   double time_s() const { return time_s_; }
   double speed() const { return speed_; }

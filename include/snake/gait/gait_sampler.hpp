@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/wave_phase.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake {
@@ -26,13 +27,14 @@ class GaitSampler {
  public:
   explicit GaitSampler(const RobotModel& robot);
 
-  /// Fills `out` (sized to the robot) with the angles of `gait` at gait time `time_s`.
+  /// Fills `out` (sized to the robot) with the angles of `gait` at the integrated `phase`
+  /// (reset for this gait; components it does not hold count as phase 0).
   /// `amplitude_factor` scales the waves (not the offsets): thermal derating.
-  void sample(const GaitSpec& gait, double time_s, Orientation orientation, GaitFrame& out,
+  void sample(const GaitSpec& gait, const WavePhase& phase, Orientation orientation, GaitFrame& out,
               double amplitude_factor = 1.0) const;
 
   /// The raw angle of one module (no clamping), for tests and the pre-flight check.
-  double raw_angle(const GaitSpec& gait, std::size_t module, double time_s,
+  double raw_angle(const GaitSpec& gait, std::size_t module, const WavePhase& phase,
                    Orientation orientation) const;
 
  private:
