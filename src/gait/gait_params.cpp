@@ -1,6 +1,8 @@
+// The table of a gait's live-tunable parameters: paths, ranges and pointers into the spec.
 #include "snake/gait/gait_params.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace snake {
 namespace {
@@ -12,15 +14,8 @@ std::string_view last_key(std::string_view path) {
   return dot == std::string_view::npos ? path : path.substr(dot + 1);
 }
 
-ParamRange range_for(const GaitSpec& spec, const std::string& path) {
-  for (const auto& [p, r] : spec.tuning) {
-    if (p == path) return r;
-  }
-  return default_param_range(last_key(path));
-}
-
 void add(std::vector<ParamRef>& out, const GaitSpec& spec, std::string path, double& value) {
-  ParamRange range = range_for(spec, path);
+  ParamRange range = param_range(spec, path);
   out.push_back(ParamRef{std::move(path), &value, range});
 }
 
@@ -39,8 +34,18 @@ ParamRange default_param_range(std::string_view key) {
   return {-1e9, 1e9, 1.0};
 }
 
+ParamRange param_range(const GaitSpec& spec, std::string_view path) {
+  for (const auto& [p, r] : spec.tuning) {
+    if (p == path) return r;
+  }
+  return default_param_range(last_key(path));
+}
+
 double clamp_to_range(double value, const ParamRange& range) {
-  return std::clamp(value, range.min, range.max);
+  // max then min, not std::clamp: defined even for a range with min > max (max wins), and a
+  // NaN bound compares false, so it limits nothing instead of passing NaN on.
+  const double v = std::isnan(value) ? 0.0 : value;
+  return std::min(std::max(v, range.min), range.max);
 }
 
 std::vector<ParamRef> gait_params(GaitSpec& spec) {

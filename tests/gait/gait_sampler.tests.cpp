@@ -141,14 +141,13 @@ TEST_CASE("The corner bend passes gradually from one lateral module to the next"
   CHECK_THAT(angle(gait, 1, 18.0), WithinAbs(60.0, 1e-9));
 }
 
-TEST_CASE("Sampling allocates nothing and covers every module", "[gait]") {
+TEST_CASE("Sampling covers every module and matches raw_angle", "[gait]") {
+  // That it allocates nothing is asserted with a counting allocator in gait_alloc_tests.
   const RobotModel robot = test_robot(64);
   const GaitSpec gait = hand_computed_gait();
   GaitFrame frame(64);
-  const double* data_before = frame.desired_deg.data();
   GaitSampler(robot).sample(gait, snake::testing::phase_at(gait, 0.37), Orientation::Upright,
                             frame);
-  CHECK(frame.desired_deg.data() == data_before);
   for (std::size_t n = 0; n < 64; ++n) {
     CHECK_THAT(frame.desired_deg[n],
                WithinAbs(angle(gait, n, 0.37, Orientation::Upright, 64), 1e-9));

@@ -28,7 +28,14 @@ std::optional<ParamRef> find_gait_param(GaitSpec& spec, std::string_view path);
 /// The range a parameter gets when its gait file declares none, chosen by its last key.
 ParamRange default_param_range(std::string_view key);
 
-/// `value` limited to `range`.
+/// The range of the parameter at `path`: the one its gait file declares, else the default for
+/// its last key. Allocation-free.
+ParamRange param_range(const GaitSpec& spec, std::string_view path);
+
+/// `value` limited to `range`; never NaN. +inf gives range.max and -inf range.min; NaN gives the
+/// value of the range nearest 0 (the neutral value: no wave, no offset). A NaN bound limits
+/// nothing. The control loop refuses non-finite values before it gets here: this is the last
+/// line, not the check (see finite_in_range).
 double clamp_to_range(double value, const ParamRange& range);
 
 }  // namespace snake
