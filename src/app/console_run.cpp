@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "session.hpp"
+#include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "snake/tui/console_app.hpp"
 
@@ -84,7 +85,7 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.
   for (const std::string& w : config.warnings) loop.note(EventKind::Warning, w);
-  loop.start(0.0);
+  loop.start(process_seconds());
   loop.set_script(opening_commands(config.gait, config.orientation, config.script));
 
   const int status =

@@ -1,7 +1,23 @@
-# control: what turns operator intent into safe goals: the action vocabulary, the limiter, the
-# supervisor and control loop (tick() takes time as an argument), and the session recorder.
-add_library(snake_control limiter.cpp actions.cpp control_loop.cpp recorder.cpp tick_record.cpp)
-target_link_libraries(snake_control PUBLIC snake_bus snake_gait snake_model PRIVATE snake_warnings)
-# The recorder's writer thread.
+# control: what turns operator intent into safe goals: the action vocabulary, the motion-source
+# seam and the gait as a source, setpoints, the limiter, the supervisor, the pure update
+# (ControlCore), the loop around it (read -> update -> write), its fixed-rate runner, and the
+# session recorder.
+add_library(snake_control
+  actions.cpp
+  control_core.cpp
+  control_loop.cpp
+  event_buffer.cpp
+  gait_motion.cpp
+  limiter.cpp
+  loop_runner.cpp
+  operator_commands.cpp
+  recorder.cpp
+  setpoints.cpp
+  supervisor.cpp
+  telemetry.cpp
+  tick_record.cpp)
+target_link_libraries(snake_control PUBLIC snake_bus snake_gait snake_model snake_core
+  PRIVATE snake_warnings)
+# The recorder's writer thread; the loop's wake-up.
 find_package(Threads REQUIRED)
-target_link_libraries(snake_control PRIVATE Threads::Threads)
+target_link_libraries(snake_control PUBLIC Threads::Threads)

@@ -25,7 +25,12 @@ Limiter::Limiter(const RobotModel& robot)
 
 void Limiter::reset(std::span<const double> pose_deg) {
   for (std::size_t n = 0; n < goal_.size(); ++n) {
-    goal_[n] = n < pose_deg.size() ? pose_deg[n] : 0.0;
+    // Within the joint's limits (a pose read beyond them must not become a goal beyond them),
+    // and never a non-finite number: such an entry keeps the previous goal.
+    const ModuleSpec& m = robot_.modules[n];
+    const double pose = n < pose_deg.size() ? pose_deg[n] : 0.0;
+    if (std::isfinite(pose)) goal_[n] = std::clamp(pose, m.min_deg, m.max_deg);
+    if (!std::isfinite(goal_[n])) goal_[n] = std::clamp(0.0, m.min_deg, m.max_deg);
     previous_target_[n] = goal_[n];
     velocity_[n] = 0.0;
     clamps_[n] = 0;
@@ -42,7 +47,8 @@ void Limiter::step(std::span<const double> target_deg, double dt_s) {
   for (std::size_t n = 0; n < count; ++n) {
     const ModuleSpec& m = robot_.modules[n];
     std::uint8_t bits = 0;
-    double target = target_deg[n];
+    // A non-finite target holds the goal where it is (the loop faults on it before here).
+    double target = std::isfinite(target_deg[n]) ? target_deg[n] : goal_[n];
     if (target < m.min_deg || target > m.max_deg) {
       target = std::clamp(target, m.min_deg, m.max_deg);
       bits |= clamp_bits::kPosition;
@@ -83,6 +89,18 @@ void Limiter::step(std::span<const double> target_deg, double dt_s) {
     clamps_[n] = bits;
     clamp_count_ += bits != 0 ? 1 : 0;
   }
+}
+
+bool Limiter::at_rest(std::span<const double> target_deg, double tolerance_deg,
+                      double tolerance_deg_s) const {
+  const std::size_t count = std::min(goal_.size(), target_deg.size());
+  for (std::size_t n = 0; n < count; ++n) {
+    const ModuleSpec& m = robot_.modules[n];
+    const double target = std::clamp(target_deg[n], m.min_deg, m.max_deg);
+    if (std::abs(target - goal_[n]) > tolerance_deg) return false;
+    if (std::abs(velocity_[n]) > tolerance_deg_s) return false;
+  }
+  return true;
 }
 
 }  // namespace snake

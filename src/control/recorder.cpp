@@ -514,6 +514,7 @@ void Recorder::write_buffer() {
 void Recorder::fail(std::string message) {
   const std::lock_guard lock(status_mutex_);
   if (error_.empty()) error_ = std::move(message);
+  failed_.store(true, std::memory_order_release);
 }
 
 }  // namespace snake

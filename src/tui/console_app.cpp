@@ -6,7 +6,10 @@
 
 #include <curses.h>
 #include <langinfo.h>
+#include <termios.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <clocale>
 #include <csignal>
@@ -15,6 +18,8 @@
 #include <optional>
 #include <string>
 #include <thread>
+
+#include "snake/core/process_clock.hpp"
 
 namespace snake {
 namespace {
@@ -28,13 +33,28 @@ constexpr int kEscDelayMs = 25;  // ncurses waits a full second after ESC by def
 /// Colour pairs, one per role, defined in one place.
 enum Pair : short { kPairOk = 1, kPairWarn, kPairFault, kPairStale, kPairTitle, kPairHighlight };
 
-bool g_curses_active = false;
+volatile std::sig_atomic_t g_curses_active = 0;
+termios g_saved_termios{};  // the terminal's settings before curses, for the crash path
 
 /// Restores the terminal on the way out of a crash, then lets the signal do what it does.
+/// Only async-signal-safe calls (endwin() is not): the saved terminal settings, and the escape
+/// sequences that leave the alternate screen and show the cursor. No stop frame can be sent
+/// from here; the servos' Bus Watchdog, set while armed, stops them when the bus goes quiet.
 extern "C" void restore_and_reraise(int sig) {
-  if (g_curses_active) endwin();
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
+  if (g_curses_active) {
+    static const char kReset[] = "\033[0m\033[?25h\033[?1049l\r\n";
+    tcsetattr(STDIN_FILENO, TCSANOW, &g_saved_termios);
+    const ssize_t ignored = write(STDOUT_FILENO, kReset, sizeof kReset - 1);
+    (void)ignored;
+  }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+/// Seconds since the control loop last finished a tick; 0 before its first.
+double loop_silent_s(const ControlLoop& loop) {
+  const double beat = loop.heartbeat_s();
+  return beat > 0.0 ? std::max(0.0, process_seconds() - beat) : 0.0;
 }
 
 /// Owns curses: initialised in the constructor, always ended in the destructor (normal return,
@@ -43,8 +63,9 @@ class Screen {
  public:
   explicit Screen(bool want_colour) {
     std::setlocale(LC_ALL, "");
+    tcgetattr(STDIN_FILENO, &g_saved_termios);
     initscr();
-    g_curses_active = true;
+    g_curses_active = 1;
     for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE}) std::signal(sig, restore_and_reraise);
     cbreak();  // Ctrl-C still raises SIGINT: the console stops and restores the terminal
     noecho();
@@ -66,7 +87,7 @@ class Screen {
   }
   ~Screen() {
     endwin();
-    g_curses_active = false;
+    g_curses_active = 0;
   }
   Screen(const Screen&) = delete;
   Screen& operator=(const Screen&) = delete;
@@ -357,6 +378,9 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
         dirty = true;
       }
       if (std::chrono::steady_clock::now() < next_frame && !dirty) continue;
+      // A loop that stops ticking publishes nothing: the UI notices by itself.
+      const bool stalled = loop_silent_s(loop) > kStalledAfterS;
+      if (stalled || stalled != (ui.loop_silent_s > kStalledAfterS)) dirty = true;
       if (snapshots->refresh()) {
         history.add(snapshots->front());
         dirty = true;
@@ -367,6 +391,7 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
       }
       int w = 0, h = 0;
       screen.size(w, h);
+      ui.loop_silent_s = loop_silent_s(loop);
       const LoopSnapshot& shown = snapshots->front();
       screen.draw(render_console(info, shown, history, ui, w, h));
       dirty = false;

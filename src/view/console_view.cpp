@@ -95,7 +95,7 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
 
   draw_status_bar(canvas, 0, 0, w, info, snapshot);
   int y = 2;
-  if (view::wants_banner(snapshot)) view::draw_banner(canvas, 0, y++, w, info, snapshot);
+  if (view::wants_banner(snapshot, ui)) view::draw_banner(canvas, 0, y++, w, info, snapshot, ui);
   const int footer_y = h - 1;
   const int avail = footer_y - y;
 

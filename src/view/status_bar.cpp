@@ -29,25 +29,51 @@ const char* state_word(MotionState state) {
   return "?";
 }
 
-bool wants_banner(const LoopSnapshot& snapshot) {
-  return snapshot.state == MotionState::Fault || snapshot.state == MotionState::EStop;
+bool wants_banner(const LoopSnapshot& snapshot, const UiState& ui) {
+  return ui.loop_silent_s > kStalledAfterS || snapshot.state == MotionState::Fault ||
+         snapshot.state == MotionState::EStop || snapshot.recording_failed ||
+         snapshot.commands_refused != 0 ||
+         (snapshot.state == MotionState::Disarmed && snapshot.arm_block[0] != '\0');
 }
 
 void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
-                 const LoopSnapshot& snapshot) {
+                 const LoopSnapshot& snapshot, const UiState& ui) {
   Area area(canvas, x, y, w, 1);
-  area.fill(0, 0, w, 1, U' ', Role::Fault);
-  const std::string_view reason(snapshot.reason.data());
-  const std::string why = reason.empty() ? std::string("no reason given") : std::string(reason);
-  const std::string labelled = cat({state_word(snapshot.state), ": ", why});
-  const std::string_view chord = chord_for(info, "motion.clear_fault");
-  const std::string hint = cat({chord.empty() ? "motion.clear_fault" : chord, " clears it"});
   const Glyphs& g = glyphs(info.ascii);
-  // The whole reason matters most, then its label (the badge says it too), then the hint.
   const int room = w - 2;
-  const std::string& text = text_width(labelled) <= room ? labelled : why;
-  area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
-  if (text_width(text) + 2 + text_width(hint) <= room) area.put_right(0, hint, Role::Fault, 1);
+  // The most urgent first: a stalled loop makes everything else on screen stale.
+  if (ui.loop_silent_s > kStalledAfterS) {
+    area.fill(0, 0, w, 1, U' ', Role::Fault);
+    const std::string text = cat({"CONTROL LOOP STALLED: no tick for ",
+                                  integer(static_cast<long long>(ui.loop_silent_s * 1e3)),
+                                  " ms; the values shown are old"});
+    area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
+    return;
+  }
+  if (snapshot.state == MotionState::Fault || snapshot.state == MotionState::EStop) {
+    area.fill(0, 0, w, 1, U' ', Role::Fault);
+    const std::string_view reason(snapshot.reason.data());
+    const std::string why = reason.empty() ? std::string("no reason given") : std::string(reason);
+    const std::string labelled = cat({state_word(snapshot.state), ": ", why});
+    const std::string_view chord = chord_for(info, "motion.clear_fault");
+    const std::string hint = cat({chord.empty() ? "motion.clear_fault" : chord, " clears it"});
+    // The whole reason matters most, then its label (the badge says it too), then the hint.
+    const std::string& text = text_width(labelled) <= room ? labelled : why;
+    area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
+    if (text_width(text) + 2 + text_width(hint) <= room) area.put_right(0, hint, Role::Fault, 1);
+    return;
+  }
+  std::string text;
+  if (snapshot.recording_failed) {
+    text = "RECORDING FAILED: the gait was stopped; see the log";
+  } else if (snapshot.commands_refused != 0) {
+    text = cat({integer(static_cast<long long>(snapshot.commands_refused)),
+                " commands lost: the command queue was full"});
+  } else {
+    text = cat({"cannot arm: ", snapshot.arm_block.data()});
+  }
+  area.fill(0, 0, w, 1, U' ', Role::Warn);
+  area.put(1, 0, truncate(text, room, g.ellipsis), Role::Warn);
 }
 
 }  // namespace view

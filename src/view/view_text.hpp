@@ -113,11 +113,13 @@ namespace snake::view {
 /// The state as the badge shows it: "DISARMED", "ARMED", "RUNNING", "STOPPING", "FAULT", "STOP".
 const char* state_word(MotionState state);
 
-/// Whether the screen needs a banner line under the status bar (a latched fault or stop, whose
-/// reason must be readable in full).
-bool wants_banner(const LoopSnapshot& snapshot);
-/// The banner: the full reason, and the key that clears it.
+/// Whether the screen needs a banner line under the status bar (the reason must be readable in
+/// full).
+bool wants_banner(const LoopSnapshot& snapshot, const UiState& ui);
+/// One line across the screen for what the operator must see first: a stalled control loop, a
+/// latched stop or fault with its reason, a failed recording, lost commands, why arming is
+/// refused.
 void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
-                 const LoopSnapshot& snapshot);
+                 const LoopSnapshot& snapshot, const UiState& ui);
 
 }  // namespace snake::view

@@ -199,7 +199,8 @@ TEST_CASE("Feedback stale longer than the watchdog is a fault", "[control]") {
   CHECK(rig.bus.feedback()[3].position_deg != 0.0);  // stale, never zeroed
 }
 
-TEST_CASE("An unplugged bus is a fault at once and a reconnect comes back disarmed", "[control]") {
+TEST_CASE("An unplugged bus is a fault at once; after a reconnect the fault stays latched",
+          "[control]") {
   Rig rig;
   rig.arm_and_start();
   rig.tick(30);
@@ -211,6 +212,14 @@ TEST_CASE("An unplugged bus is a fault at once and a reconnect comes back disarm
   CHECK(rig.loop.state() == MotionState::Fault);
   rig.bus.set_plugged_in(true);
   rig.tick(60);
+  // Back, but a latch survives everything except a clear.
+  CHECK(rig.loop.state() == MotionState::Fault);
+  CHECK_FALSE(rig.loop.last_snapshot().torque_on);
+  rig.send(command(ActionId::MotionStart));
+  rig.tick();
+  CHECK(rig.loop.state() == MotionState::Fault);
+  rig.send(command(ActionId::MotionClearFault));
+  rig.tick();
   CHECK(rig.loop.state() == MotionState::Disarmed);
   for (std::uint8_t id = 1; id <= 8; ++id) CHECK_FALSE(rig.servo(id).torque_enabled());
   // Re-seeded: arming again holds where the servos are.

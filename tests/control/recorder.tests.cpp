@@ -516,11 +516,12 @@ TEST_CASE("record does not allocate after open", "[control]") {
 
 TEST_CASE("Event text is truncated to fit without splitting a character", "[control]") {
   ControlEvent e;
-  e.set_text(std::string(500, 'a'));
-  CHECK(e.text_view().size() == ControlEvent::kTextCapacity - 1);
-  // 158 ASCII bytes then a two-byte character that does not fit whole.
-  e.set_text(std::string(158, 'a') + "\xc3\xa9" + "tail");
-  CHECK(e.text_view() == std::string(158, 'a'));
+  constexpr std::size_t kRoom = ControlEvent::kTextCapacity - 1;
+  e.set_text(std::string(kRoom + 100, 'a'));
+  CHECK(e.text_view().size() == kRoom);
+  // All but one byte of the room in ASCII, then a two-byte character that does not fit whole.
+  e.set_text(std::string(kRoom - 1, 'a') + "\xc3\xa9" + "tail");
+  CHECK(e.text_view() == std::string(kRoom - 1, 'a'));
   e.set_text("short");
   CHECK(e.text_view() == "short");
   CHECK(std::string(motion_state_name(MotionState::EStop)) == "estop");

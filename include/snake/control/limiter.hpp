@@ -25,13 +25,16 @@ class Limiter {
  public:
   explicit Limiter(const RobotModel& robot);
 
-  /// Starts from `pose_deg` at rest (arming: goal = present).
+  /// Starts from `pose_deg` at rest (arming: goal = present), clamped to the joint limits.
   void reset(std::span<const double> pose_deg);
 
   /// Moves every goal toward `target_deg` as far as `dt_s` allows.
   void step(std::span<const double> target_deg, double dt_s);
 
   std::span<const double> goal_deg() const { return goal_; }
+  /// Whether every goal has reached `target_deg` (within the tolerances) and stands still.
+  bool at_rest(std::span<const double> target_deg, double tolerance_deg = 0.01,
+               double tolerance_deg_s = 0.5) const;
   std::span<const double> velocity_deg_s() const { return velocity_; }
   /// clamp_bits per module from the last step.
   std::span<const std::uint8_t> clamps() const { return clamps_; }

@@ -113,6 +113,9 @@ class Recorder {
   /// The first write failure (disk full, folder removed), empty while all is well. Any thread
   /// but the control thread.
   std::string error() const;
+  /// Whether a write has failed (then error() says how). Lock-free: the control thread asks
+  /// every tick.
+  bool failed() const { return failed_.load(std::memory_order_acquire); }
 
   /// The CSV header line (without the newline) the recording would have.
   static std::string csv_header(const RecorderConfig& config);
@@ -173,6 +176,7 @@ class Recorder {
   mutable std::mutex status_mutex_;  ///< guards the two strings below; never the control thread
   std::string last_flight_path_;
   std::string error_;
+  std::atomic<bool> failed_{false};
 
   std::thread writer_;
 };

@@ -23,7 +23,8 @@ const char* event_kind_name(EventKind kind);
 /// A line for the log pane and the recording: operator actions, faults, warnings, marks.
 /// Fixed-size so the control tick can emit it without allocating.
 struct ControlEvent {
-  static constexpr std::size_t kTextCapacity = 160;
+  static constexpr std::size_t kTextCapacity =
+      512;  ///< room for the longest message: none is ever cut
 
   double t_s = 0.0;
   std::uint64_t tick = 0;

@@ -63,7 +63,13 @@ struct UiState {
   std::size_t picker_cursor = 0;
   Overlay overlay = Overlay::None;
   bool color = true;
+  /// Seconds since the control loop last finished a tick (the UI measures it): above
+  /// kStalledAfterS the screen says the loop has stalled, whatever the last snapshot says.
+  double loop_silent_s = 0.0;
 };
+
+/// A control loop silent this long is shown as stalled (shared/reference/safety.md: 250 ms).
+inline constexpr double kStalledAfterS = 0.25;
 
 /// The smallest terminal the console draws in; below it a clear message instead.
 inline constexpr int kMinWidth = 80;

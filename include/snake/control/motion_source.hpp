@@ -1,0 +1,73 @@
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+#include "snake/gait/gait_spec.hpp"
+#include "snake/model/robot_model.hpp"
+
+namespace snake {
+
+/// What the loop tells a motion source each tick.
+struct MotionStep {
+  double wall_dt_s = 0.0;  ///< measured period of this tick (parameter ramps use it)
+  /// How far the source's own time moves this tick: wall time times speed, direction and the
+  /// stop ramp's scale (0 while holding, so a held source does not move).
+  double source_dt_s = 0.0;
+  Orientation orientation = Orientation::Upright;
+  double amplitude_factor = 1.0;  ///< thermal / current derating of the waves
+  /// The joint speed a parameter ramp may add on top of the source's own motion (deg/s).
+  double edit_budget_deg_s = 0.0;
+};
+
+/// One tunable number of a source, as the views and the recording see it.
+struct MotionParam {
+  std::string_view path;
+  double value = 0.0;   ///< in effect now
+  double target = 0.0;  ///< where a live edit is ramping it
+  ParamRange range;
+};
+
+/// What produces the desired joint angles each tick: a differentiable gait today; keyframe
+/// sequences, replayed recordings and teach-in next. The loop blends between sources, derates,
+/// limits and supervises whatever this returns, and knows nothing else of its kind.
+///
+/// Control thread only. step() and sample() run in the tick: allocation-free, no I/O.
+class MotionSource {
+ public:
+  virtual ~MotionSource() = default;
+
+  virtual std::string_view name() const = 0;
+  /// "gait", "sequence", "replay": for the status bar and the recording.
+  virtual std::string_view kind() const = 0;
+
+  /// Back to its beginning (time and phase 0), ramps finished. Outside the tick is best: it may
+  /// allocate the first time.
+  virtual void restart() = 0;
+
+  /// Advances the source by one tick and writes one desired angle per module into `out_deg`
+  /// (joint limits are the loop's business, not the source's). Every value written is finite.
+  virtual void step(const MotionStep& step, std::span<double> out_deg) = 0;
+
+  /// Its live-tunable parameters, in a stable order.
+  virtual std::size_t param_count() const = 0;
+  virtual MotionParam param(std::size_t index) const = 0;
+  /// param_count() when there is no such parameter.
+  virtual std::size_t find_param(std::string_view path) const = 0;
+  /// Sets where parameter `index` ramps to; the caller has checked it is finite and clamped it to
+  /// the parameter's range. The source ramps it no faster than the edit budget allows.
+  virtual void set_param_target(std::size_t index, double value) = 0;
+  /// The value parameter `index` has in the source's file (where steering centres).
+  virtual double file_value(std::size_t index) const = 0;
+
+  /// Where the source is in its own cycle, degrees in [0, 360), and its own time, seconds.
+  virtual double phase_deg() const = 0;
+  virtual double time_s() const = 0;
+  /// Seconds a blend into this source takes when it starts or is switched to.
+  virtual double transition_s() const = 0;
+  /// Upper bound of the joint speed its own motion asks for at clock speed 1 (deg/s).
+  virtual double peak_joint_speed_deg_s() const = 0;
+};
+
+}  // namespace snake

@@ -1,0 +1,202 @@
+// ControlCore's handling of operator commands (one action each); the state machine is in
+// control_core.cpp.
+#include <algorithm>
+#include <cmath>
+
+#include "snake/control/control_core.hpp"
+#include "snake/gait/gait_params.hpp"
+
+namespace snake {
+
+void ControlCore::select_source(std::size_t next, const TickInput& in) {
+  (void)in;
+  if (next == selected_) return;
+  const bool was_moving = moving();
+  selected_ = next;
+  if (was_moving) {
+    // The new gait starts at its own beginning, blended in from wherever the body is now.
+    selected_source().restart();
+    setpoints_.blend_from(limiter_.goal_deg(), transition_s());
+  }
+  events_.add(EventKind::Action, "gait %.*s", static_cast<int>(selected_source().name().size()),
+              selected_source().name().data());
+}
+
+void ControlCore::handle_edit(const Command& c) {
+  MotionSource& src = selected_source();
+  const std::string_view path = c.text_view();
+  const std::size_t i = src.find_param(path);
+  if (i == src.param_count()) {
+    events_.add(EventKind::Warning, "%.*s has no parameter '%s'",
+                static_cast<int>(src.name().size()), src.name().data(), c.text.data());
+    return;
+  }
+  const MotionParam p = src.param(i);
+  const double wanted = c.action == ActionId::GaitSet        ? c.value
+                        : c.action == ActionId::GaitIncrease ? p.target + p.range.step
+                                                             : p.target - p.range.step;
+  if (!std::isfinite(wanted)) {
+    events_.add(EventKind::Warning, "%s: %g is not a number: refused, %g kept", c.text.data(),
+                wanted, p.target);
+    return;
+  }
+  const double clamped = clamp_to_range(wanted, p.range);
+  if (clamped != wanted) {
+    events_.add(EventKind::Warning, "%s %.3g is outside [%g, %g]: %g", c.text.data(), wanted,
+                p.range.min, p.range.max, clamped);
+  }
+  events_.add(EventKind::Action, "%s %g -> %g", c.text.data(), p.target, clamped);
+  src.set_param_target(i, clamped);
+}
+
+void ControlCore::handle_steer(const Command& c) {
+  // Steering bends the body into an arc: the lateral offset.
+  MotionSource& src = selected_source();
+  const std::size_t i = src.find_param("lateral.offset_deg");
+  if (i == src.param_count()) return;
+  const MotionParam p = src.param(i);
+  const double wanted = c.action == ActionId::SteerCenter ? src.file_value(i)
+                        : c.action == ActionId::SteerLeft ? p.target + p.range.step
+                                                          : p.target - p.range.step;
+  const double clamped = clamp_to_range(wanted, p.range);
+  src.set_param_target(i, clamped);
+  events_.add(EventKind::Action, "steer: lateral offset %g", clamped);
+}
+
+void ControlCore::handle_reboot(const Command& c) {
+  std::size_t m = 0;
+  while (m < robot_.module_count() && robot_.modules[m].servo_id != c.servo_id) ++m;
+  if (m == robot_.module_count()) {
+    events_.add(EventKind::Warning, "servo.reboot: no servo with id %d", c.servo_id);
+    return;
+  }
+  if (moving()) {
+    events_.add(EventKind::Warning, "servo.reboot ignored: stop the gait first");
+    return;
+  }
+  requests_.reboot = m;
+}
+
+void ControlCore::handle(const Command& c, const TickInput& in) {
+  if (c.held) last_input_s_ = in.now_s;
+  switch (c.action) {
+    case ActionId::MotionArm:
+      arm(in);
+      break;
+    case ActionId::MotionDisarm:
+      disarm();
+      break;
+    case ActionId::MotionStart: {
+      if (state_ == MotionState::Running) break;  // a repeat of a held key: the lease renewed
+      if (state_ != MotionState::Armed && state_ != MotionState::Stopping) {
+        events_.add(EventKind::Warning, "motion.start ignored: %s",
+                    state_ == MotionState::Disarmed ? "arm first (motion.arm)"
+                                                    : "clear the fault first (motion.clear_fault)");
+        break;
+      }
+      if (supervisor_.refuses_start()) {
+        events_.add(EventKind::Warning, "motion.start refused: servos too hot or loaded");
+        break;
+      }
+      if (sources_.empty()) break;
+      lease_required_ = c.held;
+      last_input_s_ = in.now_s;
+      if (state_ == MotionState::Armed) {
+        setpoints_.blend_from(limiter_.goal_deg(), transition_s());
+      }
+      state_ = MotionState::Running;
+      motion_scale_ = 1.0;
+      events_.add(EventKind::Action, "start %.*s%s",
+                  static_cast<int>(selected_source().name().size()),
+                  selected_source().name().data(), lease_required_ ? " (while held)" : "");
+      break;
+    }
+    case ActionId::MotionStop:
+      begin_stop("motion.stop");
+      break;
+    case ActionId::MotionEstop:
+      latch(MotionState::EStop, "stop key");
+      break;
+    case ActionId::MotionClearFault:
+      clear_fault(in);
+      break;
+    case ActionId::MotionHome:
+      if (state_ != MotionState::Armed) {
+        events_.add(EventKind::Warning, "motion.home ignored: only when armed and stopped");
+        break;
+      }
+      setpoints_.blend_from(limiter_.goal_deg(), transition_s(), true);
+      events_.add(EventKind::Action, "motion.home");
+      break;
+    case ActionId::GaitSelect: {
+      const std::size_t next = source_index(c.text_view());
+      if (next >= sources_.size()) {
+        events_.add(EventKind::Warning, "no gait named '%s'", c.text.data());
+        break;
+      }
+      select_source(next, in);
+      break;
+    }
+    case ActionId::GaitNext:
+    case ActionId::GaitPrev: {
+      const std::size_t count = sources_.size();
+      if (count == 0) break;
+      select_source(c.action == ActionId::GaitNext ? (selected_ + 1) % count
+                                                   : (selected_ + count - 1) % count,
+                    in);
+      break;
+    }
+    case ActionId::GaitSet:
+    case ActionId::GaitIncrease:
+    case ActionId::GaitDecrease:
+      if (!sources_.empty()) handle_edit(c);
+      break;
+    case ActionId::GaitReverse:
+      direction_ = -direction_;
+      events_.add(EventKind::Action, "direction %s", direction_ > 0 ? "forward" : "reverse");
+      break;
+    case ActionId::GaitFaster:
+    case ActionId::GaitSlower: {
+      const double factor =
+          c.action == ActionId::GaitFaster ? config_.speed_step : 1.0 / config_.speed_step;
+      speed_ = std::clamp(speed_ * factor, config_.min_speed, config_.max_speed);
+      events_.add(EventKind::Action, "speed x%.2f", speed_);
+      break;
+    }
+    case ActionId::SteerLeft:
+    case ActionId::SteerRight:
+    case ActionId::SteerCenter:
+      if (!sources_.empty()) handle_steer(c);
+      break;
+    case ActionId::BodySwapAxes:
+      orientation_ =
+          orientation_ == Orientation::Upright ? Orientation::OnSide : Orientation::Upright;
+      if (state_ == MotionState::Running) {
+        setpoints_.blend_from(limiter_.goal_deg(), transition_s());
+      }
+      events_.add(EventKind::Action, "robot %s",
+                  orientation_ == Orientation::OnSide ? "on its side: axes swapped" : "upright");
+      break;
+    case ActionId::ServoReboot:
+      handle_reboot(c);
+      break;
+    case ActionId::RecordMark:
+      events_.add(EventKind::Mark, "%s", c.text.data());
+      break;
+    case ActionId::AppQuit:
+      events_.add(EventKind::Action, "app.quit");
+      quit_requested_ = true;
+      break;
+    case ActionId::UiHelp:
+    case ActionId::UiGaitPicker:
+    case ActionId::UiParamNext:
+    case ActionId::UiParamPrev:
+    case ActionId::UiParamIncrease:
+    case ActionId::UiParamDecrease:
+    case ActionId::UiScrollUp:
+    case ActionId::UiScrollDown:
+      break;  // the console's own: nothing for the robot
+  }
+}
+
+}  // namespace snake
