@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "snake/view/console_view.hpp"
 #include "view_text.hpp"
@@ -35,16 +36,26 @@ void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LoopSnapshot
   if (h <= 0) return;
   const auto valid = static_cast<std::size_t>(
       std::min<std::uint64_t>(snapshot.event_count, LoopSnapshot::kEvents));
-  const std::size_t shown = std::min(valid, static_cast<std::size_t>(h));
-  for (std::size_t k = 0; k < shown; ++k) {
-    const ControlEvent& e = snapshot.events[LoopSnapshot::kEvents - shown + k];
-    const int row = static_cast<int>(k);
+  // Newest at the bottom; a long message wraps onto further lines instead of being cut.
+  constexpr int kTextColumn = kTimeWidth + kKindWidth + 2;
+  const int text_w = std::max(1, w - kTextColumn);
+  int bottom = h;
+  for (std::size_t k = 0; k < valid && bottom > 0; ++k) {
+    const ControlEvent& e = snapshot.events[LoopSnapshot::kEvents - 1 - k];
+    const std::vector<std::string> lines = view::wrap(e.text_view(), text_w);
+    const int top = bottom - static_cast<int>(lines.size());
     const Role role = role_of(e.kind);
-    // Seconds since start, as the recording's t_s column, so a line is easy to find there.
-    area.put(0, row, view::pad_left(view::fixed(e.t_s, 1) + "s", kTimeWidth), Role::Dim);
-    area.put(kTimeWidth + 1, row, view::pad_right(event_kind_name(e.kind), kKindWidth),
-             e.kind == EventKind::Info || e.kind == EventKind::Action ? Role::Dim : role);
-    area.put(kTimeWidth + kKindWidth + 2, row, e.text_view(), role);
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      const int row = top + static_cast<int>(l);
+      if (row >= 0) area.put(kTextColumn, row, lines[l], role);
+    }
+    if (top >= 0) {
+      // Seconds since start, as the recording's t_s column, so a line is easy to find there.
+      area.put(0, top, view::pad_left(view::fixed(e.t_s, 1) + "s", kTimeWidth), Role::Dim);
+      area.put(kTimeWidth + 1, top, view::pad_right(event_kind_name(e.kind), kKindWidth),
+               e.kind == EventKind::Info || e.kind == EventKind::Action ? Role::Dim : role);
+    }
+    bottom = top;
   }
 }
 

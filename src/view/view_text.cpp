@@ -108,6 +108,26 @@ std::string truncate(std::string_view s, int width, std::string_view ellipsis) {
   return out;
 }
 
+std::vector<std::string> wrap(std::string_view s, int width) {
+  std::vector<std::string> lines;
+  if (width <= 0) return lines;
+  while (text_width(s) > width) {
+    // The byte offset of the first cell past the line, and the last space before it.
+    std::size_t i = 0, space = std::string_view::npos;
+    for (int n = 0; n < width && i < s.size(); ++n) {
+      if (s[i] == ' ') space = i;
+      decode_utf8(s, i);
+    }
+    if (i < s.size() && s[i] == ' ') space = i;
+    const std::size_t cut = space != std::string_view::npos && space > 0 ? space : i;
+    lines.emplace_back(s.substr(0, cut));
+    s.remove_prefix(cut);
+    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  }
+  if (!s.empty() || lines.empty()) lines.emplace_back(s);
+  return lines;
+}
+
 std::string pad_left(std::string_view s, int width) {
   const int n = text_width(s);
   std::string out(static_cast<std::size_t>(std::max(0, width - n)), ' ');

@@ -34,6 +34,9 @@ std::string integer(std::size_t value);
 
 /// `s` cut to `width` cells, ending in `ellipsis` when cut.
 std::string truncate(std::string_view s, int width, std::string_view ellipsis);
+/// `s` broken into lines of at most `width` cells, at spaces where it can (a word longer than a
+/// line is split): nothing is cut.
+std::vector<std::string> wrap(std::string_view s, int width);
 std::string pad_left(std::string_view s, int width);   ///< right-aligned in `width` cells
 std::string pad_right(std::string_view s, int width);  ///< left-aligned in `width` cells
 

@@ -344,10 +344,37 @@ TEST_CASE("the log pane shows the newest events with their kinds", "[view]") {
         "   49.0s info    tick 29\n"
         "   51.2s mark    started to slip");
   CHECK(c.at(20, 2).role == Role::Highlight);
-  TextCanvas f(80, 2);
-  draw_log(f, 0, 0, 80, 2, overheat_fault(rig));
+  TextCanvas f(200, 2);
+  draw_log(f, 0, 0, 200, 2, overheat_fault(rig));
   CHECK(f.at(20, 1).role == Role::Fault);
   CHECK(f.at(20, 0).role == Role::Warn);
+}
+
+TEST_CASE("a log message longer than the pane wraps and is never cut", "[view]") {
+  ViewRig rig;
+  LoopSnapshot s = overheat_fault(rig);
+  const std::string text =
+      "the servo adapter's latency timer is 16 ms, too slow for this rate: run with "
+      "--fix-latency or set it to 1 ms in /sys/bus/usb-serial/devices/ttyUSB0/latency_timer";
+  add_event(s, 3.0, EventKind::Warning, text);
+  TextCanvas c(60, 6);
+  draw_log(c, 0, 0, 60, 6, s);
+  const std::string shown = c.to_text();
+  // Every word of the message is on screen, in order, across the lines.
+  std::string joined;
+  std::size_t at = 0;
+  for (int row = 0; row < 6; ++row) {
+    const std::size_t end = shown.find('\n', at);
+    const std::string line = shown.substr(at, end == std::string::npos ? end : end - at);
+    if (line.size() > 17) joined += line.substr(17);
+    at = end == std::string::npos ? shown.size() : end + 1;
+  }
+  // Compared without spaces: a line break may stand where a space was.
+  auto squeeze = [](std::string t) {
+    t.erase(std::remove(t.begin(), t.end(), ' '), t.end());
+    return t;
+  };
+  CHECK_THAT(squeeze(joined), Contains(squeeze(text)));
 }
 
 // ---- Whole screens -------------------------------------------------------------------------
