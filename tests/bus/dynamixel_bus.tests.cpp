@@ -8,28 +8,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bus_wire.hpp"
+#include "snake/bus/servo_chain.hpp"
 #include "snake/bus/sim_bus.hpp"
 #include "snake/bus/xseries_units.hpp"
 
 using namespace snake;
+using namespace snake::bus_test;
 using Catch::Matchers::Contains;
 
 namespace {
-
-RobotModel robot(std::size_t modules = 16) {
-  RobotModel r;
-  r.name = "test";
-  for (std::size_t n = 0; n < modules; ++n) {
-    r.modules.push_back(ModuleSpec{static_cast<int>(n + 1), 0.0, 1, -90.0, 90.0});
-  }
-  return r;
-}
-
-std::string findings(const ScanReport& report) {
-  std::string all;
-  for (const auto& f : report.findings) all += f.message + "\n";
-  return all;
-}
 
 /// Runs the bus for `seconds` of simulated time at 100 Hz, writing `goals` every tick.
 void run(SimBus& bus, double& t, double seconds, const std::vector<double>& goals) {
@@ -261,7 +249,10 @@ TEST_CASE("An unplugged adapter is a fault at once and the bus comes back when r
   CHECK_FALSE(bus.try_reconnect(t + 1.0));  // still unplugged
   bus.set_plugged_in(true);
   CHECK_FALSE(bus.try_reconnect(t + 1.1));  // retries are spaced out
-  CHECK(bus.try_reconnect(t + 2.0));
+  // Then a bounded step per call (see the reconnect test below): it is back within a few dozen.
+  bool back = false;
+  for (int call = 0; call < 100 && !back; ++call) back = bus.try_reconnect(t + 2.0 + call * 0.01);
+  CHECK(back);
   CHECK(bus.health().connected);
   CHECK(bus.health().reconnects == 1);
   CHECK(bus.read_feedback(bus.now_s() + 0.01).ok());
@@ -273,4 +264,189 @@ TEST_CASE("The wire time of one cycle matches the packet sizes", "[bus]") {
   bus.open();
   // 94 (SYNC_WRITE) + 30 (FAST_SYNC_READ) + 8 + 16 x 25 (its reply) = 532 bytes at 10 us.
   CHECK(bus.dynamixel().wire_time_per_cycle_s() == Approx(5.32e-3));
+}
+
+// ---- Defect 7: rejected packets never count as replies -----------------------------------------
+
+TEST_CASE("A late reply during FAST_SYNC_READ is discarded and costs no servo its reading",
+          "[bus][late]") {
+  const RobotModel r = robot(16);
+  Rig rig(r, chain_of(r));
+  rig.bus.open();
+  double t = 0.0;
+  REQUIRE(rig.tick(t += 0.01).ok());
+  REQUIRE(rig.bus.using_fast_sync_read());
+  const std::size_t sync_reads = rig.wire.count(dxl2::Instruction::SyncRead);
+
+  rig.wire.late_after = dxl2::Instruction::FastSyncRead;
+  rig.wire.late = block_status(16);  // the previous cycle's reply of the last servo, late
+  const BusResult read = rig.tick(t += 0.01);
+  CHECK(read.ok());
+  for (const ServoFeedback& f : rig.bus.feedback()) CHECK_FALSE(f.stale);
+  CHECK(rig.bus.health().stray_replies >= 1);
+  for (int cycle = 0; cycle < 10; ++cycle) CHECK(rig.tick(t += 0.01).ok());
+  // No SYNC_READ fallback: the FAST reply was there all along.
+  CHECK(rig.wire.count(dxl2::Instruction::SyncRead) == sync_reads);
+  CHECK(rig.bus.using_fast_sync_read());
+}
+
+TEST_CASE("A late reply during SYNC_READ does not make the last servo stale", "[bus][late]") {
+  const RobotModel r = robot(16);
+  Rig rig(r, chain_of(r, 44));  // no FAST support: SYNC_READ every cycle
+  rig.bus.open();
+  double t = 0.0;
+  REQUIRE(rig.tick(t += 0.01).ok());
+  rig.wire.late_after = dxl2::Instruction::SyncRead;
+  rig.wire.late = block_status(1);
+  CHECK(rig.tick(t += 0.01).ok());
+  for (const ServoFeedback& f : rig.bus.feedback()) CHECK_FALSE(f.stale);
+  CHECK(rig.bus.feedback()[15].timeouts == 0);
+}
+
+TEST_CASE("The FAST read comes back the cycle after a genuinely lost reply", "[bus][late]") {
+  const RobotModel r = robot(16);
+  Rig rig(r, chain_of(r));
+  rig.bus.open();
+  double t = 0.0;
+  REQUIRE(rig.tick(t += 0.01).ok());
+  const std::size_t sync_reads = rig.wire.count(dxl2::Instruction::SyncRead);
+  rig.wire.lose_replies_to = dxl2::Instruction::FastSyncRead;
+  // The lost FAST reply is made up for by a SYNC_READ in the same cycle: nobody goes stale.
+  CHECK(rig.tick(t += 0.01).ok());
+  for (const ServoFeedback& f : rig.bus.feedback()) CHECK_FALSE(f.stale);
+  CHECK(rig.wire.count(dxl2::Instruction::SyncRead) == sync_reads + 1);
+  for (int cycle = 0; cycle < 10; ++cycle) CHECK(rig.tick(t += 0.01).ok());
+  CHECK(rig.wire.count(dxl2::Instruction::SyncRead) == sync_reads + 1);
+  CHECK(rig.bus.using_fast_sync_read());
+}
+
+TEST_CASE("One late PING reply in the scan is not taken for a duplicated id", "[bus][late]") {
+  const RobotModel r = robot(4);
+  Rig rig(r, chain_of(r));
+  // Servo 3's reply to a PING of the scan, so late that it arrives in the broadcast PING's window.
+  const std::vector<std::uint8_t> params{0xFC, 0x03, 46};  // model 1020, firmware 46
+  REQUIRE(dxl2::encode_status(3, 0, params, rig.wire.late));
+  rig.wire.late_after = dxl2::Instruction::Ping;
+  rig.wire.late_after_id = dxl2::kBroadcastId;
+  const ScanReport report = rig.bus.open();
+  CHECK_THAT(findings(report), !Contains("answered 2 times"));
+  // Id 3 seemed to answer twice, so the broadcast PING was asked again, and it answered once.
+  const auto broadcasts = std::count_if(rig.wire.written.begin(), rig.wire.written.end(),
+                                        [](const std::vector<std::uint8_t>& p) {
+                                          return p[4] == dxl2::kBroadcastId && p[7] == 0x01;
+                                        });
+  CHECK(broadcasts == 2);
+  CHECK_FALSE(report.blocks_arming());
+}
+
+// ---- Defect 6: findings that make holding the pose unsafe block arming ------------------------
+
+TEST_CASE("A wrong model, a duplicated id and a missing servo are Errors that block arming",
+          "[bus][scan]") {
+  const RobotModel r = robot(4);
+  SECTION("wrong model") {
+    sim::ChainConfig config = chain_of(r);
+    config.servos[1].model = sim::ServoModel::Xl430W250;
+    Rig rig(r, config);
+    rig.bus.open();
+    CHECK(has_error(rig.bus.last_scan(), "servo id 2 is model 1060"));
+    CHECK(rig.bus.last_scan().blocks_arming());
+  }
+  SECTION("duplicated id") {
+    sim::ChainConfig config = chain_of(r);
+    sim::SimulatedServoConfig twin = config.servos[2];
+    config.servos.push_back(twin);
+    Rig rig(r, config);
+    rig.bus.open();
+    CHECK(has_error(rig.bus.last_scan(), "servo id 3 answered 2 times"));
+    CHECK(rig.bus.last_scan().blocks_arming());
+  }
+  SECTION("missing") {
+    sim::ChainConfig config = chain_of(r);
+    config.faults.silent_ids = {4};
+    Rig rig(r, config);
+    rig.bus.open();
+    CHECK(has_error(rig.bus.last_scan(), "servo id 4 (module 3) did not answer"));
+    CHECK(rig.bus.last_scan().blocks_arming());
+  }
+  SECTION("all well") {
+    Rig rig(r, chain_of(r));
+    const ScanReport report = rig.bus.open();
+    CHECK(rig.bus.last_scan().findings.size() == report.findings.size());
+    CHECK_FALSE(rig.bus.last_scan().blocks_arming());
+  }
+}
+
+TEST_CASE("A present position outside one turn is a scan Error and torque stays off",
+          "[bus][scan]") {
+  const RobotModel r = robot(4);
+  // 0x00FDFFFF is sent as FF FF FD 00: stuffed in READ and SYNC_READ replies, not in FAST ones.
+  const auto firmware = static_cast<std::uint8_t>(GENERATE(46, 44));
+  INFO("firmware " << int(firmware));
+  Rig rig(r, chain_of(r, firmware));
+  rig.servo(2).set_present_position(0x00FDFFFF);
+  const ScanReport report = rig.bus.open();
+  // Decoded exactly (the codec unstuffed what was stuffed), and refused.
+  CHECK(has_error(report, "servo id 2 (module 1) reports present position 16646143 ticks"));
+  CHECK(report.blocks_arming());
+  CHECK(rig.bus.feedback()[1].implausible);
+  CHECK_FALSE(rig.bus.feedback()[0].implausible);
+  rig.bus.configure();
+  const BusResult armed = rig.bus.set_torque(true);
+  CHECK(armed.status == BusStatus::Partial);
+  CHECK_THAT(armed.message, Contains("implausible position from ids 2"));
+  for (std::uint8_t id = 1; id <= 4; ++id) CHECK_FALSE(rig.servo(id).torque_enabled());
+}
+
+TEST_CASE("An impossible reading in a cycle is never a position, and the next good one clears it",
+          "[bus][scan]") {
+  const RobotModel r = robot(4);
+  Rig rig(r, chain_of(r));
+  rig.bus.open();
+  double t = 0.0;
+  REQUIRE(rig.tick(t += 0.01).ok());
+  const double before = rig.bus.feedback()[2].position_deg;
+  const double before_s = rig.bus.feedback()[2].last_ok_s;
+  rig.servo(3).set_present_position(-70000);
+  rig.tick(t += 0.01);
+  const ServoFeedback& f = rig.bus.feedback()[2];
+  CHECK(f.implausible);
+  CHECK(f.stale);
+  CHECK(f.position_deg == before);  // the last good one, never the impossible one
+  CHECK(f.last_ok_s == before_s);
+  CHECK_FALSE(rig.bus.feedback()[1].implausible);
+  rig.servo(3).set_present_position(2100);
+  rig.tick(t += 0.01);
+  CHECK_FALSE(f.implausible);
+  CHECK_FALSE(f.stale);
+  CHECK(f.position_deg == Approx(xunits::ticks_to_deg(2100)));
+}
+
+// ---- Defect 5: one clock ----------------------------------------------------------------------
+
+TEST_CASE("Readings carry the caller's time even when the bus clock is offset", "[bus][clock]") {
+  const RobotModel r = robot(4);
+  // The bus's own clock runs 1000 s ahead of the caller's (started at another moment).
+  Rig rig(r, chain_of(r), {}, 1000.0);
+  rig.bus.open();
+  rig.bus.configure();
+  double t = 0.0;
+  rig.tick(t += 0.01);
+  REQUIRE(rig.bus.set_torque(true).ok());  // reads every servo again inside
+  for (const ServoFeedback& f : rig.bus.feedback()) {
+    CHECK(f.last_ok_s <= t);  // never in the caller's future: no negative age
+    CHECK(f.last_ok_s >= 0.0);
+  }
+  // A reconnect's first reading too.
+  rig.wire.plugged = false;
+  CHECK(rig.tick(t += 0.01).status == BusStatus::Fault);
+  rig.wire.plugged = true;
+  bool back = false;
+  for (int call = 0; call < 200 && !back; ++call) {
+    t += 0.01;
+    rig.wire.now_s = std::max(rig.wire.now_s, t);
+    back = rig.bus.try_reconnect(t);
+  }
+  REQUIRE(back);
+  for (const ServoFeedback& f : rig.bus.feedback()) CHECK(f.last_ok_s <= t);
 }

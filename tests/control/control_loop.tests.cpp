@@ -210,7 +210,7 @@ TEST_CASE("An unplugged bus is a fault at once and a reconnect comes back disarm
   rig.tick(100);  // stays faulted while unplugged, without spinning (each tick returns at once)
   CHECK(rig.loop.state() == MotionState::Fault);
   rig.bus.set_plugged_in(true);
-  rig.tick(60);
+  rig.tick(150);  // the re-scan advances one short transaction per tick
   CHECK(rig.loop.state() == MotionState::Disarmed);
   for (std::uint8_t id = 1; id <= 8; ++id) CHECK_FALSE(rig.servo(id).torque_enabled());
   // Re-seeded: arming again holds where the servos are.

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,8 +19,10 @@ namespace snake {
 /// Opens the transport, or says why it cannot (the message goes to the operator).
 using TransportOpener = std::function<std::unique_ptr<Transport>(std::string& error)>;
 
-/// Seconds on a monotonic clock. Real buses use the steady clock; the dry run a virtual one, so
-/// that simulated runs are deterministic and need not wait.
+/// Seconds on a monotonic clock, for reply deadlines only. snake-console passes
+/// snake::process_seconds (the clock its loop reads); the dry run a virtual one, so that simulated
+/// runs are deterministic and need not wait. Readings are never stamped with it: they carry the
+/// `now_s` the caller passes (see DynamixelBus).
 using BusClock = std::function<double()>;
 
 struct DynamixelBusOptions {
@@ -26,6 +30,8 @@ struct DynamixelBusOptions {
   /// and slow adapters look like silent servos; too large and one silent servo stalls the loop.
   double reply_margin_s = 0.003;
   double reconnect_interval_s = 0.5;
+  /// How long a rebooted servo may take to answer a PING again (of the caller's clock).
+  double reboot_timeout_s = 2.0;
   /// Set Return Delay Time to 0 on servos that have another value (the operator agreed).
   bool fix_return_delay = false;
   /// Use FAST_SYNC_READ where every servo supports it (X430/X540 firmware 45 and later).
@@ -38,27 +44,53 @@ struct DynamixelBusOptions {
 /// Per cycle: one SYNC_WRITE of the goals and one FAST_SYNC_READ of Present Current through
 /// Present Temperature (126..146), with SYNC_READ when a servo lacks FAST support or a FAST reply
 /// is lost, so that one silent servo never costs the others their feedback. Reply timeouts come
-/// from the packet lengths and the baud rate. Called from the control thread only.
+/// from the packet lengths and the baud rate. Readings are stamped with the caller's `now_s` (the
+/// latest one it passed, for readings inside set_torque()), never with the BusClock. Called from
+/// the control thread only.
 class DynamixelBus : public ServoBus {
  public:
   DynamixelBus(const RobotModel& robot, TransportOpener opener, BusClock clock,
                DynamixelBusOptions options = {});
 
+  /// Blocking (the start-up scan): opens the transport, checks every servo of the profile (found,
+  /// model, settings), looks for unexpected and duplicated ids and reads every position once.
+  /// Also in last_scan().
   ScanReport open() override;
   BusResult configure() override;
+  /// On: refused unless every position is freshly read and plausible; then Bus Watchdog off
+  /// (clearing a watchdog stop, which would refuse the next write), goal = present, torque on,
+  /// and a read-back of Torque Enable: ServoFeedback::torque_enabled follows what each servo
+  /// confirmed. Call set_bus_watchdog() after it.
   BusResult set_torque(bool on) override;
+  /// Refuses (Fault, nothing sent) a goal that is not finite.
   BusResult write_goals(std::span<const double> goal_deg) override;
   BusResult read_feedback(double now_s) override;
   std::span<const ServoFeedback> feedback() const override { return feedback_; }
+  /// Blocking: start_reboot() and step_reboot() run to the end on the bus clock.
   BusResult reboot(std::size_t module) override;
+  bool start_reboot(std::size_t module, double now_s, std::string& why) override;
+  std::optional<BusResult> step_reboot(double now_s) override;
+  std::optional<std::size_t> rebooting() const override;
+  /// SYNC_WRITE of Bus Watchdog (address 98) to every servo: 0 first (clearing a watchdog stop,
+  /// which the firmware keeps until 0 is written), then ceil(timeout_s / 20 ms) when timeout_s
+  /// is not 0. Refused (Fault, nothing sent) when timeout_s is not finite, negative or beyond
+  /// 127 units (2.54 s).
+  BusResult set_bus_watchdog(double timeout_s) override;
+  /// A state machine: one open attempt per reconnect_interval_s, then one short transaction per
+  /// call (torque off, Bus Watchdog off, then each servo pinged, read and configured, then one
+  /// read of every servo). Unexpected and duplicated ids are checked by open() only.
   bool try_reconnect(double now_s) override;
+  const ScanReport& last_scan() const override { return last_scan_; }
   void close() override;
   BusHealth health() const override { return health_; }
   std::string describe() const override;
   bool simulated() const override { return false; }
 
-  /// Whether cycles use FAST_SYNC_READ (for tests and the benchmark).
-  bool using_fast_sync_read() const { return fast_supported_ && options_.allow_fast_sync_read; }
+  /// Whether the next cycle uses FAST_SYNC_READ (false while it falls back to SYNC_READ after a
+  /// lost FAST reply; for tests and the benchmark).
+  bool using_fast_sync_read() const {
+    return fast_supported_ && options_.allow_fast_sync_read && fast_backoff_ <= 0;
+  }
 
   /// Seconds one write + read cycle occupies the wire at this baud (the physical limit).
   double wire_time_per_cycle_s() const;
@@ -69,38 +101,103 @@ class DynamixelBus : public ServoBus {
     std::uint16_t model_number = 0;
     std::uint8_t firmware = 0;
     std::uint8_t return_delay = 0;  ///< 2 us units
+    std::uint8_t operating_mode = 0;
   };
 
-  /// Sends `tx_` and collects replies until `expected` status packets have arrived or the
-  /// deadline passes; each reply goes to on_status. Returns false on a transport fault.
+  /// One servo's scan, configuration or post-REBOOT setup, one transaction per advance().
+  enum class Step : std::uint8_t {
+    Ping,
+    ReadReturnDelay,
+    ReadMode,
+    WriteMode,
+    WriteReturnDelay,
+    WriteProfileVelocity,
+    WriteProfileAcceleration,
+    ReadPosition,
+    WriteGoal,
+    Done,
+  };
+  struct ServoJob {
+    std::size_t module = 0;
+    Step step = Step::Done;
+    int attempts = 0;
+    bool scan = false;       ///< Ping, then read Return Delay Time and Operating Mode
+    bool configure = false;  ///< then position mode, Return Delay Time, profiles
+    bool hold = false;       ///< then goal = present (after a REBOOT)
+    std::int32_t present_ticks = 0;
+    BusResult result;  ///< why it ended early (a missing servo, a refusal, a fault)
+  };
+  enum class Advance : std::uint8_t { Working, Done, Failed, Fault };
+
+  enum class ReconnectPhase : std::uint8_t {
+    Idle,
+    TorqueOff,
+    WatchdogOff,
+    Servos,
+    FirstRead,
+  };
+  enum class RebootPhase : std::uint8_t { None, WaitBack, Setup };
+
+  /// Sends `tx_` and collects replies until `expected` of them were accepted (on_status returns
+  /// true) or the deadline passes. A packet on_status rejects (a late reply of an earlier
+  /// transaction, a foreign one) is discarded and counted, never taken for an expected reply.
+  /// Returns false on a transport fault.
   template <typename OnStatus>
   bool transact(std::size_t expected, double timeout_s, OnStatus&& on_status);
   bool send();
+  /// Reads and drops whatever arrives until the line has been quiet for `quiet_s` (at most
+  /// `max_s` in all). False on a transport fault.
+  bool drain(double quiet_s, double max_s);
   double wire_s(std::size_t bytes) const;
   double reply_timeout_s(std::size_t reply_bytes, std::size_t repliers) const;
   BusResult fault(std::string message);
+  bool usable() const { return transport_ != nullptr && link_up_; }
   /// One READ, retried when the reply is lost (not on a refusal).
   BusResult read_one(std::size_t module, dxl2::ControlItem item, std::vector<std::uint8_t>& data);
   BusResult read_one_once(std::size_t module, dxl2::ControlItem item,
                           std::vector<std::uint8_t>& data);
-  /// One WRITE, retried when the reply is lost.
-  BusResult write_one(std::size_t module, dxl2::ControlItem item, std::uint32_t value);
   BusResult write_one_once(std::size_t module, dxl2::ControlItem item, std::uint32_t value);
   BusResult sync_write(dxl2::ControlItem item, const std::vector<std::uint32_t>& values);
+  BusResult sync_write_all(dxl2::ControlItem item, std::uint32_t value);
   BusResult read_block_fast(double now_s);
   BusResult read_block_sync(double now_s);
+  /// One read of every servo's block (FAST or SYNC_READ), no fallback: one transaction.
+  BusResult read_block_once(double now_s);
   void apply_block(std::size_t module, std::uint8_t error, std::span<const std::uint8_t> data,
                    double now_s);
   void mark_missing(std::size_t module);
   void read_hardware_errors();
+  /// Reads Torque Enable of every servo back (after the SYNC_WRITE of it; written and read again
+  /// while some do not agree) and sets ServoFeedback::torque_enabled from what each reported;
+  /// the ids that did not confirm `on` go to `unconfirmed`.
+  BusResult confirm_torque(bool on, std::vector<std::uint8_t>& unconfirmed);
   BusResult configure_servo(std::size_t module);
   std::size_t module_of(std::uint8_t id) const;
+
+  // Servo jobs (dynamixel_steps.cpp).
+  /// A job for `module`; a scan job forgets what was known of the servo first.
+  ServoJob make_job(std::size_t module, bool scan, bool configure, bool hold);
+  bool applies(const ServoJob& job, Step step) const;
+  BusResult ping_once(std::size_t module);
+  Step next_step(const ServoJob& job, Step after) const;
+  Advance advance(ServoJob& job);
+  /// Runs a job to its end (blocking: tools, open(), configure()).
+  Advance run_job(ServoJob& job);
+  /// The scan findings of one servo after its scan steps (missing, wrong model).
+  void report_servo(const ServoJob& job, std::uint64_t crc_before, ScanReport& report) const;
+  /// The findings common to open() and a reconnect once every servo is scanned.
+  void finish_scan(ScanReport& report);
+  /// Error findings for servos whose reading is implausible.
+  void report_implausible(ScanReport& report) const;
+  void broadcast_ping(std::vector<int>& answers);
+  void reset_reconnect();
 
   const RobotModel& robot_;
   TransportOpener opener_;
   BusClock clock_;
   DynamixelBusOptions options_;
   std::unique_ptr<Transport> transport_;
+  bool link_up_ = false;  ///< the transport is open and has not failed (a re-scan may run)
   std::string transport_name_;
   dxl2::StatusParser parser_;
   std::vector<std::uint8_t> ids_;
@@ -112,11 +209,27 @@ class DynamixelBus : public ServoBus {
   std::vector<std::uint8_t> data_;
   std::vector<dxl2::FastStatusBlock> blocks_;
   std::vector<std::uint8_t> missing_;
+  std::vector<std::int32_t> raw_ticks_;  ///< per module, the last Present Position received
   bool fast_supported_ = false;
   int fast_backoff_ = 0;  ///< cycles left on SYNC_READ after a lost FAST reply
+  /// The latest time the caller passed (read_feedback, try_reconnect, step_reboot): stamps of
+  /// readings taken inside other calls (set_torque) use it, so every stamp is on the caller's
+  /// clock and never in its future.
+  double last_now_s_ = 0.0;
   double last_reconnect_attempt_s_ = -1e9;
   double wire_busy_until_s_ = 0.0;  ///< when our last packet is through the wire (bus clock)
   BusHealth health_;
+  ScanReport last_scan_;
+
+  ReconnectPhase reconnect_phase_ = ReconnectPhase::Idle;
+  ServoJob reconnect_job_;
+  ScanReport reconnect_report_;
+  std::uint64_t reconnect_crc_before_ = 0;
+
+  RebootPhase reboot_phase_ = RebootPhase::None;
+  ServoJob reboot_job_;
+  double reboot_deadline_s_ = 0.0;
+  BusResult reboot_result_;
 };
 
 }  // namespace snake

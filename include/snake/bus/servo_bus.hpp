@@ -86,6 +86,9 @@ struct BusHealth {
   std::uint64_t replies = 0;
   std::uint64_t timeouts = 0;
   std::uint64_t crc_errors = 0;
+  /// Good packets that answered nothing asked (a late reply of an earlier transaction, a
+  /// foreign one): discarded, never taken for a reading.
+  std::uint64_t stray_replies = 0;
   std::uint64_t faults = 0;  ///< write failures and disconnects
   bool connected = false;
   std::uint64_t reconnects = 0;

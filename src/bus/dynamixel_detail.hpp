@@ -1,0 +1,110 @@
+// Facts shared by the two halves of DynamixelBus (dynamixel_bus.cpp, dynamixel_steps.cpp).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "snake/bus/dynamixel_bus.hpp"
+
+namespace snake::dynamixel_detail {
+
+/// Present Current (126) through Present Temperature (146): everything the console shows, in one
+/// contiguous block so one read per cycle gets it all.
+inline constexpr std::uint16_t kBlockAddress = 126;
+inline constexpr std::uint16_t kBlockLength = 21;
+inline constexpr std::size_t kCurrentOffset = 0;
+inline constexpr std::size_t kVelocityOffset = 2;
+inline constexpr std::size_t kPositionOffset = 6;
+inline constexpr std::size_t kVoltageOffset = 18;
+inline constexpr std::size_t kTemperatureOffset = 20;
+
+inline constexpr std::size_t kStatusOverhead = 11;  ///< header, id, LEN, 0x55, ERR, CRC
+inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
+/// The factory Return Delay Time (500 us): a servo not yet scanned may still have it.
+inline constexpr double kFactoryReturnDelayS = 250 * 2e-6;
+inline constexpr std::uint8_t kPositionMode = 3;
+inline constexpr std::uint8_t kUnknownMode = 0xFF;
+inline constexpr std::uint8_t kFirstFastFirmware = 45;
+/// A lost reply is asked for again this often before the servo counts as not answering.
+inline constexpr int kScanAttempts = 3;
+
+/// Position mode (3), the only one the console runs, reports one turn: 0..4095 ticks. Goal
+/// Position cannot take anything else either, so a present position outside it (a corrupted
+/// reply, a servo in another mode) is a pose that cannot be held.
+inline constexpr std::int32_t kMinPlausibleTicks = 0;
+inline constexpr std::int32_t kMaxPlausibleTicks = 4095;
+constexpr bool plausible_ticks(std::int32_t ticks) {
+  return ticks >= kMinPlausibleTicks && ticks <= kMaxPlausibleTicks;
+}
+
+inline std::chrono::microseconds micros(double seconds) {
+  return std::chrono::microseconds(static_cast<std::int64_t>(std::ceil(seconds * 1e6)));
+}
+
+inline bool supports_fast_read(std::uint16_t model, std::uint8_t firmware) {
+  // X430 and X540 (model numbers 1000..1200) from firmware 45; not MX (2.0) or older firmware.
+  return model >= 1000 && model < 1200 && firmware >= kFirstFastFirmware;
+}
+
+/// "0.5", "2.54", "nan": a setting as the operator wrote it, for messages.
+inline std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", s);
+  return text;
+}
+
+inline std::string id_list(const std::vector<std::uint8_t>& ids) {
+  std::string out;
+  for (std::uint8_t id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
+  return out;
+}
+
+}  // namespace snake::dynamixel_detail
+
+namespace snake {
+
+template <typename OnStatus>
+bool DynamixelBus::transact(std::size_t expected, double timeout_s, OnStatus&& on_status) {
+  // Whatever is left from an earlier transaction (a late reply) must not pass for this one's.
+  transport_->discard_input();
+  parser_.reset();
+  // write() returns once the bytes are queued: a packet sent just before (the goals' SYNC_WRITE)
+  // may still be on the wire, and this one goes out after it. At 57600 baud a 16-servo SYNC_WRITE
+  // takes 16 ms, far more than the reply margin.
+  const double start = std::max(clock_(), wire_busy_until_s_);
+  if (!send()) return false;
+  wire_busy_until_s_ = start + wire_s(tx_.size());
+  ++health_.transactions;
+  if (expected == 0) return true;
+  const std::uint64_t crc_before = parser_.stats().crc_errors;
+  const double deadline = start + timeout_s;
+  // Only replies the handler accepts count: a late reply of the previous cycle that arrives
+  // after discard_input() must not end the wait before the reply this request asked for.
+  std::size_t accepted = 0;
+  while (accepted < expected) {
+    const double remaining = deadline - clock_();
+    if (remaining <= 0.0) break;
+    std::size_t n = 0;
+    const TransportStatus status = transport_->read(rx_, dynamixel_detail::micros(remaining), n);
+    if (status == TransportStatus::Disconnected || status == TransportStatus::Error) return false;
+    parser_.feed(std::span<const std::uint8_t>(rx_.data(), n), [&](const dxl2::PacketView& p) {
+      if (accepted < expected && on_status(p)) {
+        ++accepted;
+        ++health_.replies;
+      } else {
+        ++health_.stray_replies;
+      }
+    });
+  }
+  health_.crc_errors += parser_.stats().crc_errors - crc_before;
+  if (accepted < expected) ++health_.timeouts;
+  return true;
+}
+
+}  // namespace snake
