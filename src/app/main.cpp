@@ -22,6 +22,7 @@
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
 #include "snake/control/actions.hpp"
+#include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "snake/serial/latency_timer.hpp"
 #include "snake/serial/open_transport.hpp"
@@ -130,7 +131,7 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
     const int baud = o.baud.value_or(robot.baud);
     DynamixelBusOptions options;
     options.fix_return_delay = o.fix_return_delay;
-    const auto start = std::chrono::steady_clock::now();
+    // The process's one clock: the loop's time base too, so reply deadlines and readings agree.
     return std::make_unique<DynamixelBus>(
         robot,
         [port, baud](std::string& error) -> std::unique_ptr<Transport> {
@@ -138,10 +139,7 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
           if (!opened) error = opened.error.message;
           return std::move(opened.transport);
         },
-        [start] {
-          return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        },
-        options);
+        &process_seconds, options);
   }
   SimBusOptions options;
   options.seed = o.seed;
