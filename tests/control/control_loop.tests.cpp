@@ -211,7 +211,7 @@ TEST_CASE("An unplugged bus is a fault at once; after a reconnect the fault stay
   rig.tick(100);  // stays faulted while unplugged, without spinning (each tick returns at once)
   CHECK(rig.loop.state() == MotionState::Fault);
   rig.bus.set_plugged_in(true);
-  rig.tick(60);
+  rig.tick(150);  // the re-scan advances one short transaction per tick
   // Back, but a latch survives everything except a clear.
   CHECK(rig.loop.state() == MotionState::Fault);
   CHECK_FALSE(rig.loop.last_snapshot().torque_on);
