@@ -3,7 +3,7 @@ add_executable(snake-console main.cpp command_line.cpp file_locator.cpp session.
                              console_run.cpp reports.cpp)
 target_compile_definitions(snake-console PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
                                                  SNAKE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(snake-console PRIVATE snake_tui snake_config snake_control snake_serial snake_bus
+target_link_libraries(snake-console PRIVATE snake_tui snake_config snake_control snake_serial snake_sim snake_bus
                                             snake_gait snake_model snake_core
                                             CLI11::CLI11 fmt::fmt snake_warnings)
 set_target_properties(snake-console PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

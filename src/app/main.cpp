@@ -16,7 +16,6 @@
 #include "options.hpp"
 #include "reports.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
-#include "snake/bus/sim_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
@@ -26,6 +25,7 @@
 #include "snake/serial/latency_timer.hpp"
 #include "snake/serial/open_transport.hpp"
 #include "snake/serial/port_list.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 namespace {
 

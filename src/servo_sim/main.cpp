@@ -19,9 +19,9 @@
 #include <CLI/CLI.hpp>
 
 #include "servo_emulator.hpp"
-#include "snake/bus/sim_bus.hpp"
-#include "snake/bus/simulated_servo.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/sim/sim_bus.hpp"
+#include "snake/sim/simulated_servo.hpp"
 
 namespace {
 

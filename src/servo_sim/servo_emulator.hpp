@@ -11,7 +11,7 @@
 #include <signal.h>
 
 #include "pseudo_terminal.hpp"
-#include "snake/bus/servo_chain.hpp"
+#include "snake/sim/servo_chain.hpp"
 
 namespace snake::servo_sim {
 

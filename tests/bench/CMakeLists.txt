@@ -15,7 +15,7 @@ add_test(NAME "bench: bus cycle benchmark runs" COMMAND bus_cycle_bench 0.2 1000
 # One control tick (SimBus and an in-bench null bus; callgrind instructions via scripts/bench),
 # and run()'s achieved rate and jitter in real time against SimBus.
 add_executable(control_tick_bench control_tick_bench.cpp)
-target_link_libraries(control_tick_bench PRIVATE snake_control snake_config snake_warnings)
+target_link_libraries(control_tick_bench PRIVATE snake_control snake_sim snake_config snake_warnings)
 target_compile_definitions(control_tick_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
 # Exported symbols, so that CONTROL_TICK_BENCH_TRACE's call stacks have names.
 set_target_properties(control_tick_bench PROPERTIES ENABLE_EXPORTS ON)

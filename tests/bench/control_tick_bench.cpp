@@ -44,10 +44,10 @@
 #include <thread>
 #include <vector>
 
-#include "snake/bus/sim_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/recorder.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 // ---- Counting allocator: counts operator new calls made by a thread that has counting on ----
 

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "snake/bus/sim_bus.hpp"
 #include "snake/bus/xseries_units.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "snake/bus/sim_bus.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;

@@ -6,8 +6,8 @@
 
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/bus/servo_bus.hpp"
-#include "snake/bus/servo_chain.hpp"
 #include "snake/model/robot_model.hpp"
+#include "snake/sim/servo_chain.hpp"
 
 namespace snake {
 

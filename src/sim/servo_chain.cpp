@@ -1,4 +1,4 @@
-#include "snake/bus/servo_chain.hpp"
+#include "snake/sim/servo_chain.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
-#include "snake/bus/simulated_servo.hpp"
 #include "snake/bus/status_parser.hpp"
+#include "snake/sim/simulated_servo.hpp"
 
 namespace snake::sim {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
-#include "snake/bus/simulated_servo.hpp"
 #include "snake/bus/status_parser.hpp"
+#include "snake/sim/simulated_servo.hpp"
 
 namespace snake::sim {
 

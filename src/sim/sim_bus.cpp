@@ -1,4 +1,4 @@
-#include "snake/bus/sim_bus.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 #include <algorithm>
 #include <random>

@@ -1,4 +1,4 @@
-#include "snake/bus/simulated_servo.hpp"
+#include "snake/sim/simulated_servo.hpp"
 
 #include <algorithm>
 #include <array>

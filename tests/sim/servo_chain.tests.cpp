@@ -1,4 +1,4 @@
-#include "snake/bus/servo_chain.hpp"
+#include "snake/sim/servo_chain.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "hex.hpp"
+#include "../bus/hex.hpp"
 #include "snake/bus/protocol.hpp"
-#include "snake/bus/simulated_servo.hpp"
 #include "snake/bus/status_parser.hpp"
+#include "snake/sim/simulated_servo.hpp"
 
 using namespace snake::sim;
 namespace dxl2 = snake::dxl2;
