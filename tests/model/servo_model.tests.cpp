@@ -1,0 +1,90 @@
+#include "snake/model/servo_model.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+using namespace snake;
+using Catch::Matchers::WithinAbs;
+
+TEST_CASE("The servo-model table lists each model once with its PING number", "[model]") {
+  REQUIRE(servo_models().size() == 4);
+  CHECK(servo_model_named("xm430-w350")->model_number == 1020);
+  CHECK(servo_model_named("xm430-w210")->model_number == 1030);
+  CHECK(servo_model_named("xm540-w270")->model_number == 1120);
+  CHECK(servo_model_named("xl430-w250")->model_number == 1060);
+  CHECK(servo_model_named("ax-12a") == nullptr);
+  CHECK(servo_model_numbered(1060) == servo_model_named("xl430-w250"));
+  CHECK(servo_model_numbered(12) == nullptr);
+  CHECK(default_servo_model().name == "xm430-w350");
+  CHECK(find_servo_model("xl430-w250")->model_number == 1060);
+}
+
+TEST_CASE("Only the XL430 lacks a current sensor: address 126 is Present Load in 0.1 %",
+          "[model]") {
+  const ServoModelInfo& xl = *servo_model_named("xl430-w250");
+  const ServoModelInfo& xm = *servo_model_named("xm430-w350");
+  CHECK(xl.load_sensing() == LoadSensing::LoadPercent);
+  CHECK_FALSE(xl.items.current_limit.present());
+  CHECK_FALSE(xl.items.goal_current.present());
+  CHECK(xl.items.present_current == ControlItem{126, 2});
+  CHECK_FALSE(xl.current_ma(500).has_value());
+  CHECK_THAT(*xl.load_percent(-500), WithinAbs(-50.0, 1e-12));
+  CHECK(xl.max_current_ma == 0.0);
+  CHECK(xm.load_sensing() == LoadSensing::CurrentMilliamps);
+  CHECK_THAT(*xm.current_ma(100), WithinAbs(269.0, 1e-9));
+  CHECK_FALSE(xm.load_percent(100).has_value());
+  CHECK_THAT(xm.max_current_ma, WithinAbs(1193 * 2.69, 1e-9));
+  CHECK(servo_model_named("xm540-w270")->factory.current_limit == 2047);
+}
+
+TEST_CASE("Derived facts agree with the entries they come from", "[model]") {
+  for (const ServoModelInfo& m : servo_models()) {
+    CAPTURE(std::string(m.name));
+    CHECK(m.firmware_temperature_limit_c == m.factory.temperature_limit_c);
+    CHECK(m.no_load_speed_deg_s == m.motor.no_load_rpm * 6.0);
+    CHECK(m.has_current_sensor == m.items.current_limit.present());
+    CHECK(m.items.end() == 252);
+    CHECK(m.supports_fast_read(45));
+    CHECK_FALSE(m.supports_fast_read(44));
+    CHECK(m.motor.boot_time_s > 0.0);
+    CHECK(m.ranges.voltage_limit_min < m.ranges.voltage_limit_max);
+    CHECK(m.factory.velocity_limit <= m.ranges.velocity_limit_max);
+  }
+  CHECK(servo_model_named("xl430-w250")->firmware_temperature_limit_c == 72.0);
+}
+
+TEST_CASE("A reading outside the servo's physical range is implausible", "[model]") {
+  const ServoModelInfo& m = *servo_model_named("xm430-w350");
+  CHECK(m.plausible_position(0));
+  CHECK(m.plausible_position(4095));
+  CHECK_FALSE(m.plausible_position(-1));
+  CHECK_FALSE(m.plausible_position(4096));
+  CHECK_FALSE(m.plausible_position(0x00FDFFFF));  // the stuffing pattern read as a position
+  CHECK_FALSE(m.plausible_position(std::numeric_limits<std::int32_t>::min()));
+  CHECK(m.plausible_current(-1193));
+  CHECK_FALSE(m.plausible_current(1194));
+  CHECK(servo_model_named("xl430-w250")->plausible_current(1000));
+  CHECK_FALSE(servo_model_named("xl430-w250")->plausible_current(1001));
+  CHECK(m.plausible_velocity(-1023));
+  CHECK_FALSE(m.plausible_velocity(1024));
+  CHECK(m.plausible_voltage(120));
+  CHECK_FALSE(m.plausible_voltage(0));
+  CHECK_FALSE(m.plausible_voltage(250));
+  CHECK(m.plausible_temperature(85));
+  CHECK_FALSE(m.plausible_temperature(200));
+}
+
+TEST_CASE("A model's conversions are total: int32 extremes and non-finite angles", "[model]") {
+  const ServoModelInfo& m = default_servo_model();
+  CHECK(m.ticks_to_deg(std::numeric_limits<std::int32_t>::min()) < -1.8e8);
+  CHECK_THAT(m.ticks_to_deg(1024), WithinAbs(-90.0, 1e-12));
+  CHECK_FALSE(m.checked_goal_ticks(std::numeric_limits<double>::quiet_NaN()).has_value());
+  CHECK_FALSE(m.checked_goal_ticks(-std::numeric_limits<double>::infinity()).has_value());
+  CHECK(m.checked_goal_ticks(1e300) == std::uint32_t{4095});
+  CHECK(m.checked_goal_ticks(0.0) == std::uint32_t{2048});
+  CHECK_THAT(m.velocity_deg_s(100), WithinAbs(137.4, 1e-9));
+  CHECK_THAT(m.voltage_v(121), WithinAbs(12.1, 1e-12));
+}
