@@ -1,7 +1,8 @@
 // snake-servo-sim: simulated Dynamixel X-series servos behind a pseudo-terminal, so that
 // snake-console (--port LINK), its tests and its benchmarks drive the real serial code path
-// without hardware. Parses the command line, builds the servo chain from the robot profile and
-// hands it to the ServoEmulator loop.
+// without hardware; any model of the servo-model table (--model), Bus Watchdog included. Parses the
+// command line, builds the servo chain from the robot profile and hands it to the ServoEmulator
+// loop.
 
 #include <csignal>
 #include <cstdint>
@@ -20,6 +21,7 @@
 
 #include "servo_emulator.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/model/servo_model.hpp"
 #include "snake/sim/sim_bus.hpp"
 #include "snake/sim/simulated_servo.hpp"
 
@@ -40,6 +42,7 @@ struct Options {
   std::string link;
   std::string robot = "robots/snake16.toml";
   std::optional<int> baud;
+  std::optional<std::string> model;
   double drop = 0.0;
   double corrupt = 0.0;
   std::vector<int> silent;
@@ -101,6 +104,12 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       ->capture_default_str();
   cli.add_option("--baud", o.baud, "bus baud rate (default: the robot profile's)")
       ->check(CLI::IsMember({9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000}));
+  std::vector<std::string> models;
+  for (const ServoModelInfo& m : servo_models()) models.emplace_back(m.name);
+  cli.add_option("--model", o.model,
+                 "servo model to simulate, from the servo-model table (default: the robot "
+                 "profile's)")
+      ->check(CLI::IsMember(models));
   cli.add_option("--drop", o.drop, "probability that a servo reply is lost")
       ->check(CLI::Range(0.0, 1.0));
   cli.add_option("--corrupt", o.corrupt, "probability that a servo reply arrives damaged")
@@ -142,10 +151,16 @@ int run(const Options& o) {
     return kUsageError;
   }
   RobotModel& robot = *loaded.value;
-  if (robot.protocol_version != 2.0 || !sim::find_servo_model(robot.servo_model)) {
+  // A profile other than the console's is how a model mismatch is tested; the servos' Bus
+  // Watchdog and REBOOT timing come with the model (sim/simulated_servo.hpp).
+  if (o.model) robot.servo_model = *o.model;
+  if (robot.protocol_version != 2.0 || servo_model_named(robot.servo_model) == nullptr) {
+    std::string known;
+    for (const ServoModelInfo& m : servo_models())
+      known += (known.empty() ? "" : ", ") + std::string(m.name);
     std::cerr << "snake-servo-sim: error: " << robot.source_path << ": servo model '"
               << robot.servo_model << "' (protocol " << robot.protocol_version
-              << ") is not simulated: xm430-w350 and xl430-w250 (protocol 2.0) are\n";
+              << ") is not simulated: " << known << " (protocol 2.0) are\n";
     return kUsageError;
   }
   if (o.baud) robot.baud = *o.baud;

@@ -1,3 +1,4 @@
+// Several simulated servos on one half-duplex wire: request parsing, who answers, and reply timing.
 #include "snake/sim/servo_chain.hpp"
 
 #include <algorithm>
@@ -293,7 +294,7 @@ void SimulatedServoChain::handle_group_read(const dxl2::PacketView& packet, bool
       add_status(id, *s, error, scratch_);
       continue;
     }
-    if (s->firmware_version() < 45 || is_silent(id)) continue;
+    if (!s->model().supports_fast_read(s->firmware_version()) || is_silent(id)) continue;
     FastPart part{id, 0, {}, s};
     part.error = s->read(address, length, part.data);
     part.data.resize(length, 0);  // a servo that failed the read still fills its slot
@@ -322,7 +323,7 @@ void SimulatedServoChain::handle_bulk_read(const dxl2::PacketView& packet, bool 
       add_status(id, *s, error, scratch_);
       continue;
     }
-    if (s->firmware_version() < 45 || is_silent(id)) continue;
+    if (!s->model().supports_fast_read(s->firmware_version()) || is_silent(id)) continue;
     FastPart part{id, 0, {}, s};
     part.error = s->read(address, length, part.data);
     part.data.resize(length, 0);

@@ -1,7 +1,12 @@
+// SimBus, the dry run: a DynamixelBus over a virtual-time loopback to a simulated servo chain.
 #include "snake/sim/sim_bus.hpp"
 
 #include <algorithm>
 #include <random>
+#include <stdexcept>
+#include <string>
+
+#include "snake/model/servo_model.hpp"
 
 #include "snake/bus/xseries_units.hpp"
 
@@ -65,11 +70,17 @@ sim::ChainConfig SimBus::chain_config(const RobotModel& robot, const SimBusOptio
   config.baud_bps = robot.baud;
   config.seed = options.seed;
   config.faults = options.faults;
-  const auto model = sim::find_servo_model(robot.servo_model).value_or(sim::ServoModel::Xm430W350);
+  // The profile's model, whatever it is: never a silent stand-in (a profile may only name models
+  // of the table, so nullptr means a RobotModel built by hand with a typo).
+  const ServoModelInfo* model = servo_model_named(robot.servo_model);
+  if (model == nullptr) {
+    throw std::invalid_argument("SimBus: servo model '" + robot.servo_model +
+                                "' is not in the servo-model table");
+  }
   for (std::size_t n = 0; n < robot.module_count(); ++n) {
     sim::SimulatedServoConfig servo;
     servo.id = static_cast<std::uint8_t>(robot.modules[n].servo_id);
-    servo.model = model;
+    servo.model = model->name;
     servo.return_delay_2us = options.return_delay_2us;
     const double joint = spread(rng);
     servo.initial_position_ticks =
@@ -108,15 +119,29 @@ SimBus::SimBus(const RobotModel& robot, sim::ChainConfig chain_config, Dynamixel
 
 SimBus::~SimBus() = default;
 
-BusResult SimBus::read_feedback(double now_s) {
+void SimBus::catch_up(double now_s) {
   // The caller's tick time leads; wire time spent in a transaction only ever adds to it.
   clock_->now_s = std::max(clock_->now_s, now_s);
   chain_->advance(clock_->now_s);
+}
+
+BusResult SimBus::read_feedback(double now_s) {
+  catch_up(now_s);
   return bus_->read_feedback(now_s);
 }
 
+bool SimBus::start_reboot(std::size_t module, double now_s, std::string& why) {
+  catch_up(now_s);
+  return bus_->start_reboot(module, now_s, why);
+}
+
+std::optional<BusResult> SimBus::step_reboot(double now_s) {
+  catch_up(now_s);
+  return bus_->step_reboot(now_s);
+}
+
 bool SimBus::try_reconnect(double now_s) {
-  clock_->now_s = std::max(clock_->now_s, now_s);
+  catch_up(now_s);
   return bus_->try_reconnect(now_s);
 }
 

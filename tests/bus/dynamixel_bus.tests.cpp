@@ -80,7 +80,7 @@ TEST_CASE("Unexpected and duplicate ids are reported", "[bus]") {
 TEST_CASE("A servo of another model than the profile's is an error", "[bus]") {
   const RobotModel r = robot(2);
   sim::ChainConfig chain = SimBus::chain_config(r, {});
-  chain.servos[1].model = sim::ServoModel::Xl430W250;
+  chain.servos[1].model = "xl430-w250";
   SimBus bus(r, chain);
   CHECK_THAT(findings(bus.open()),
              Contains("servo id 2 is model 1060, but the robot profile says xm430-w350"));

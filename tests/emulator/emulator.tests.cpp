@@ -6,10 +6,14 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,6 +27,7 @@
 #include "emulator_process.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/bus/protocol.hpp"
+#include "snake/bus/status_parser.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/serial/open_transport.hpp"
 
@@ -342,4 +347,91 @@ TEST_CASE("A console killed while holding the link does not lock out the next on
   CHECK_THAT(sim.output(), Contains("cleared its exclusive mode"));
   Console console(sim.link());
   CHECK(console.bus().open().all_found());
+}
+
+namespace {
+
+/// One request to servo `id` over a raw transport and its status packet (error byte, params),
+/// or nothing when no reply came within a generous second.
+struct Reply {
+  std::uint8_t error = 0;
+  std::vector<std::uint8_t> params;
+};
+std::optional<Reply> request(Transport& port, const std::vector<std::uint8_t>& packet) {
+  port.discard_input();
+  if (port.write(packet) != TransportStatus::Ok) return std::nullopt;
+  dxl2::StatusParser parser;
+  std::optional<Reply> reply;
+  std::array<std::uint8_t, 256> buffer{};
+  const auto give_up = Clock::now() + std::chrono::seconds(1);
+  while (!reply && Clock::now() < give_up) {
+    std::size_t got = 0;
+    if (port.read(buffer, std::chrono::milliseconds(50), got) == TransportStatus::Disconnected)
+      break;
+    parser.feed(std::span<const std::uint8_t>(buffer.data(), got), [&](const dxl2::PacketView& p) {
+      if (p.is_status()) reply = Reply{p.error(), {p.params().begin(), p.params().end()}};
+    });
+  }
+  return reply;
+}
+
+std::vector<std::uint8_t> write_packet(std::uint8_t id, dxl2::ControlItem item,
+                                       std::uint32_t value) {
+  std::vector<std::uint8_t> data;
+  for (std::uint16_t b = 0; b < item.size; ++b)
+    data.push_back(static_cast<std::uint8_t>(value >> (8 * b)));
+  std::vector<std::uint8_t> out;
+  REQUIRE(dxl2::encode_write(id, item.address, data, out));
+  return out;
+}
+
+std::vector<std::uint8_t> read_packet(std::uint8_t id, dxl2::ControlItem item) {
+  std::vector<std::uint8_t> out;
+  dxl2::encode_read(id, item.address, item.size, out);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("The emulator simulates the --model it is given, whatever the profile says",
+          "[emulator]") {
+  Emulator sim({"--model", "xl430-w250"});
+  REQUIRE(sim.wait_for_output("\n"));
+  CHECK_THAT(sim.output(), Contains("(ids 1-16, xl430-w250)"));
+  Console console(sim.link());  // its profile says xm430-w350
+  const ScanReport report = console.bus().open();
+  CHECK(report.blocks_arming());
+  CHECK_THAT(findings(report), Contains("is model 1060, but the robot profile says xm430-w350"));
+}
+
+TEST_CASE("An emulated servo whose bus goes quiet stops where it is until Bus Watchdog is 0",
+          "[emulator]") {
+  namespace xs = dxl2::xseries;
+  Emulator sim;
+  OpenResult<Transport> opened = open_transport(sim.link(), 1000000);
+  REQUIRE(opened);
+  Transport& port = *opened.transport;
+  REQUIRE(request(port, write_packet(1, xs::kProfileVelocity, 20)));  // slow: 27 deg/s
+  REQUIRE(request(port, write_packet(1, xs::kBusWatchdog, 5)));       // 100 ms
+  REQUIRE(request(port, write_packet(1, xs::kTorqueEnable, 1)));
+  REQUIRE(request(port, write_packet(1, xs::kGoalPosition, 4000)));
+  // Quiet for five times the watchdog (a loaded machine may run the emulator late, never early).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::optional<Reply> watchdog = request(port, read_packet(1, xs::kBusWatchdog));
+  REQUIRE(watchdog);
+  CHECK(watchdog->params == std::vector<std::uint8_t>{255});
+  const std::optional<Reply> goal = request(port, read_packet(1, xs::kGoalPosition));
+  const std::optional<Reply> present = request(port, read_packet(1, xs::kPresentPosition));
+  REQUIRE(goal);
+  REQUIRE(present);
+  const std::int32_t goal_ticks = dxl2::decode_i32(goal->params);
+  CHECK(goal_ticks < 4000);
+  CHECK(std::abs(goal_ticks - dxl2::decode_i32(present->params)) <= 2);
+  const std::optional<Reply> refused = request(port, write_packet(1, xs::kGoalPosition, 3000));
+  REQUIRE(refused);
+  CHECK(dxl2::status_error(refused->error) == dxl2::StatusError::DataRange);
+  REQUIRE(request(port, write_packet(1, xs::kBusWatchdog, 0)));
+  const std::optional<Reply> accepted = request(port, write_packet(1, xs::kGoalPosition, 3000));
+  REQUIRE(accepted);
+  CHECK(accepted->error == 0);
 }

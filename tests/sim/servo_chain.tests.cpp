@@ -138,7 +138,7 @@ TEST_CASE("PING id 1 is answered with the codec's status for model and firmware"
   CHECK(to_hex(c.raw) == "FF FF FD 00 01 07 00 55 00 FC 03 2E 1D 43");
 
   SimulatedServoConfig old = quick_servo();
-  old.model = ServoModel::Xl430W250;
+  old.model = "xl430-w250";
   old.firmware_version = 44;
   Controller xl(chain_of({5}, old));
   const std::vector<Reply> replies = xl.transact(ping(5));

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
+#include "snake/model/servo_model.hpp"
 
 using namespace snake::sim;
 namespace dxl2 = snake::dxl2;
@@ -99,14 +101,13 @@ TEST_CASE("A new XM430-W350 has the factory control table with the configured bu
 
 TEST_CASE("An XL430-W250 reports its own model and limit and has Present Load at 126", "[bus]") {
   SimulatedServoConfig config = quick_config();
-  config.model = ServoModel::Xl430W250;
+  config.model = "xl430-w250";
   config.firmware_version = 44;
   config.load_ma = 700.0;
   SimulatedServo servo(config);
   CHECK(servo.model_number() == 1060);
-  CHECK(servo_model_number(ServoModel::Xl430W250) == 1060);
-  CHECK(find_servo_model("xl430-w250") == ServoModel::Xl430W250);
-  CHECK_FALSE(find_servo_model("ax-12a").has_value());
+  CHECK(servo.model().name == "xl430-w250");
+  CHECK_FALSE(servo.model().has_current_sensor);
   CHECK(read_item(servo, xs::kFirmwareVersion) == 44);
   CHECK(read_item(servo, xs::kTemperatureLimit) == 72);
   // No current sensor: Current Limit is a reserved address, ignored rather than stored.
@@ -504,4 +505,81 @@ TEST_CASE("REG_WRITE waits for ACTION and FACTORY_RESET restores the factory bus
   CHECK(servo.factory_reset(0xFF) == kOk);
   CHECK(servo.id() == 1);
   CHECK(servo.baud_rate_code() == 1);
+}
+
+TEST_CASE("A tripped bus watchdog stops the servo where it is: Goal Position = Present Position",
+          "[sim]") {
+  SimulatedServo servo(quick_config());
+  REQUIRE(write_i32(servo, xs::kProfileVelocity, 50) == kOk);
+  REQUIRE(write_i32(servo, xs::kProfileAcceleration, 10) == kOk);
+  REQUIRE(write_u8(servo, xs::kBusWatchdog, 5) == kOk);  // 5 x 20 ms
+  REQUIRE(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
+  REQUIRE(write_i32(servo, xs::kGoalPosition, 4000) == kOk);
+  servo.step(0.099);  // quiet for 99 ms: still running
+  CHECK(read_item(servo, xs::kBusWatchdog) == 5);
+  CHECK(read_item(servo, xs::kGoalPosition, true) == 4000);
+  servo.step(0.002);  // 101 ms
+  CHECK(read_item(servo, xs::kBusWatchdog) == 255);
+  const std::int64_t goal = read_item(servo, xs::kGoalPosition, true);
+  CHECK(std::abs(goal - servo.present_position_ticks()) <= 1);
+  CHECK(goal < 2300);  // it had barely started towards 4000
+  servo.step(1.0);
+  CHECK(std::abs(servo.present_position_ticks() - goal) <= 20);
+  CHECK(servo.torque_enabled());
+  // Goal Velocity, Goal PWM and Goal Current are refused too, and a new timeout without 0 first.
+  CHECK(write_i32(servo, {104, 4}, 10) == error_code(dxl2::StatusError::DataRange));
+  CHECK(write_u16(servo, {100, 2}, 100) == error_code(dxl2::StatusError::DataRange));
+  CHECK(write_u8(servo, xs::kBusWatchdog, 5) == error_code(dxl2::StatusError::DataRange));
+  CHECK(write_u8(servo, xs::kBusWatchdog, 0) == kOk);
+  CHECK(write_i32(servo, xs::kGoalPosition, 2500) == kOk);
+}
+
+TEST_CASE("The bus watchdog watches only with torque on and its range is 0..127", "[sim]") {
+  SimulatedServo servo(quick_config());
+  CHECK(write_u8(servo, xs::kBusWatchdog, 128) == error_code(dxl2::StatusError::DataRange));
+  CHECK(write_u8(servo, xs::kBusWatchdog, 255) == error_code(dxl2::StatusError::DataRange));
+  REQUIRE(write_u8(servo, xs::kBusWatchdog, 1) == kOk);  // 20 ms
+  servo.step(1.0);
+  CHECK(read_item(servo, xs::kBusWatchdog) == 1);  // torque off: nothing to stop
+  REQUIRE(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
+  servo.step(0.019);
+  CHECK(read_item(servo, xs::kBusWatchdog) == 1);  // counted from torque on
+  servo.step(0.002);
+  CHECK(read_item(servo, xs::kBusWatchdog) == 255);
+  // REBOOT clears the trip (RAM defaults: watchdog off, torque off).
+  servo.reboot();
+  CHECK(read_item(servo, xs::kBusWatchdog) == 0);
+  CHECK_FALSE(servo.torque_enabled());
+}
+
+TEST_CASE("Without a configured boot time a servo ignores the bus for its model's 0.4 s", "[sim]") {
+  SimulatedServoConfig config;
+  config.model = "xl430-w250";
+  SimulatedServo servo(config);
+  REQUIRE(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
+  servo.reboot();
+  CHECK_FALSE(servo.torque_enabled());
+  servo.step(0.39);
+  CHECK_FALSE(servo.listening());
+  servo.step(0.02);
+  CHECK(servo.listening());
+  CHECK_FALSE(servo.torque_enabled());
+}
+
+TEST_CASE("Every model of the servo-model table is simulated with its own factory table", "[sim]") {
+  for (const snake::ServoModelInfo& m : snake::servo_models()) {
+    CAPTURE(m.name);
+    SimulatedServoConfig config = quick_config();
+    config.model = m.name;
+    const SimulatedServo servo(config);
+    CHECK(&servo.model() == &m);
+    CHECK(read_item(servo, xs::kModelNumber) == m.model_number);
+    CHECK(read_item(servo, xs::kTemperatureLimit) == m.factory.temperature_limit_c);
+    CHECK(read_item(servo, xs::kVelocityLimit) == m.factory.velocity_limit);
+    CHECK(read_item(servo, xs::kMaxVoltageLimit) == m.factory.max_voltage_limit);
+    CHECK(read_item(servo, xs::kCurrentLimit) == m.factory.current_limit);  // 0: reserved
+  }
+  SimulatedServoConfig unknown = quick_config();
+  unknown.model = "ax-12a";
+  CHECK_THROWS_AS(SimulatedServo(unknown), std::invalid_argument);
 }

@@ -1,7 +1,10 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "snake/bus/dynamixel_bus.hpp"
@@ -23,7 +26,8 @@ struct SimBusOptions {
   std::vector<std::uint8_t> overheat_ids;  ///< servos forced to overheat from the start
 };
 
-/// The dry run: simulated X-series servos in process behind the real Dynamixel code path. The
+/// The dry run: simulated servos of the profile's model in process behind the real Dynamixel code
+/// path; every ServoBus call goes to that DynamixelBus (no shortcut around the bytes). The
 /// DynamixelBus talks bytes, through a loopback, to a SimulatedServoChain; time is virtual,
 /// driven by the caller's clock plus the wire time of each transaction, so that a run is
 /// deterministic under its seed and never waits. Called from the control thread only.
@@ -47,6 +51,13 @@ class SimBus : public ServoBus {
   BusResult read_feedback(double now_s) override;
   std::span<const ServoFeedback> feedback() const override { return bus_->feedback(); }
   BusResult reboot(std::size_t module) override { return bus_->reboot(module); }
+  bool start_reboot(std::size_t module, double now_s, std::string& why) override;
+  std::optional<BusResult> step_reboot(double now_s) override;
+  std::optional<std::size_t> rebooting() const override { return bus_->rebooting(); }
+  BusResult set_bus_watchdog(double timeout_s) override {
+    return bus_->set_bus_watchdog(timeout_s);
+  }
+  const ScanReport& last_scan() const override { return bus_->last_scan(); }
   bool try_reconnect(double now_s) override;
   void close() override { bus_->close(); }
   BusHealth health() const override { return bus_->health(); }
@@ -67,6 +78,8 @@ class SimBus : public ServoBus {
     double now_s = 0.0;
   };
   class Loopback;
+  /// Brings the virtual clock and the servos' physics up to the caller's tick time.
+  void catch_up(double now_s);
 
   const RobotModel& robot_;
   std::unique_ptr<VirtualClock> clock_;

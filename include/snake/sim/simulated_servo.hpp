@@ -10,28 +10,20 @@
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
+#include "snake/model/servo_model.hpp"
 
-/// Simulated Dynamixel X-series servos, at the level of their control table: what the dry-run bus
-/// and the servo emulator answer with. Deterministic: no wall clock, no global random state; time
-/// only moves through step(), noise comes from a generator seeded by the owner.
+/// Simulated Dynamixel X-series servos of any model in the servo-model table (its addresses,
+/// units, factory values, ranges and motor figures), at the level of their control table: what the
+/// dry-run bus and the servo emulator answer with. Deterministic: no wall clock, no global random
+/// state; time only moves through step(), noise comes from a generator seeded by the owner.
 namespace snake::sim {
 
 namespace detail {
 struct ModelLayout;  // a model's items, defaults and ranges (simulated_servo.cpp)
 }  // namespace detail
 
-/// The servo models simulated.
-enum class ServoModel : std::uint8_t {
-  Xm430W350,  ///< model number 1020, current sensor, Temperature Limit 80
-  Xl430W250,  ///< model number 1060, no current sensor (address 126 is Present Load), limit 72
-};
-
-/// "xm430-w350" / "xl430-w250", the names robot profiles use.
-std::string_view servo_model_name(ServoModel model);
-/// The model with that robot-profile name, or nothing.
-std::optional<ServoModel> find_servo_model(std::string_view name);
-/// What PING reports for the model.
-std::uint16_t servo_model_number(ServoModel model);
+/// The control table of every model simulated (they all have the X-series layout).
+inline constexpr const ControlTable& kTable = kXSeriesControlTable;
 
 /// Bits per second of a Baud Rate (address 8) value 0..7, or nothing for other values.
 std::optional<int> baud_rate_bps(std::uint8_t code);
@@ -41,13 +33,15 @@ std::optional<std::uint8_t> baud_rate_code(int bps);
 /// Addresses 0..251: the X-series table up to Indirect Data 28. The firmware's table goes on to
 /// address 661 (Indirect Address/Data 29..56); those are not simulated, and an access past
 /// address 251 is answered as one past the end of the table.
-inline constexpr std::size_t kControlTableSize = 252;
+inline constexpr std::size_t kControlTableSize = kTable.end();
 
 /// How a servo starts up (power on). Defaults are the factory table with the bus settings a
 /// snake robot runs at.
 struct SimulatedServoConfig {
   std::uint8_t id = 1;
-  ServoModel model = ServoModel::Xm430W350;
+  /// A name in the servo-model table (model/servo_model.hpp); the constructor throws
+  /// std::invalid_argument for another.
+  std::string_view model = "xm430-w350";
   /// FAST_SYNC_READ / FAST_BULK_READ need 45 or later; set 44 to test a console's fallback.
   std::uint8_t firmware_version = 46;
   /// Baud Rate (address 8) at power on; nothing means "whatever the bus runs at" (a
@@ -61,9 +55,9 @@ struct SimulatedServoConfig {
   /// A steady load the motor holds while torque is on (a gravity-like term), mA, signed.
   double load_ma = 0.0;
   double input_voltage_v = 12.0;
-  /// After REBOOT or FACTORY_RESET the servo hears nothing for this long (an assumed figure,
-  /// not from the datasheet), so a console has to wait before re-applying its settings.
-  double boot_time_s = 0.1;
+  /// After REBOOT or FACTORY_RESET the servo hears nothing for this long, so a console has to
+  /// wait before re-applying its settings; nothing means the model's (ServoMotor::boot_time_s).
+  std::optional<double> boot_time_s;
 };
 
 /// One simulated X-series servo: a control table with the firmware's access rules, a position
@@ -80,8 +74,8 @@ struct SimulatedServoConfig {
 /// - Profile: Profile Velocity and Acceleration both non-zero give a trapezoidal (triangular for
 ///   short moves) velocity profile; a new goal mid-move is blended from the present profile
 ///   velocity, which stays continuous. Profile Velocity 0 means the model's no-load speed
-///   (46 rpm for the XM430-W350, 57 rpm for the XL430-W250, capped by Velocity Limit), Profile
-///   Acceleration 0 (or Profile Velocity 0) a steep motor limit (40000 ticks/s^2). The
+///   (the table's no_load_rpm at 12 V, e.g. 46 rpm for the XM430-W350, capped by Velocity Limit),
+///   Profile Acceleration 0 (or Profile Velocity 0) a steep motor limit (40000 ticks/s^2). The
 ///   time-based profile bit of Drive Mode is stored but not applied.
 /// - The measured position follows the profile's position with a first-order lag (15 ms).
 /// - Current (mA) = load + 0.0044 mA per tick/s^2 of profile acceleration + 4 mA per tick of
@@ -90,11 +84,18 @@ struct SimulatedServoConfig {
 /// - Temperature: dT/dt = 0.1 C/(A^2 s) * I^2 - (T - ambient) / 300 s (+25 C/s while a forced
 ///   overheat lasts). One ampere for a minute warms a servo by about 5 C.
 /// - Overheating: Present Temperature > Temperature Limit. Overload: |current| above Current
-///   Limit (XL430: 1400 mA) for more than 1 s. Input voltage: outside the voltage limits. A
-///   latched error stays until REBOOT; one listed in Shutdown also clears torque.
-/// - Bus Watchdog: with torque on, no traffic for Bus Watchdog x 20 ms stops the servo where it
-///   is (it holds), Bus Watchdog reads 255 and goal writes get a data range error, until
-///   Bus Watchdog is written 0.
+///   Limit (without a current sensor: the stall current) for more than 1 s. Input voltage: outside
+///   the voltage limits. A latched error stays until REBOOT; one listed in Shutdown also clears
+///   torque.
+/// - Bus Watchdog (address 98, 1..127 x 20 ms), as the e-manual describes it: watched only with
+///   torque on; no instruction packet for this servo (its id or broadcast) for longer than that
+///   stops the servo where it is (Goal Position = Present Position, torque stays on), Bus
+///   Watchdog reads 255 (-1) and writes of Goal PWM, Current, Velocity and Position get a data
+///   range error until Bus Watchdog is written 0 (a non-zero value is refused first). REBOOT
+///   clears it with the rest of the RAM area.
+/// - REBOOT: the status goes out first, then the servo ignores the bus for the model's boot time
+///   (0.4 s, ServoMotor::boot_time_s) and comes back with the RAM area at its defaults: torque
+///   off, Goal Position = Present Position.
 /// - Indirect Address 1..28 (RAM here, back to defaults on REBOOT) map Indirect Data 1..28 onto
 ///   addresses 64..251.
 /// - Writes are all or nothing. Bytes of reserved addresses are ignored; a direct write that
@@ -149,15 +150,16 @@ class SimulatedServo {
   // ---- State (what the control table says, in its units, unless noted) ----------------------
 
   const SimulatedServoConfig& config() const { return config_; }
-  ServoModel model() const { return config_.model; }
-  std::uint8_t id() const { return table_[dxl2::xseries::kId.address]; }
+  /// The model's entry in the servo-model table.
+  const ServoModelInfo& model() const;
+  std::uint8_t id() const { return table_[kTable.id.address]; }
   std::uint16_t model_number() const;
   std::uint8_t firmware_version() const;
-  std::uint8_t baud_rate_code() const { return table_[dxl2::xseries::kBaudRate.address]; }
+  std::uint8_t baud_rate_code() const { return table_[kTable.baud_rate.address]; }
   /// Return Delay Time in seconds.
   double return_delay_s() const;
   std::uint8_t status_return_level() const;
-  bool torque_enabled() const { return table_[dxl2::xseries::kTorqueEnable.address] != 0; }
+  bool torque_enabled() const { return table_[kTable.torque_enable.address] != 0; }
   std::uint8_t hardware_error_status() const;
   std::int32_t goal_position_ticks() const;
   std::int32_t present_position_ticks() const;
@@ -166,7 +168,7 @@ class SimulatedServo {
   /// Present Current (XM430, 2.69 mA) or Present Load (XL430, 0.1 %), as in the table.
   std::int16_t present_current_units() const;
   std::uint8_t present_temperature_c() const;
-  bool moving() const { return table_[dxl2::xseries::kMoving.address] != 0; }
+  bool moving() const { return table_[kTable.moving.address] != 0; }
   /// The whole table as a reader sees it directly (Indirect Data not resolved).
   std::span<const std::uint8_t> control_table() const { return table_; }
 
@@ -238,7 +240,6 @@ class SimulatedServo {
   double overload_s_ = 0.0;  // how long the current has been above the limit
   bool forced_overheat_ = false;
   bool watchdog_tripped_ = false;
-  double hold_ticks_ = 0.0;  // where a tripped watchdog holds the shaft
   double last_traffic_s_ = 0.0;
   std::optional<std::vector<std::uint8_t>> registered_;  // REG_WRITE: address (2) then data
 };
