@@ -145,7 +145,8 @@ void ControlCore::update_arm_block(const TickInput& in) {
       format_to(arm_block_, "servo id %d reports an impossible position: not holding it", id);
       return;
     }
-    if (!f.ever_read || f.stale) {
+    // One lost reply is not a reason to refuse; a servo silent past the watchdog is.
+    if (!f.ever_read || (f.stale && in.now_s - f.last_ok_s > config_.stale_timeout_s)) {
       format_to(arm_block_, "servo id %d is not answering: its present pose is unknown", id);
       return;
     }

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "snake/bus/dynamixel_bus.hpp"
-#include "snake/bus/servo_chain.hpp"
-#include "snake/bus/sim_bus.hpp"
+#include "snake/sim/servo_chain.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 namespace snake::bus_test {
 

@@ -9,9 +9,8 @@
 #include <cmath>
 
 #include "bus_wire.hpp"
-#include "snake/bus/servo_chain.hpp"
-#include "snake/bus/sim_bus.hpp"
 #include "snake/bus/xseries_units.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using namespace snake::bus_test;
@@ -68,7 +67,7 @@ TEST_CASE("Unexpected and duplicate ids are reported", "[bus]") {
 TEST_CASE("A servo of another model than the profile's is an error", "[bus]") {
   const RobotModel r = robot(2);
   sim::ChainConfig chain = SimBus::chain_config(r, {});
-  chain.servos[1].model = sim::ServoModel::Xl430W250;
+  chain.servos[1].model = "xl430-w250";
   SimBus bus(r, chain);
   CHECK_THAT(findings(bus.open()),
              Contains("servo id 2 is model 1060, but the robot profile says xm430-w350"));
@@ -346,7 +345,7 @@ TEST_CASE("A wrong model, a duplicated id and a missing servo are Errors that bl
   const RobotModel r = robot(4);
   SECTION("wrong model") {
     sim::ChainConfig config = chain_of(r);
-    config.servos[1].model = sim::ServoModel::Xl430W250;
+    config.servos[1].model = "xl430-w250";
     Rig rig(r, config);
     rig.bus.open();
     CHECK(has_error(rig.bus.last_scan(), "servo id 2 is model 1060"));

@@ -94,7 +94,7 @@ TEST_CASE("A reconnect is one open attempt per interval, then one transaction pe
           "[bus][reconnect]") {
   const RobotModel r = robot(4);
   sim::ChainConfig config = chain_of(r);
-  config.servos[2].model = sim::ServoModel::Xl430W250;  // a finding the re-scan must repeat
+  config.servos[2].model = "xl430-w250";  // a finding the re-scan must repeat
   Rig rig(r, config);
   rig.bus.open();
   rig.bus.configure();
@@ -107,6 +107,7 @@ TEST_CASE("A reconnect is one open attempt per interval, then one transaction pe
   for (std::uint8_t id = 1; id <= 4; ++id) rig.servo(id).reboot();
   const int opens = rig.wire.opens;
   for (int call = 0; call < 10; ++call) CHECK_FALSE(rig.bus.try_reconnect(t += 0.01));
+  t += 0.5;  // longer than a servo takes to boot (the model's boot time)
   rig.wire.plugged = true;
   bool back = false;
   int calls = 0;

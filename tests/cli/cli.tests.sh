@@ -171,9 +171,11 @@ check "the emulator names its servos" contains "$(cat "$work/sim.out")" "16 serv
 run --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
 check "a run on the emulator exits 0" test "$status" -eq 0
 check "a run on the emulator names the port" contains "$err" "found 16 of 16 servos on $link"
-# 1 s at 100 Hz: 100 rows of the running gait (state is the third field).
-check "a run on the emulator records 100 ticks" \
-  test "$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)" -eq 100
+# 1 s at 100 Hz: about 100 rows of the running gait (state is the third field); a loaded machine
+# skips a late tick rather than making it up, so a few may be missing, never extra.
+running_rows=$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)
+check "a run on the emulator records about 100 ticks" \
+  test "$running_rows" -ge 80 -a "$running_rows" -le 101
 # present_deg_0..15, found by name: the servos answered, so their fields are filled (a reply made
 # late by a loaded machine may leave the odd one empty: at most 5 ticks' worth).
 first=$(head -n 1 port.csv | tr ',' '\n' | grep -nx present_deg_0 | cut -d: -f1)

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "snake/bus/sim_bus.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;
@@ -251,6 +251,8 @@ TEST_CASE("A servo hardware error stops the gait within a cycle and only a reboo
   rig.send(command(ActionId::MotionDisarm));
   rig.send(command(ActionId::MotionClearFault));
   rig.send(reboot);
+  rig.tick();
+  for (int guard = 0; rig.bus.rebooting() && guard < 200; ++guard) rig.tick();
   rig.tick(3);
   CHECK(rig.bus.feedback()[5].hardware_error == 0);
   CHECK(rig.loop.state() == MotionState::Disarmed);

@@ -11,7 +11,7 @@
 #include <random>
 #include <thread>
 
-#include "snake/bus/sim_bus.hpp"
+#include "snake/sim/sim_bus.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/loop_runner.hpp"
 #include "snake/core/process_clock.hpp"
