@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "snake/core/angles.hpp"
 #include "wave_terms.hpp"
@@ -33,24 +34,27 @@ double corner_position(const CornerBend& bend, double travel, std::size_t module
 /// Everything about one module's axis that does not change along a segment, worked out once
 /// per frame instead of once per module.
 struct AxisEvaluation {
-  WaveValues values{};
-  const AxisWave* base = nullptr;
-  double base_phase_deg = 0.0;  ///< the base sine's integrated phase
-  std::size_t slot = 0;
-  Axis axis = Axis::Vertical;
+  // No default initialisers: fill_evaluation() sets every field, and the frame's table of
+  // (kMaxSegments + 1) x 2 entries would otherwise be zeroed on every tick.
+  WaveValues values;
+  double base_phase_deg;       ///< the base sine's integrated phase
+  const SineComponent* extra;  ///< the axis' extra components
+  std::size_t extra_count;
+  const double* extra_phase;  ///< their phases; null: a state that does not fit
 };
 
-double evaluate(const AxisEvaluation& e, const GaitSpec& gait, const WavePhase& phase,
-                std::size_t n, std::size_t count, double corner_p, double amplitude_factor) {
+double evaluate(const AxisEvaluation& e, Axis axis, const GaitSpec& gait, std::size_t n,
+                std::size_t count, double corner_p, double amplitude_factor) {
   const WaveValues& v = e.values;
   const double nd = static_cast<double>(n);
   const double s = gait_detail::body_fraction(n, count);
   double waves = sine(value(v, WaveKey::Amplitude), value(v, WaveKey::SpatialFreq),
                       e.base_phase_deg, value(v, WaveKey::Phase), nd);
-  for (std::size_t c = 0; c < e.base->extra.size(); ++c) {
-    const SineComponent& x = e.base->extra[c];
-    waves += sine(x.amplitude_deg, x.spatial_freq_deg, phase.phase_deg(e.slot, e.axis, c + 1),
-                  x.phase_deg, nd);
+  for (std::size_t c = 0; c < e.extra_count; ++c) {
+    const SineComponent& x = e.extra[c];
+    // Without phases for them (a state reset for another gait) the components stand at 0.
+    const double phase = e.extra_phase != nullptr ? e.extra_phase[c] : 0.0;
+    waves += sine(x.amplitude_deg, x.spatial_freq_deg, phase, x.phase_deg, nd);
   }
   const double amplitude_scale =
       lerp(value(v, WaveKey::AmplitudeScaleHead), value(v, WaveKey::AmplitudeScaleTail), s);
@@ -59,7 +63,7 @@ double evaluate(const AxisEvaluation& e, const GaitSpec& gait, const WavePhase& 
   double angle =
       value(v, WaveKey::Offset) * offset_scale + amplitude_factor * amplitude_scale * waves;
 
-  if (e.axis == Axis::Lateral && gait.corner_bend) {
+  if (axis == Axis::Lateral && gait.corner_bend) {
     // Triangular share of half-width 2 modules: the bend passes from one lateral module to the
     // next (n to n + 2) gradually instead of jumping.
     const double share = std::max(0.0, 1.0 - std::abs(corner_p - nd) / 2.0);
@@ -68,15 +72,16 @@ double evaluate(const AxisEvaluation& e, const GaitSpec& gait, const WavePhase& 
   return angle;
 }
 
-AxisEvaluation evaluation_for(const GaitSpec& gait, const WavePhase& phase, std::size_t slot,
-                              Axis axis) {
-  AxisEvaluation e;
+/// Fills `e` in place (the frame's table lives on the sampler's stack; no copies).
+void fill_evaluation(AxisEvaluation& e, const GaitSpec& gait, const WavePhase& phase,
+                     std::size_t slot, Axis axis) {
   e.values = gait_detail::slot_values(gait, slot, axis);
-  e.base = &gait.axis(axis);
-  e.base_phase_deg = phase.phase_deg(slot, axis, 0);
-  e.slot = slot;
-  e.axis = axis;
-  return e;
+  const std::vector<SineComponent>& extra = gait.axis(axis).extra;
+  e.extra = extra.data();
+  e.extra_count = extra.size();
+  const std::span<const double> phases = phase.components(slot, axis);
+  e.base_phase_deg = phases.empty() ? 0.0 : phases[0];
+  e.extra_phase = phases.size() == 1 + extra.size() ? phases.data() + 1 : nullptr;
 }
 
 double corner_or_zero(const GaitSpec& gait, const WavePhase& phase, std::size_t count) {
@@ -92,9 +97,9 @@ double GaitSampler::raw_angle(const GaitSpec& gait, std::size_t n, const WavePha
                               Orientation orientation) const {
   const std::size_t count = robot_.module_count();
   const Axis axis = robot_.axis_of(n, orientation);
-  const AxisEvaluation e =
-      evaluation_for(gait, phase, gait_detail::segment_slot(gait, n, count), axis);
-  return evaluate(e, gait, phase, n, count, corner_or_zero(gait, phase, count), 1.0);
+  AxisEvaluation e;
+  fill_evaluation(e, gait, phase, gait_detail::segment_slot(gait, n, count), axis);
+  return evaluate(e, axis, gait, n, count, corner_or_zero(gait, phase, count), 1.0);
 }
 
 void GaitSampler::sample(const GaitSpec& gait, const WavePhase& phase, Orientation orientation,
@@ -105,7 +110,7 @@ void GaitSampler::sample(const GaitSpec& gait, const WavePhase& phase, Orientati
   const std::size_t used = gait_detail::slot_count(gait);
   for (std::size_t slot = 0; slot < used; ++slot) {
     for (Axis axis : {Axis::Vertical, Axis::Lateral}) {
-      slots[slot][static_cast<std::size_t>(axis)] = evaluation_for(gait, phase, slot, axis);
+      fill_evaluation(slots[slot][static_cast<std::size_t>(axis)], gait, phase, slot, axis);
     }
   }
   // Positions use the robot's module count, as raw_angle does, even if `out` is shorter.
@@ -116,8 +121,8 @@ void GaitSampler::sample(const GaitSpec& gait, const WavePhase& phase, Orientati
     const Axis axis = robot_.axis_of(n, orientation);
     const std::size_t slot =
         gait.segments.empty() ? 0 : gait_detail::segment_slot(gait, n, modules);
-    const double raw = evaluate(slots[slot][static_cast<std::size_t>(axis)], gait, phase, n,
-                                modules, corner_p, amplitude_factor);
+    const double raw = evaluate(slots[slot][static_cast<std::size_t>(axis)], axis, gait, n, modules,
+                                corner_p, amplitude_factor);
     const ModuleSpec& m = robot_.modules[n];
     const double desired = std::clamp(raw, m.min_deg, m.max_deg);
     out.raw_deg[n] = raw;

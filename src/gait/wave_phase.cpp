@@ -1,6 +1,7 @@
 // The gait's integrated wave phases: one accumulator per sine component, advanced by gait time.
 #include "snake/gait/wave_phase.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wave_terms.hpp"
@@ -50,16 +51,22 @@ void WavePhase::reset(const GaitSpec& gait, double time_s) {
 
 void WavePhase::advance(const GaitSpec& gait, double gait_dt_s) {
   if (!std::isfinite(gait_dt_s) || gait_dt_s == 0.0) return;
+  // fmod is exact, so wrapping adds no error of its own; it runs about once a turn.
+  auto step = [](double& p, double delta) {
+    const double next = p + delta;
+    p = std::abs(next) < kWrapDeg ? next : std::fmod(next, 360.0);
+  };
   // A gait that does not fit advances the components both share; the sampler reads 0 for the rest.
   const std::size_t slots = std::min(slots_, slot_count(gait));
-  for (std::size_t slot = 0; slot < slots; ++slot) {
-    for (Axis a : kAxes) {
-      const std::size_t ai = static_cast<std::size_t>(a);
-      const std::size_t held = std::min(components_[ai], 1 + gait.axis(a).extra.size());
-      double* p = phases_.data() + slot * stride() + (ai == 0 ? 0 : components_[0]);
-      for (std::size_t c = 0; c < held; ++c) {
-        // fmod is exact, so wrapping adds no error of its own.
-        p[c] = std::fmod(p[c] + temporal_deg_s(gait, slot, a, c) * gait_dt_s, 360.0);
+  for (Axis a : kAxes) {
+    const std::size_t ai = static_cast<std::size_t>(a);
+    const std::vector<SineComponent>& extra = gait.axis(a).extra;
+    const std::size_t held = std::min(components_[ai], 1 + extra.size());
+    double* row = phases_.data() + (ai == 0 ? 0 : components_[0]);
+    for (std::size_t slot = 0; slot < slots; ++slot, row += stride()) {
+      step(row[0], temporal_deg_s(gait, slot, a, 0) * gait_dt_s);
+      for (std::size_t c = 1; c < held; ++c) {
+        step(row[c], extra[c - 1].temporal_freq_deg_s * gait_dt_s);
       }
     }
   }

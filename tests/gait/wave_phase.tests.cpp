@@ -92,9 +92,11 @@ TEST_CASE("Many small steps at constant frequencies equal one reset at the same 
   WavePhase stepped;
   stepped.reset(gait);
   const double dt = 0.01;
-  for (int i = 1; i <= 3000; ++i) stepped.advance(gait, dt);  // 30 s
-  const WavePhase direct = phase_at(gait, 30.0);
-  CHECK_THAT(stepped.time_s(), WithinAbs(30.0, 1e-9));
+  for (int i = 1; i <= 10000; ++i) stepped.advance(gait, dt);  // 100 s: many wraps
+  const WavePhase direct = phase_at(gait, 100.0);
+  CHECK_THAT(stepped.time_s(), WithinAbs(100.0, 1e-9));
+  for (std::size_t c = 0; c < 2; ++c)
+    CHECK(std::abs(stepped.phase_deg(0, Axis::Vertical, c)) < 720.0);
   CHECK_THAT(stepped.corner_travel_modules(), WithinAbs(direct.corner_travel_modules(), 1e-9));
   for (Orientation o : {Orientation::Upright, Orientation::OnSide}) {
     for (std::size_t n = 0; n < 16; ++n) {
@@ -103,7 +105,9 @@ TEST_CASE("Many small steps at constant frequencies equal one reset at the same 
                  WithinAbs(sampler.raw_angle(gait, n, direct, o), 1e-9));
     }
   }
-  CHECK_THAT(stepped.head_phase_deg(), WithinAbs(direct.head_phase_deg(), 1e-9));
+  // On the circle: 100 s at 180 deg/s is whole turns, so either side of 0 is right.
+  CHECK_THAT(std::remainder(stepped.head_phase_deg() - direct.head_phase_deg(), 360.0),
+             WithinAbs(0.0, 1e-9));
 }
 
 TEST_CASE("Constant-frequency playback equals the paper's omega * t equation", "[gait]") {
@@ -159,7 +163,8 @@ TEST_CASE("A segment's own temporal frequency has its own phase", "[gait]") {
   CHECK_THAT(phase.phase_deg(1, Axis::Vertical, 0), WithinAbs(90.0, 1e-9));
   CHECK_THAT(phase.phase_deg(0, Axis::Vertical, 0), WithinAbs(180.0, 1e-9));
   CHECK_THAT(phase.phase_deg(2, Axis::Lateral, 0), WithinAbs(120.0, 1e-9));  // rear negates -120
-  CHECK_THAT(phase.phase_deg(1, Axis::Vertical, 1), WithinAbs(540.0 - 360.0, 1e-9));  // extras
+  CHECK_THAT(std::fmod(phase.phase_deg(1, Axis::Vertical, 1), 360.0),
+             WithinAbs(180.0, 1e-9));  // extras: 540 deg, wrapped or not
   // Editing the base frequency leaves the segment's phase where it is, and the other way round.
   double& front_temporal = *gait.segments[0]
                                 .axes[static_cast<std::size_t>(Axis::Vertical)]

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "snake/gait/gait_spec.hpp"
@@ -17,14 +18,19 @@ namespace snake {
 /// Slot 0 is the base wave, slot k + 1 segment k (as in GaitSampler); component 0 is the axis'
 /// base sine, component c + 1 its extra[c].
 struct WavePhase {
+  /// The magnitude at which advance() wraps a phase back by whole turns: small enough that a
+  /// step's rounding stays ~1e-13 deg, large enough that fmod runs once a turn, not every tick.
+  static constexpr double kWrapDeg = 720.0;
+
   /// Sizes the state for `gait` with all phases at gait time `time_s` (omega * t, exactly the
   /// time-based equation's value; the bend's travel modules_per_cycle * cycles): call outside
   /// the tick, when a gait is selected. Allocates only when `gait` has more components than any
   /// gait this state held before.
   void reset(const GaitSpec& gait, double time_s = 0.0);
   /// Advances by `gait_dt_s` seconds of gait time (signed: speed and direction already applied)
-  /// at the gait's CURRENT temporal frequencies. Allocation-free. Phases are kept in (-360, 360)
-  /// so that precision does not decay over a long run. A non-finite step is ignored.
+  /// at the gait's CURRENT temporal frequencies. Allocation-free. A phase is wrapped (exactly, by
+  /// fmod) once its magnitude reaches kWrapDeg, so precision does not decay over a long run.
+  /// A non-finite step is ignored.
   void advance(const GaitSpec& gait, double gait_dt_s);
   /// The vertical base wave's phase at the head (its integrated omega * t, without phase_deg),
   /// degrees in [0, 360): for the display.
@@ -38,6 +44,13 @@ struct WavePhase {
     const std::size_t a = static_cast<std::size_t>(axis);
     if (slot >= slots_ || component >= components_[a]) return 0.0;
     return phases_[slot * stride() + (a == 0 ? 0 : components_[0]) + component];
+  }
+  /// The phases of every component of `axis` in segment `slot` (base first): empty for a slot
+  /// this state does not hold.
+  std::span<const double> components(std::size_t slot, Axis axis) const {
+    const std::size_t a = static_cast<std::size_t>(axis);
+    if (slot >= slots_) return {};
+    return {phases_.data() + slot * stride() + (a == 0 ? 0 : components_[0]), components_[a]};
   }
   /// How far the corner bend has travelled from its start_module, in modules (signed).
   double corner_travel_modules() const { return corner_travel_modules_; }
