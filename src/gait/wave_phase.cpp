@@ -31,6 +31,7 @@ double temporal_deg_s(const GaitSpec& gait, std::size_t slot, Axis axis, std::si
 }  // namespace
 
 void WavePhase::reset(const GaitSpec& gait, double time_s) {
+  if (!std::isfinite(time_s)) time_s = 0.0;  // a phase is never NaN
   slots_ = slot_count(gait);
   for (Axis a : kAxes) components_[static_cast<std::size_t>(a)] = 1 + gait.axis(a).extra.size();
   phases_.assign(slots_ * stride(), 0.0);

@@ -232,7 +232,8 @@ TEST_CASE("A phase knows which gaits it fits and never reads past its state", "[
   GaitFrame frame(16);
   GaitSampler(robot).sample(big, phase, Orientation::Upright, frame);
   for (double d : frame.desired_deg) CHECK(std::isfinite(d));
-  // A non-finite step is ignored.
+  // A non-finite time or step is ignored: a phase is never NaN.
+  CHECK(phase_at(small, std::nan("")).head_phase_deg() == 0.0);
   WavePhase p = phase_at(small, 1.0);
   p.advance(small, std::nan(""));
   p.advance(small, INFINITY);

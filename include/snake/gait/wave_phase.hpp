@@ -25,7 +25,7 @@ struct WavePhase {
   /// Sizes the state for `gait` with all phases at gait time `time_s` (omega * t, exactly the
   /// time-based equation's value; the bend's travel modules_per_cycle * cycles): call outside
   /// the tick, when a gait is selected. Allocates only when `gait` has more components than any
-  /// gait this state held before.
+  /// gait this state held before. A non-finite time counts as 0.
   void reset(const GaitSpec& gait, double time_s = 0.0);
   /// Advances by `gait_dt_s` seconds of gait time (signed: speed and direction already applied)
   /// at the gait's CURRENT temporal frequencies. Allocation-free. A phase is wrapped (exactly, by
