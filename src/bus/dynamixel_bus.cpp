@@ -373,7 +373,17 @@ void DynamixelBus::apply_block(std::size_t module, std::uint8_t error,
     return;
   }
   f.implausible = false;
-  f.current_ma = xunits::current_ma(dxl2::decode_i16(data, kCurrentOffset));
+  // The same address is a current on most models and a load on others: the table says which.
+  const std::int16_t load_or_current = dxl2::decode_i16(data, kCurrentOffset);
+  const ServoModelInfo* model = servo_model_numbered(info_[module].model_number);
+  if (model != nullptr && !model->has_current_sensor) {
+    f.current_sensed = false;
+    f.current_ma = 0.0;
+    f.load_percent = model->load_percent(load_or_current).value_or(0.0);
+  } else {
+    f.current_sensed = true;
+    f.current_ma = xunits::current_ma(load_or_current);
+  }
   f.velocity_deg_s = xunits::velocity_deg_s(dxl2::decode_i32(data, kVelocityOffset)) *
                      static_cast<double>(spec.direction);
   f.position_deg = robot_.servo_to_joint_deg(module, xunits::ticks_to_deg(ticks));

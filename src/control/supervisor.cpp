@@ -85,7 +85,9 @@ SupervisorVerdict Supervisor::check(const SupervisorInput& in, EventBuffer& even
   const double alpha = std::min(1.0, in.period_s / config_.current_filter_s);
   for (std::size_t n = 0; n < count; ++n) {
     if (fb[n].stale || fb[n].implausible) continue;
-    current_filtered_[n] += alpha * (std::abs(fb[n].current_ma) - current_filtered_[n]);
+    if (fb[n].current_sensed) {
+      current_filtered_[n] += alpha * (std::abs(fb[n].current_ma) - current_filtered_[n]);
+    }
     if (fb[n].temperature_c > hottest) {
       hottest = fb[n].temperature_c;
       hottest_module = n;

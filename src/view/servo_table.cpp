@@ -225,7 +225,11 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
         {view::fixed(snapshot.goal_deg[m], 1), clamps != 0 ? Role::Warn : Role::Normal},
         {known ? view::fixed(f.position_deg, 1) : std::string(dashes), reading},
         {known ? view::fixed(err, 1) : std::string(dashes), err_role},
-        {known ? view::fixed(f.current_ma, 0) : std::string(dashes), current_role},
+        // A servo without a current sensor shows its load, marked as a percentage.
+        {!known             ? std::string(dashes)
+         : f.current_sensed ? view::fixed(f.current_ma, 0)
+                            : view::fixed(f.load_percent, 0) + "%",
+         current_role},
         {known ? view::fixed(f.temperature_c, 1) : std::string(dashes), temp_role},
         {known ? view::fixed(f.voltage_v, 1) : std::string(dashes), volt_role},
     }};

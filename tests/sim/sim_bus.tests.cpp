@@ -64,6 +64,11 @@ TEST_CASE("An XL430 dry run reports Present Load in 0.1 % units, not a current i
   const ServoModelInfo& model = servo.model();
   CHECK_FALSE(model.current_ma(servo.present_current_units()).has_value());
   CHECK(std::abs(*model.load_percent(servo.present_current_units()) - 50.0) <= 0.5);
+  // What the console sees: a load, never a current in mA.
+  const ServoFeedback& f = bus.feedback()[0];
+  CHECK_FALSE(f.current_sensed);
+  CHECK(f.current_ma == 0.0);
+  CHECK(std::abs(f.load_percent - 50.0) <= 0.5);
 }
 
 TEST_CASE("An XM430 dry run reports Present Current in 2.69 mA units", "[sim]") {
@@ -78,6 +83,8 @@ TEST_CASE("An XM430 dry run reports Present Current in 2.69 mA units", "[sim]") 
   for (int i = 0; i < 50; ++i) bus.read_feedback(t += 0.01);
   CHECK(std::abs(servo.present_current_units() - 260) <= 3);  // 700 / 2.69
   CHECK(std::abs(*servo.model().current_ma(servo.present_current_units()) - 700.0) <= 8.0);
+  CHECK(bus.feedback()[0].current_sensed);
+  CHECK(std::abs(bus.feedback()[0].current_ma - 700.0) <= 8.0);
 }
 
 TEST_CASE("SimBus hands the scan, the watchdog and the stepwise reboot to its Dynamixel bus",

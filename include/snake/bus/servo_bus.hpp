@@ -14,7 +14,11 @@ namespace snake {
 struct ServoFeedback {
   double position_deg = 0.0;
   double velocity_deg_s = 0.0;
-  double current_ma = 0.0;
+  double current_ma = 0.0;  ///< 0 when the servo has no current sensor (current_sensed false)
+  /// Whether current_ma is a measured current. Models without a current sensor (XL430) report
+  /// Present Load instead, at the same address, in load_percent: never read as milliamperes.
+  bool current_sensed = true;
+  double load_percent = 0.0;  ///< Present Load, % of the maximum torque (signed)
   double voltage_v = 0.0;
   double temperature_c = 0.0;
   /// Hardware Error Status bits (address 70; dxl2::describe_hardware_error names them).
