@@ -1,3 +1,4 @@
+// The interactive run: wires the loop, the recorder and the console UI together.
 #include "console_run.hpp"
 
 #include <fmt/core.h>

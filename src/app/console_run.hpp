@@ -1,3 +1,4 @@
+// The interactive run (the console in a terminal).
 #pragma once
 
 #include <atomic>

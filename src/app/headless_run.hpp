@@ -1,3 +1,4 @@
+// The run without a terminal UI: a script or a gait for a duration.
 #pragma once
 
 #include <atomic>

@@ -1,3 +1,4 @@
+// What the command line prints besides runs: --check results, diagnostics, lists.
 #include "reports.hpp"
 
 #include <fmt/core.h>

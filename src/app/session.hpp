@@ -1,3 +1,4 @@
+// What every run shares: the recorder set-up and the opening commands.
 #pragma once
 
 #include <memory>

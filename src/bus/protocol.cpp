@@ -1,3 +1,4 @@
+// The Dynamixel Protocol 2.0 codec: packets built and decoded, CRC, byte stuffing (pure).
 #include "snake/bus/protocol.hpp"
 
 #include <algorithm>

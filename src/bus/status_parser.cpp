@@ -1,3 +1,4 @@
+// The streaming parser of status packets: resynchronises byte by byte, never blocks (pure).
 #include "snake/bus/status_parser.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Names of transport and bus results, for messages.
 #include "snake/bus/transport.hpp"
 
 #include "snake/bus/servo_bus.hpp"

@@ -1,3 +1,4 @@
+// The action vocabulary: one table of names, arguments and descriptions; commands built from text.
 #include "snake/control/actions.hpp"
 
 #include "snake/core/did_you_mean.hpp"

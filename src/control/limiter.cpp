@@ -1,3 +1,4 @@
+// The last line before the servos: joint limits, speed and acceleration bounds on the goals.
 #include "snake/control/limiter.hpp"
 
 #include <algorithm>

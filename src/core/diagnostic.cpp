@@ -1,3 +1,4 @@
+// Diagnostics as a compiler prints them: path:line:col: error: message.
 #include "snake/core/diagnostic.hpp"
 
 namespace snake {

@@ -1,3 +1,4 @@
+// The "did you mean" suggestion for a misspelt key or name.
 #include "snake/core/did_you_mean.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Names and fields of the gait description (wave keys by name).
 #include "snake/gait/gait_spec.hpp"
 
 #include <string_view>

@@ -1,3 +1,4 @@
+// Keymaps: key chords to actions, looked up by the console.
 #include "snake/input/keymap.hpp"
 
 #include <algorithm>

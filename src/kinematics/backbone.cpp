@@ -1,3 +1,4 @@
+// Forward kinematics of the alternating-axis chain: the body shape from joint angles.
 #include "snake/kinematics/backbone.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// The robot profile: module axes, joint/servo angle conversions, names.
 #include "snake/model/robot_model.hpp"
 
 namespace snake {

@@ -1,3 +1,4 @@
+// The USB serial adapter's latency timer: read, checked and (when asked) set.
 #include "snake/serial/latency_timer.hpp"
 
 #include <charconv>

@@ -1,3 +1,4 @@
+// Opens the transport a port name asks for (libserialport or termios), with an exclusive lock.
 #include "snake/serial/open_transport.hpp"
 
 #include <cerrno>

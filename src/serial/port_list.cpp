@@ -1,3 +1,4 @@
+// Lists the serial ports (for --list-ports), with their USB details.
 #include "snake/serial/port_list.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// A POSIX serial file descriptor: open, lock, read with a deadline, write.
 #include "posix_port.hpp"
 
 #include <cerrno>

@@ -1,3 +1,4 @@
+// A POSIX serial file descriptor: open, lock, read with a deadline, write.
 #pragma once
 
 // Private to src/serial: the POSIX pieces both transports share (opening under an exclusive lock,

@@ -1,3 +1,4 @@
+// The libserialport transport (the only user of libserialport.h).
 #include "snake/serial/serial_port_transport.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Arbitrary baud rates through Linux termios2 (not in the glibc headers).
 #include "termios2.hpp"
 
 #include <cerrno>

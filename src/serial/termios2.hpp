@@ -1,3 +1,4 @@
+// Arbitrary baud rates through Linux termios2 (not in the glibc headers).
 #pragma once
 
 // Private to src/serial. The kernel's struct termios2 (asm/termbits.h) cannot share a translation

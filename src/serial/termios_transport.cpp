@@ -1,3 +1,4 @@
+// The termios transport: a serial device or pseudo-terminal with plain POSIX calls.
 #include "snake/serial/termios_transport.hpp"
 
 #include <algorithm>

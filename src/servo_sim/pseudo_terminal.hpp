@@ -1,3 +1,4 @@
+// The emulator's pseudo-terminal and the link a console opens as its port.
 #pragma once
 
 #include <memory>

@@ -1,3 +1,4 @@
+// The emulator: simulated servos answering on a pseudo-terminal at the wire's pace.
 #include "servo_emulator.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// The emulator: simulated servos answering on a pseudo-terminal at the wire's pace.
 #pragma once
 
 #include <chrono>

@@ -1,3 +1,4 @@
+// The whole screen's layout: which view goes where at each terminal size.
 #include "snake/view/console_view.hpp"
 
 #include <algorithm>

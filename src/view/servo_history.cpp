@@ -1,3 +1,4 @@
+// Recent tracking errors per servo, for the servo table's sparklines.
 #include <algorithm>
 #include <cmath>
 

@@ -1,3 +1,4 @@
+// The off-screen canvas views draw into: cells with a character and a role.
 #include "snake/view/text_canvas.hpp"
 
 #include <algorithm>

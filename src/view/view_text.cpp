@@ -1,3 +1,4 @@
+// Text helpers shared by the views: widths, numbers, truncation, wrapping, glyphs.
 #include "view_text.hpp"
 
 #include <algorithm>

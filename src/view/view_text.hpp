@@ -1,3 +1,4 @@
+// Text helpers shared by the views: widths, numbers, truncation, wrapping, glyphs.
 #pragma once
 
 // Private to the view: UTF-8, locale-independent number formatting, padding counted in cells, the
