@@ -1,10 +1,89 @@
+// The command line: every flag, its range and its help text; every number is checked here.
+
 #include <CLI/CLI.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <system_error>
 
 #include "options.hpp"
 
 namespace snake::app {
+namespace {
+
+/// "1000", "0.5", "1e+06": the bounds as a reader expects them in a message.
+std::string bound_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+/// Reads all of `text` as a finite double (std::from_chars: no locale, no leading '+', no hex).
+/// NaN and the infinities are refused here because every range check written as
+/// `v < min || v > max` lets NaN through.
+std::optional<double> finite_number(const std::string& text) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// A finite number in [min, max] (or (min, max] when `above_min`). CLI11 names the flag in
+/// front of the message: "--rate: 'nan' is not a number from 1 to 1000".
+CLI::Validator finite_in(double min, double max, bool above_min = false) {
+  const std::string range = above_min
+                                ? "more than " + bound_text(min) + " and at most " + bound_text(max)
+                                : "from " + bound_text(min) + " to " + bound_text(max);
+  return CLI::Validator(
+      [min, max, above_min, range](std::string& text) -> std::string {
+        const std::optional<double> v = finite_number(text);
+        if (v && (above_min ? *v > min : *v >= min) && *v <= max) return {};
+        return "'" + text + "' is not a number " + range;
+      },
+      above_min ? "(" + bound_text(min) + ", " + bound_text(max) + "]"
+                : "[" + bound_text(min) + ", " + bound_text(max) + "]");
+}
+
+/// Decimal digits only, within std::uint64_t: CLI11 alone would wrap "-1" around to 2^64 - 1.
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (!text.empty() && ec == std::errc{} && ptr == end) return {};
+        return "'" + text + "' is not a whole number from 0 to 18446744073709551615";
+      },
+      "");
+}
+
+/// AXIS.KEY=VALUE with a finite VALUE. The parameter's own range is checked once the gait is
+/// known (main.cpp); refusing NaN and infinities here keeps that check sound.
+CLI::Validator gait_assignment() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto eq = text.find('=');
+        if (eq == std::string::npos || eq == 0) {
+          return "'" + text + "' is not AXIS.KEY=VALUE (e.g. lateral.amplitude_deg=35)";
+        }
+        if (!finite_number(text.substr(eq + 1))) {
+          return "'" + text + "': '" + text.substr(eq + 1) + "' is not a finite number";
+        }
+        return {};
+      },
+      "");
+}
+
+// Beyond any run worth asking for, and small enough that duration * rate stays an exact tick
+// count.
+constexpr double kMaxDurationS = 1e6;
+
+}  // namespace
 
 ParsedCommandLine parse_command_line(int argc, char** argv) {
   Options o;
@@ -18,27 +97,30 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "override a gait parameter before starting, e.g. "
                  "--set lateral.amplitude_deg=35 (repeatable)")
       ->type_name("AXIS.KEY=VALUE")
+      ->check(gait_assignment())
       ->take_all();
   cli.add_flag("--headless", o.headless, "run without the terminal UI");
   cli.add_option("--duration", o.duration_s,
                  "seconds to run headless (default 10; a script runs to its last step)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_in(0.0, kMaxDurationS, true));
   cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_in(1.0, 1000.0))
       ->capture_default_str();
   cli.add_option("--stale-timeout", o.stale_timeout_ms,
                  "ms: a servo's feedback older than this, with torque on, stops the robot")
-      ->check(CLI::Range(10.0, 2000.0))
+      ->check(finite_in(10.0, 2000.0))
       ->capture_default_str();
   cli.add_option("--input-lease", o.input_lease_ms,
                  "ms: motion started by a held key stops this long after the last key repeat")
-      ->check(CLI::Range(50.0, 5000.0))
+      ->check(finite_in(50.0, 5000.0))
       ->capture_default_str();
   cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
   cli.add_flag("--on-side", o.on_side,
                "the robot lies on its side: swap the roles of vertical and lateral modules");
   cli.add_option("--record", o.record, "write every tick to this CSV file");
-  cli.add_option("--seed", o.seed, "seed for the simulated servos")->capture_default_str();
+  cli.add_option("--seed", o.seed, "seed for the simulated servos")
+      ->check(unsigned_integer())
+      ->capture_default_str();
   cli.add_option("--port", o.port,
                  "serial port of the servo bus (or the emulator's link); without it, a dry run "
                  "against simulated servos");
@@ -48,10 +130,10 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                "set the servos' Return Delay Time to 0 when it is not (torque off)");
   cli.add_flag("--list-ports", o.list_ports, "list the serial ports and exit");
   cli.add_option("--sim-drop", o.sim_drop, "dry run: probability that a servo reply is lost")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_in(0.0, 1.0));
   cli.add_option("--sim-corrupt", o.sim_corrupt,
                  "dry run: probability that a servo reply arrives damaged")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_in(0.0, 1.0));
   cli.add_option("--sim-silent", o.sim_silent, "dry run: servo ids that never answer")
       ->delimiter(',')
       ->check(CLI::Range(0, 252));

@@ -40,6 +40,35 @@ done
 run --fast
 check "--fast without --headless is refused" test "$status" -eq 2
 
+# Every number on the command line is finite and in its range, or the run does not start: NaN
+# passes a range check written as `v < min || v > max`, so each flag is tried with each hostile
+# value. A run that starts anyway is cut short by timeout (status 124), which fails the check.
+for flag in --rate --duration --stale-timeout --input-lease --sim-drop --sim-corrupt; do
+  for value in nan NaN -nan inf -inf infinity 1e308 -1e308 -5; do
+    length=(--duration 0.05)
+    [ "$flag" = --duration ] && length=()
+    timeout 20 "$bin" --headless --fast "${length[@]}" "$flag" "$value" >"$work/out" 2>"$work/err"
+    status=$?
+    err="$(cat "$work/err")"
+    check "'$flag $value' exits 2" test "$status" -eq 2
+    check "'$flag $value' names the flag" contains "$err" "error: $flag"
+    check "'$flag $value' prints usage" contains "$err" "Usage:"
+  done
+done
+for value in -1 nan 1.5 18446744073709551616; do
+  timeout 20 "$bin" --headless --fast --duration 0.05 --seed "$value" >"$work/out" 2>"$work/err"
+  status=$?
+  check "'--seed $value' exits 2" test "$status" -eq 2
+  check "'--seed $value' names the flag" contains "$(cat "$work/err")" "error: --seed"
+done
+for value in nan -nan inf -inf 1e308 -1e308; do
+  timeout 20 "$bin" --headless --fast --duration 0.05 --gait sidewinding \
+    --set "lateral.amplitude_deg=$value" >"$work/out" 2>"$work/err"
+  status=$?
+  check "'--set lateral.amplitude_deg=$value' exits 2" test "$status" -eq 2
+  check "'--set lateral.amplitude_deg=$value' names the flag" contains "$(cat "$work/err")" "--set"
+done
+
 run --headless --gait no_such_gait --duration 0.1 --fast
 check "an unknown gait exits 2" test "$status" -eq 2
 check "an unknown gait lists the known ones" contains "$err" "sidewinding"
