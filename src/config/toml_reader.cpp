@@ -1,10 +1,19 @@
+// The config module's TOML plumbing: safe file reading, parsing, and strict table access.
+
 #include "toml_reader.hpp"
 
+#include "snake/config/file_check.hpp"
 #include "snake/core/did_you_mean.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 namespace snake::config {
@@ -26,14 +35,50 @@ std::optional<toml::table> parse_toml(std::string_view text, const std::string& 
 }
 
 std::optional<std::string> read_text_file(const std::string& path, Diagnostics& diags) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    diags.push_back({path, 0, 0, "cannot open file"});
+  auto refuse = [&](std::string message) -> std::optional<std::string> {
+    diags.push_back({path, 0, 0, std::move(message)});
     return std::nullopt;
+  };
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer. The kind of file is
+  // judged on the open descriptor, so it cannot change between the check and the read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return refuse(std::string("cannot open file: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    return refuse(std::string("cannot read file: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) return refuse("is a folder, not a file");
+  if (S_ISFIFO(st.st_mode)) return refuse("is a FIFO (named pipe), not a regular file");
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return refuse("is a device, not a regular file");
+  if (!S_ISREG(st.st_mode)) return refuse("is not a regular file");
+  const std::string limit =
+      "files larger than 1 MiB (" + std::to_string(kMaxFileBytes) + " bytes) are not read";
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) {
+    return refuse("is " + std::to_string(st.st_size) + " bytes; " + limit);
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // A regular file never blocks. One byte more than its size notices a file that grew; then up to
+  // one byte past the limit notices one that grew too much.
+  std::string text(static_cast<std::size_t>(st.st_size) + 1, '\0');
+  std::size_t got = 0;
+  for (;;) {
+    if (got == text.size()) {
+      if (text.size() > kMaxFileBytes) break;
+      text.resize(kMaxFileBytes + 1);
+    }
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return refuse(std::string("cannot read file: ") + std::strerror(errno));
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  if (got > kMaxFileBytes) return refuse("grew while being read; " + limit);
+  text.resize(got);
+  return text;
 }
 
 void sort_by_position(Diagnostics& diags) {

@@ -19,7 +19,8 @@ namespace snake::config {
 std::optional<toml::table> parse_toml(std::string_view text, const std::string& path,
                                       Diagnostics& diags);
 
-/// Reads the whole file; on failure adds a diagnostic and returns nothing.
+/// Reads the whole file when it is a regular file of at most kMaxFileBytes (never opens a FIFO
+/// in a way that blocks); otherwise adds a diagnostic saying why and returns nothing.
 std::optional<std::string> read_text_file(const std::string& path, Diagnostics& diags);
 
 /// Orders diagnostics as they appear in the file, like a compiler.

@@ -96,6 +96,22 @@ check "--check with a bad file exits 2" test "$status" -eq 2
 check "--check reports the good files" contains "$out" "sidewinding.toml: ok (gait)"
 check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot tell"
 
+# Only regular files of at most 1 MiB are read: a device, a FIFO or a folder is refused at once
+# (reading /dev/zero used to end in std::bad_alloc, a FIFO blocked for ever).
+mkfifo "$work/pipe.toml"
+head -c 1048577 /dev/zero | tr '\0' '#' > big.toml
+for file in /dev/zero "$work/pipe.toml" "$work" big.toml; do
+  timeout 20 "$bin" --check "$file" >"$work/out" 2>"$work/err"
+  status=$?
+  check "--check $file exits 2" test "$status" -eq 2
+  check "--check $file says why" contains "$(cat "$work/err")" "$file: error: "
+done
+check "--check of a file over 1 MiB names the limit" contains "$(cat "$work/err")" "1 MiB"
+timeout 20 "$bin" --robot /dev/zero --list-gaits >"$work/out" 2>"$work/err"
+check "--robot /dev/zero exits 2" test "$?" -eq 2
+timeout 20 "$bin" --headless --fast --duration 0.1 --script "$work/pipe.toml" >"$work/out" 2>"$work/err"
+check "--script FIFO exits 2" test "$?" -eq 2
+
 run --robot bad.toml --list-gaits
 check "a bad robot file exits 2" test "$status" -eq 2
 

@@ -1,10 +1,15 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "snake/core/diagnostic.hpp"
 
 namespace snake {
+
+/// The largest file any loader or --check reads: 1 MiB, far beyond any robot profile, gait,
+/// script or keymap. Only regular files are read at all (never a device, a FIFO or a folder).
+inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;
 
 enum class FileKind { Robot, Gait, Script, Keymap, Unknown };
 
