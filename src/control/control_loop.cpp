@@ -84,7 +84,7 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
   hold_pose_.assign(n, 0.0);
   current_filtered_.assign(n, 0.0);
   hardware_reported_.assign(n, 0);
-  record_.resize(n);
+  record_.resize(n, max_param_count(file_gaits_));
   const std::size_t sidewinding = gait_index("sidewinding");
   gait_ = sidewinding < runtime_.size() ? sidewinding : 0;
 }
@@ -727,7 +727,7 @@ void ControlLoop::publish(double now_s, double late_s) {
     r.on_side = s.on_side;
     r.late_s = late_s;
     r.overruns = overruns_;
-    r.param_count = static_cast<std::uint16_t>(std::min(rt.params.size(), kMaxRecordedParams));
+    r.param_count = rt.params.size();
     for (std::size_t i = 0; i < r.param_count; ++i) r.params[i] = *rt.params[i].value;
     for (std::size_t n = 0; n < r.modules(); ++n) {
       r.desired_deg[n] = target_[n];

@@ -1,3 +1,6 @@
+// The session recorder: hands ticks from the control thread to a writer thread that writes the
+// CSV recording and the flight-recorder files.
+
 #include "snake/control/recorder.hpp"
 
 #include <algorithm>
@@ -121,10 +124,11 @@ void append_bytes(std::string& out, const std::vector<std::uint8_t>& v) {
   }
 }
 
-bool sized_for(const TickRecord& r, std::size_t n) {
-  return r.desired_deg.size() == n && r.goal_deg.size() == n && r.present_deg.size() == n &&
-         r.current_ma.size() == n && r.temperature_c.size() == n && r.error_bits.size() == n &&
-         r.stale.size() == n && r.clamp_bits.size() == n;
+bool sized_for(const TickRecord& r, std::size_t n, std::size_t params) {
+  return r.params.size() == params && r.param_count <= params && r.desired_deg.size() == n &&
+         r.goal_deg.size() == n && r.present_deg.size() == n && r.current_ma.size() == n &&
+         r.temperature_c.size() == n && r.error_bits.size() == n && r.stale.size() == n &&
+         r.clamp_bits.size() == n;
 }
 
 std::string errno_text() {
@@ -132,6 +136,12 @@ std::string errno_text() {
 }
 
 }  // namespace
+
+std::size_t RecorderConfig::max_params() const {
+  std::size_t n = 0;
+  for (const std::vector<std::string>& names : param_names) n = std::max(n, names.size());
+  return n;
+}
 
 std::string Recorder::csv_header(const RecorderConfig& config) {
   std::string h = "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns";
@@ -156,14 +166,6 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
     error = "recorder: " + std::to_string(config.param_names.size()) +
             " parameter name lists for " + std::to_string(config.gait_names.size()) + " gaits";
     return nullptr;
-  }
-  for (std::size_t g = 0; g < config.param_names.size(); ++g) {
-    if (config.param_names[g].size() > kMaxRecordedParams) {
-      error = "recorder: gait '" + config.gait_names[g] + "' has " +
-              std::to_string(config.param_names[g].size()) + " parameters, at most " +
-              std::to_string(kMaxRecordedParams) + " can be recorded";
-      return nullptr;
-    }
   }
   if (config.capacity_ticks == 0) {
     error = "recorder: capacity_ticks must be at least 1";
@@ -221,12 +223,13 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
       if (!is_base[i]) cols.extra.push_back(i);
     }
   }
+  max_params_ = config_.max_params();
   slots_.resize(config_.capacity_ticks);
-  for (TickRecord& slot : slots_) slot.resize(config_.modules);
+  for (TickRecord& slot : slots_) slot.resize(config_.modules, max_params_);
   history_.resize(config_.flight_ticks);
   history_ticks_.resize(config_.flight_ticks);
   // A row is about 10 characters per number; reserving spares the writer regrowing strings.
-  const std::size_t row_guess = 256 + config_.modules * 80;
+  const std::size_t row_guess = 256 + config_.modules * 80 + max_params_ * 40;
   for (std::string& row : history_) row.reserve(row_guess);
   scratch_row_.reserve(row_guess);
   buffer_.reserve(kWriteChunk + row_guess);
@@ -238,7 +241,7 @@ Recorder::~Recorder() {
 }
 
 bool Recorder::record(const TickRecord& record) {
-  if (closed_.load(std::memory_order_relaxed) || !sized_for(record, config_.modules)) {
+  if (closed_.load(std::memory_order_relaxed) || !sized_for(record, config_.modules, max_params_)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -384,7 +387,7 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   out += ',';
   append_uint(out, r.overruns);
 
-  const std::size_t count = std::min<std::size_t>(r.param_count, kMaxRecordedParams);
+  const std::size_t count = std::min(r.param_count, r.params.size());
   const GaitColumns* cols = r.gait < columns_.size() ? &columns_[r.gait] : nullptr;
   for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
     out += ',';

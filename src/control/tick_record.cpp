@@ -1,3 +1,5 @@
+// The tick record's and control event's small helpers: names, sizing, bounded text.
+
 #include "snake/control/tick_record.hpp"
 
 #include <algorithm>
@@ -37,6 +39,15 @@ const char* event_kind_name(EventKind kind) {
       return "mark";
   }
   return "unknown";
+}
+
+void TickRecord::resize(std::size_t modules, std::size_t param_slots) {
+  for (auto* v : {&desired_deg, &goal_deg, &present_deg, &current_ma, &temperature_c}) {
+    v->assign(modules, 0.0);
+  }
+  for (auto* v : {&error_bits, &stale, &clamp_bits}) v->assign(modules, 0);
+  params.assign(param_slots, 0.0);
+  param_count = 0;
 }
 
 std::string_view ControlEvent::text_view() const {

@@ -142,6 +142,22 @@ check "the run ends disarmed" contains "$(tail -n 1 out.csv)" ",disarmed,"
 check "operator actions are in the events column" contains "$(cat out.csv)" "action: armed"
 check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
 
+# A gait of 58 parameters (ten extra sine components) in the library: every run still works, and
+# its own recording holds every parameter (the recorder used to refuse more than 48, failing every
+# run of every gait).
+mkdir "$work/gaits58"
+cp "$src"/gaits/*.toml "$src/tests/data/ten_components.toml" "$work/gaits58/"
+run --gaits "$work/gaits58" --headless --gait sidewinding --duration 0.2 --record side58.csv --fast
+check "a 58-parameter gait in the library does not stop another gait's run" test "$status" -eq 0
+run --gaits "$work/gaits58" --headless --gait ten_components --duration 0.5 --record ten.csv --fast
+check "a 58-parameter gait runs and records" test "$status" -eq 0
+extra="$(sed -n 20p ten.csv)"
+for c in 1 5 10; do
+  check "component $c is recorded" contains "$extra" "lateral.component$c.amplitude_deg="
+done
+check "component 10's last parameter is recorded" contains "$extra" \
+  "lateral.component10.phase_deg=10.0000"
+
 # A silent servo: with one missing the run refuses to move at all.
 run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5
 check "a missing servo stops the run before it moves" test "$status" -eq 1

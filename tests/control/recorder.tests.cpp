@@ -163,9 +163,9 @@ std::unique_ptr<Recorder> open_or_fail(RecorderConfig config) {
   return r;
 }
 
-TickRecord tick_record(std::size_t modules, std::uint64_t tick) {
+TickRecord tick_record(std::size_t modules, std::uint64_t tick, std::size_t params = 3) {
   TickRecord r;
-  r.resize(modules);
+  r.resize(modules, params);
   r.tick = tick;
   r.t_s = static_cast<double>(tick) * 0.01;
   r.state = MotionState::Running;
@@ -242,7 +242,7 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
   auto recorder = open_or_fail(config);
 
   TickRecord r;
-  r.resize(3);
+  r.resize(3, 5);
   r.t_s = 1.2345671;
   r.tick = 123;
   r.state = MotionState::Stopping;
@@ -268,7 +268,7 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
   r.clamp_bits[0] = 3;
   REQUIRE(recorder->record(r));
 
-  TickRecord unnamed = tick_record(3, 124);
+  TickRecord unnamed = tick_record(3, 124, 5);
   unnamed.gait = 0;
   unnamed.param_count = 2;
   unnamed.params[0] = 1.0;
@@ -525,4 +525,75 @@ TEST_CASE("Event text is truncated to fit without splitting a character", "[cont
   CHECK(e.text_view() == "short");
   CHECK(std::string(motion_state_name(MotionState::EStop)) == "estop");
   CHECK(std::string(event_kind_name(EventKind::Mark)) == "mark");
+}
+
+TEST_CASE("A gait of 58 parameters records every one, beside a gait of 3", "[control]") {
+  // Ten extra sine components make 58 parameters: the recorder used to refuse more than 48, and
+  // so every run of every gait when such a gait was in the library.
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  RecorderConfig config = config_for(path, 2);
+  std::vector<std::string> names;
+  for (const char* axis : {"vertical", "lateral"}) {
+    for (const char* key : {"offset_deg", "amplitude_deg", "spatial_freq_deg",
+                            "temporal_freq_deg_s", "phase_deg", "amplitude_scale_head",
+                            "amplitude_scale_tail", "offset_scale_head", "offset_scale_tail"}) {
+      names.push_back(std::string(axis) + "." + key);
+    }
+  }
+  for (int c = 1; c <= 10; ++c) {
+    for (const char* key :
+         {"amplitude_deg", "spatial_freq_deg", "temporal_freq_deg_s", "phase_deg"}) {
+      names.push_back("lateral.component" + std::to_string(c) + "." + key);
+    }
+  }
+  REQUIRE(names.size() == 58);
+  config.gait_names.push_back("ten_components");
+  config.param_names.push_back(names);
+  auto recorder = open_or_fail(config);
+
+  // Every record is sized for the largest gait; a smaller gait uses the first param_count.
+  TickRecord small = tick_record(2, 0, 58);
+  REQUIRE(recorder->record(small));
+  TickRecord big = tick_record(2, 1, 58);
+  big.gait = 1;
+  big.param_count = 58;
+  for (std::size_t i = 0; i < 58; ++i) big.params[i] = static_cast<double>(i) + 0.5;
+  REQUIRE(recorder->record(big));
+  // A record sized for fewer parameters than the recorder's would have to allocate: refused.
+  CHECK_FALSE(recorder->record(tick_record(2, 2, 57)));
+  CHECK(recorder->dropped() == 1);
+  recorder->close();
+
+  const auto rows = read_rows(path);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("lateral.amplitude_deg") == "30.0000");
+  CHECK(rows[1].at("vertical.offset_deg") == "0.5000");
+  CHECK(rows[1].at("lateral.phase_deg") == "13.5000");
+  std::string extra;
+  for (std::size_t i = 0; i < 58; ++i) {
+    const bool base = (i % 9) < 5 && i < 18;
+    if (base) continue;
+    if (!extra.empty()) extra += ';';
+    char value[32];
+    std::snprintf(value, sizeof value, "%.4f", static_cast<double>(i) + 0.5);
+    extra += names[i] + "=" + value;
+  }
+  CHECK(rows[1].at("extra_params") == extra);
+  CHECK(rows[1].at("extra_params").find("lateral.component10.phase_deg=57.5000") !=
+        std::string::npos);
+}
+
+TEST_CASE("Copying a TickRecord into one of the same size does not allocate", "[control]") {
+  TickRecord from = tick_record(16, 7, 58);
+  TickRecord to;
+  to.resize(16, 58);
+  t_allocations = 0;
+  t_counting = true;
+  to = from;
+  t_counting = false;
+  CHECK(t_allocations == 0);
+  CHECK(to.params.size() == 58);
+  CHECK(to.params[2] == 45.0);
+  CHECK(to.tick == 7);
 }

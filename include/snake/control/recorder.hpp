@@ -26,6 +26,7 @@ struct RecorderConfig {
   /// Indexed by TickRecord::gait.
   std::vector<std::string> gait_names;
   /// Per gait, the names (paths) of TickRecord::params in order, e.g. "lateral.amplitude_deg".
+  /// Any number: every record's params are sized for the longest list (max_params()).
   std::vector<std::vector<std::string>> param_names;
   /// How many of the most recent ticks a flight-recorder file holds.
   std::size_t flight_ticks = 200;
@@ -35,6 +36,10 @@ struct RecorderConfig {
   /// more than the writer ever lags (milliseconds) unless the disk stalls. Each slot is
   /// preallocated at open(): about 1.3 kB for 16 modules, so ~11 MB by default.
   std::size_t capacity_ticks = 8192;
+  /// The length of the longest param_names list: every TickRecord given to record() must be
+  /// resize(modules, max_params()).
+  std::size_t max_params() const;
+
   /// Tests only: false leaves the writer thread unstarted, so the ring fills deterministically;
   /// close() then drains and writes everything on the calling thread.
   bool start_writer = true;
@@ -78,8 +83,9 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   /// Control thread only (the single producer). Copies `record` into a preallocated slot; never
-  /// blocks or allocates. False, counted in dropped(), when the ring is full, when the record's
-  /// vectors are not RecorderConfig::modules long, or after close(). Push a tick's events first.
+  /// blocks or allocates. False, counted in dropped(), when the ring is full, when the record is
+  /// not sized resize(RecorderConfig::modules, RecorderConfig::max_params()) (or its
+  /// param_count exceeds its params), or after close(). Push a tick's events first.
   bool record(const TickRecord& record);
 
   /// Control thread only. Queues an event for the row of its tick (or, when that row is already
@@ -141,6 +147,7 @@ class Recorder {
   RecorderConfig config_;
   std::string header_;
   std::vector<GaitColumns> columns_;
+  std::size_t max_params_ = 0;
   std::FILE* csv_ = nullptr;
 
   // Tick ring: the producer owns head_, the writer owns tail_.

@@ -34,12 +34,8 @@ struct ControlEvent {
   void set_text(std::string_view s);
 };
 
-/// At most this many gait parameters are recorded per tick (every shipped gait has fewer).
-inline constexpr std::size_t kMaxRecordedParams = 48;
-
-/// Everything one control tick did, for the recording and the flight recorder. The per-module
-/// vectors are sized once (resize()); copying a record into another of the same size does not
-/// allocate.
+/// Everything one control tick did, for the recording and the flight recorder. Its vectors are
+/// sized once (resize()); copying a record into another of the same sizes does not allocate.
 struct TickRecord {
   double t_s = 0.0;  ///< control time since start
   std::uint64_t tick = 0;
@@ -52,9 +48,11 @@ struct TickRecord {
   double late_s = 0.0;  ///< how late the tick started after its deadline
   std::uint64_t overruns = 0;
 
-  /// The gait parameters in effect (after ramps and derating), in gait_params() order.
-  std::array<double, kMaxRecordedParams> params{};
-  std::uint16_t param_count = 0;
+  /// The gait parameters in effect (after ramps and derating), in gait_params() order: the first
+  /// param_count entries are the gait's. Sized by resize() for the gait with the most
+  /// parameters, so that no gait is too large to record.
+  std::vector<double> params;
+  std::size_t param_count = 0;
 
   std::vector<double> desired_deg;  ///< the gait (blended), before the limiter
   std::vector<double> goal_deg;     ///< what was sent, after the limiter
@@ -65,12 +63,9 @@ struct TickRecord {
   std::vector<std::uint8_t> stale;       ///< 1 when the reading is old
   std::vector<std::uint8_t> clamp_bits;  ///< clamp_bits from the limiter
 
-  void resize(std::size_t modules) {
-    for (auto* v : {&desired_deg, &goal_deg, &present_deg, &current_ma, &temperature_c}) {
-      v->assign(modules, 0.0);
-    }
-    for (auto* v : {&error_bits, &stale, &clamp_bits}) v->assign(modules, 0);
-  }
+  /// Sizes the per-module vectors to `modules` and params to `params` (the largest gait's
+  /// parameter count; see RecorderConfig::max_params()), all zero, and param_count to 0.
+  void resize(std::size_t modules, std::size_t params);
   std::size_t modules() const { return goal_deg.size(); }
 };
 
