@@ -3,6 +3,9 @@
 
 #include "snake/control/recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -135,6 +138,25 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
+/// Writes all of `data` unless the file refuses; returns how much was written (errno says why
+/// when short).
+std::size_t write_all(int fd, std::string_view data) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return done;
+    }
+    if (n == 0) {
+      errno = EIO;
+      return done;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
 }  // namespace
 
 std::size_t RecorderConfig::max_params() const {
@@ -189,18 +211,27 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
   std::unique_ptr<Recorder> recorder(new Recorder(std::move(config)));
   const RecorderConfig& c = recorder->config_;
   if (!c.path.empty()) {
-    recorder->csv_ = std::fopen(c.path.c_str(), "w");
-    if (recorder->csv_ == nullptr) {
-      error = "cannot create recording '" + c.path + "': " + errno_text();
+    // Any file the operator names may be written, a device such as /dev/null included. O_NONBLOCK
+    // only for the open: a FIFO without a reader is an error now instead of a hang; writes
+    // block as usual, on the writer thread.
+    const int fd = ::open(c.path.c_str(),
+                          O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, 0666);
+    if (fd < 0) {
+      error =
+          "cannot create recording '" + c.path + "': " +
+          (errno == ENXIO ? std::string("a FIFO (named pipe) that nothing reads") : errno_text());
       return nullptr;
     }
+    recorder->csv_fd_ = fd;
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
     const std::string line = recorder->header_ + '\n';
-    // Flushed at once so a viewer started right away sees the columns.
-    if (std::fwrite(line.data(), 1, line.size(), recorder->csv_) != line.size() ||
-        std::fflush(recorder->csv_) != 0) {
+    // Written at once so a viewer started right away sees the columns.
+    if (write_all(fd, line) != line.size()) {
       error = "cannot write recording '" + c.path + "': " + errno_text();
       return nullptr;
     }
+    recorder->csv_bytes_ = line.size();
   }
   recorder->last_flush_ns_ = steady_ns();
   if (c.start_writer) recorder->writer_ = std::thread([r = recorder.get()] { r->writer_main(); });
@@ -277,12 +308,7 @@ std::uint64_t Recorder::close() {
   stop_.store(true, std::memory_order_release);
   if (writer_.joinable()) writer_.join();
   service(true);
-  if (csv_ != nullptr) {
-    if (std::fclose(csv_) != 0 && !csv_failed_) {
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
-    }
-    csv_ = nullptr;
-  }
+  close_csv();
   return ticks_written();
 }
 
@@ -312,14 +338,10 @@ bool Recorder::service(bool final) {
     write_flight_file(request->text_view());
     busy = true;
   }
-  write_buffer();
+  // Rows go out in chunks (drain_ticks writes a full one at once), and at least every 100 ms.
   const std::int64_t now = steady_ns();
-  if (csv_ != nullptr && unflushed_ && (final || now - last_flush_ns_ >= kFlushIntervalNs)) {
-    if (std::fflush(csv_) != 0 && !csv_failed_) {
-      csv_failed_ = true;
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
-    }
-    unflushed_ = false;
+  if (final || now - last_flush_ns_ >= kFlushIntervalNs) {
+    write_buffer();
     last_flush_ns_ = now;
   }
   if (final) {
@@ -348,7 +370,7 @@ std::size_t Recorder::drain_ticks() {
       history_size_ = std::min(history_size_ + 1, history_.size());
     }
     tail_.store(++tail, std::memory_order_release);
-    if (csv_ != nullptr) {
+    if (csv_fd_ >= 0) {
       buffer_ += row;
       ++rows_in_buffer_;
       if (buffer_.size() >= kWriteChunk) write_buffer();
@@ -501,22 +523,49 @@ void Recorder::write_flight_file(std::string_view reason) {
 
 void Recorder::write_buffer() {
   if (buffer_.empty()) return;
-  if (csv_ != nullptr && !csv_failed_) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_) == buffer_.size()) {
+  if (csv_fd_ >= 0 && !csv_failed_) {
+    const std::size_t written = write_all(csv_fd_, buffer_);
+    if (written == buffer_.size()) {
+      csv_bytes_ += written;
       ticks_written_.fetch_add(rows_in_buffer_, std::memory_order_release);
-      unflushed_ = true;
     } else {
+      const std::string reason = errno_text();
+      // Keep the whole rows that reached the file and cut the partial one, so that the file
+      // ends at a row boundary and ticks_written() counts exactly its rows. (Cutting fails on a
+      // device, which has no length; nothing is lost by trying.)
+      const std::string_view sent(buffer_.data(), written);
+      const std::size_t last_newline = sent.rfind('\n');
+      const std::size_t whole = last_newline == std::string_view::npos ? 0 : last_newline + 1;
+      const auto rows = static_cast<std::uint64_t>(
+          std::count(sent.begin(), sent.begin() + static_cast<std::ptrdiff_t>(whole), '\n'));
+      if (whole < written) (void)::ftruncate(csv_fd_, static_cast<off_t>(csv_bytes_ + whole));
+      csv_bytes_ += whole;
+      ticks_written_.fetch_add(rows, std::memory_order_release);
       csv_failed_ = true;
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
+      fail("cannot write recording '" + config_.path + "': " + reason + " after " +
+           std::to_string(ticks_written()) +
+           " rows; the recording stops there (the file ends at the last whole row)");
     }
   }
   buffer_.clear();
   rows_in_buffer_ = 0;
 }
 
+void Recorder::close_csv() {
+  if (csv_fd_ < 0) return;
+  if (::close(csv_fd_) != 0 && !csv_failed_) {
+    fail("cannot write recording '" + config_.path + "': " + errno_text());
+  }
+  csv_fd_ = -1;
+}
+
 void Recorder::fail(std::string message) {
-  const std::lock_guard lock(status_mutex_);
-  if (error_.empty()) error_ = std::move(message);
+  {
+    const std::lock_guard lock(status_mutex_);
+    if (error_.empty()) error_ = std::move(message);
+  }
+  // After the text, so that whoever sees failed() finds the reason.
+  failed_.store(true, std::memory_order_release);
 }
 
 }  // namespace snake

@@ -2,8 +2,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -155,6 +158,25 @@ RecorderConfig config_for(std::string path, std::size_t modules) {
   return c;
 }
 
+/// While alive, no file of this process may grow beyond `bytes`: a write past it fails with
+/// EFBIG, as a full disk fails with ENOSPC, on the real write path. SIGXFSZ, which would kill the
+/// process instead, is ignored meanwhile.
+struct FileSizeLimit {
+  rlimit old{};
+  void (*old_handler)(int) = nullptr;
+  explicit FileSizeLimit(rlim_t bytes) {
+    REQUIRE(getrlimit(RLIMIT_FSIZE, &old) == 0);
+    old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit limit = old;
+    limit.rlim_cur = bytes;
+    REQUIRE(setrlimit(RLIMIT_FSIZE, &limit) == 0);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &old);
+    std::signal(SIGXFSZ, old_handler);
+  }
+};
+
 std::unique_ptr<Recorder> open_or_fail(RecorderConfig config) {
   std::string error;
   std::unique_ptr<Recorder> r = Recorder::open(std::move(config), error);
@@ -221,6 +243,7 @@ TEST_CASE("Every accepted record becomes exactly one row", "[control]") {
   CHECK(recorder->ticks_written() == kTicks);
   CHECK(recorder->dropped() == 0);
   CHECK(recorder->error().empty());
+  CHECK_FALSE(recorder->failed());
   const auto rows = read_rows(path);
   REQUIRE(rows.size() == kTicks);
   for (std::uint64_t t = 0; t < kTicks; ++t) {
@@ -596,4 +619,70 @@ TEST_CASE("Copying a TickRecord into one of the same size does not allocate", "[
   CHECK(to.params.size() == 58);
   CHECK(to.params[2] == 45.0);
   CHECK(to.tick == 7);
+}
+
+TEST_CASE("A recording that cannot be written sets failed(), ends at a whole row, never blocks",
+          "[control]") {
+  // The disk filling during a run used to be reported nowhere: the run exited 0 with the file cut
+  // mid-row.
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  auto recorder = open_or_fail(config_for(path, 2));
+  CHECK_FALSE(recorder->failed());
+  constexpr rlim_t kLimit = 6000;  // the header and some 20 rows of two modules
+  std::uint64_t accepted = 0;
+  {
+    FileSizeLimit limit(kLimit);
+    for (std::uint64_t t = 0; t < 300; ++t) {
+      if (recorder->record(tick_record(2, t))) ++accepted;
+    }
+    CHECK(wait_for([&] { return recorder->failed(); }));
+    // The control thread goes on recording without blocking; the writer still takes every tick
+    // (the flight recorder keeps them) but writes no more rows.
+    for (std::uint64_t t = 300; t < 400; ++t) {
+      if (recorder->record(tick_record(2, t))) ++accepted;
+    }
+    recorder->close();
+  }
+  CHECK(accepted == 400);
+  CHECK(recorder->dropped() == 0);
+  REQUIRE(recorder->failed());
+  const std::string error = recorder->error();
+  CHECK(error.find("cannot write recording '" + path + "'") == 0);
+  CHECK(error.find("File too large") != std::string::npos);
+  // Every row in the file is whole, and ticks_written() counts exactly those.
+  CHECK(fs::file_size(path) <= kLimit);
+  const auto rows = read_rows(path);
+  CHECK(rows.size() == recorder->ticks_written());
+  CHECK(rows.size() > 0);
+  CHECK(rows.size() < 300);
+  for (std::size_t i = 0; i < rows.size(); ++i) CHECK(rows[i].at("tick") == std::to_string(i));
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CHECK(text.back() == '\n');
+}
+
+TEST_CASE("A flight file that cannot be written sets failed() and names the file", "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for("", 2);
+  config.flight_dir = dir.path.string();
+  auto recorder = open_or_fail(config);
+  for (std::uint64_t t = 0; t < 200; ++t) REQUIRE(recorder->record(tick_record(2, t)));
+  {
+    FileSizeLimit limit(1000);  // far less than 200 rows
+    recorder->request_flight_dump("overload");
+    CHECK(wait_for([&] { return recorder->failed(); }));
+  }
+  recorder->close();
+  CHECK(recorder->flight_dumps() == 0);
+  const std::string error = recorder->error();
+  CHECK(error.find("cannot write flight recorder file '" + dir.path.string() + "/flight-") == 0);
+  CHECK(error.find("File too large") != std::string::npos);
+}
+
+TEST_CASE("A recording on a device that is full fails at open, naming it", "[control]") {
+  REQUIRE(fs::exists("/dev/full"));
+  std::string error;
+  CHECK(Recorder::open(config_for("/dev/full", 2), error) == nullptr);
+  CHECK(error == "cannot write recording '/dev/full': No space left on device");
 }

@@ -116,8 +116,13 @@ class Recorder {
   /// Path of the newest flight-recorder file, empty before the first. Any thread but the
   /// control thread (takes a mutex the writer holds briefly).
   std::string last_flight_path() const;
-  /// The first write failure (disk full, folder removed), empty while all is well. Any thread
-  /// but the control thread.
+  /// True once writing the recording or a flight-recorder file has failed (disk full, I/O
+  /// error, folder removed): the CSV then ends at its last whole row and gets no more rows (ticks
+  /// are still taken, for the flight recorder); error() says what happened. Lock-free and cheap:
+  /// the control thread may call it every tick.
+  bool failed() const { return failed_.load(std::memory_order_acquire); }
+  /// The first write failure (disk full, folder removed), naming the file, empty while all is
+  /// well. Any thread but the control thread.
   std::string error() const;
 
   /// The CSV header line (without the newline) the recording would have.
@@ -142,13 +147,15 @@ class Recorder {
   void format_row(const TickRecord& record, std::string& out);
   void write_flight_file(std::string_view reason);
   void write_buffer();
+  void close_csv();
   void fail(std::string message);
 
   RecorderConfig config_;
   std::string header_;
   std::vector<GaitColumns> columns_;
   std::size_t max_params_ = 0;
-  std::FILE* csv_ = nullptr;
+  int csv_fd_ = -1;              ///< the CSV; writer thread only once open() returned
+  std::uint64_t csv_bytes_ = 0;  ///< bytes of whole rows (and the header) in the CSV
 
   // Tick ring: the producer owns head_, the writer owns tail_.
   std::vector<TickRecord> slots_;
@@ -162,6 +169,8 @@ class Recorder {
   std::atomic<std::uint64_t> ticks_written_{0};
   std::atomic<std::uint64_t> flight_dumps_{0};
   std::atomic<bool> closed_{false};
+  std::atomic<bool> failed_{false};
+  static_assert(std::atomic<bool>::is_always_lock_free);
   std::atomic<bool> stop_{false};
 
   // Writer-only state.
@@ -174,7 +183,6 @@ class Recorder {
   std::size_t history_next_ = 0;
   std::size_t history_size_ = 0;
   std::int64_t last_flush_ns_ = 0;
-  bool unflushed_ = false;
   bool csv_failed_ = false;
 
   mutable std::mutex status_mutex_;  ///< guards the two strings below; never the control thread
