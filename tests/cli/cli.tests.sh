@@ -232,16 +232,31 @@ check "the emulator names its servos" contains "$(cat "$work/sim.out")" "16 serv
 run --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
 check "a run on the emulator exits 0" test "$status" -eq 0
 check "a run on the emulator names the port" contains "$err" "found 16 of 16 servos on $link"
-# 1 s at 100 Hz: 100 rows of the running gait (state is the third field).
-check "a run on the emulator records 100 ticks" \
-  test "$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)" -eq 100
-# present_deg_0..15, found by name: the servos answered, so their fields are filled (a reply made
-# late by a loaded machine may leave the odd one empty: at most 5 ticks' worth).
+# 1 s at 100 Hz in real time: about 100 rows of the running gait (state is the third field). A
+# loaded machine may stretch or cut the run by a few ticks, so the count has a margin.
+running_rows=$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)
+check "a run on the emulator records about 100 running ticks ($running_rows)" \
+  test "$running_rows" -ge 80 -a "$running_rows" -le 120
+# present_deg_0..15 and goal_deg_0..15, found by name. The emulated servos follow their goals, so
+# a present position is a real angle near the goal sent (within 20 degrees: the servos lag the
+# goal by a few ticks) and changes as the gait plays. A reply made late by a loaded machine may
+# leave the odd field empty or old: at most 10 % of them.
 first=$(head -n 1 port.csv | tr ',' '\n' | grep -nx present_deg_0 | cut -d: -f1)
-empty=$(awk -F, -v first="${first:-0}" 'NR > 1 && $3 == "running" && first > 0 {
-  for (i = first; i < first + 16; i++) if ($i == "") n++ } END { print n + 0 }' port.csv)
-check "the recording has present positions" test -n "$first"
-check "present positions are filled" test "$empty" -le 80
+goal=$(head -n 1 port.csv | tr ',' '\n' | grep -nx goal_deg_0 | cut -d: -f1)
+check "the recording has present positions" test -n "$first" -a -n "$goal"
+read -r fields near moving <<<"$(awk -F, -v first="${first:-0}" -v goal="${goal:-0}" '
+  NR > 1 && $3 == "running" && first > 0 && goal > 0 {
+    for (m = 0; m < 16; m++) {
+      p = $(first + m); g = $(goal + m); fields++
+      if (p != "" && p + 0 >= -180 && p + 0 <= 180 && (p - g) * (p - g) <= 400) near++
+      if (p != "" && m in last && p != last[m]) changes[m]++
+      if (p != "") last[m] = p
+    }
+  }
+  END { for (m = 0; m < 16; m++) if (changes[m] >= 20) moving++; print fields + 0, near + 0, moving + 0 }' port.csv)"
+check "present positions are real angles near their goals ($near of $fields)" \
+  test "$fields" -gt 0 -a $((near * 10)) -ge $((fields * 9))
+check "every module's present position moves with the gait ($moving of 16)" test "$moving" -eq 16
 kill "$sim_pid"
 wait "$sim_pid"
 check "the emulator exits 0 on SIGTERM" test "$?" -eq 0

@@ -4,7 +4,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "snake/config/file_check.hpp"
 #include "snake/config/gait_loader.hpp"
@@ -50,6 +55,27 @@ std::vector<std::vector<double>> sample_cycle(const GaitSpec& gait, const RobotM
   return out;
 }
 
+/// `git ls-files` of `folders` in the source tree, as "folder/name" paths; nothing when the
+/// source tree is not a git checkout or git is missing.
+std::optional<std::set<std::string>> git_tracked(const std::vector<std::string>& folders) {
+  std::string command = "git -C '" + kRoot + "' ls-files -z --";
+  for (const std::string& f : folders) command += " '" + f + "'";
+  command += " 2>/dev/null";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return std::nullopt;
+  std::string out;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  if (::pclose(pipe) != 0 || out.empty()) return std::nullopt;
+  std::set<std::string> names;
+  for (std::size_t at = 0; at < out.size();) {
+    const std::size_t end = out.find('\0', at);
+    names.insert(out.substr(at, end - at));
+    at = end == std::string::npos ? out.size() : end + 1;
+  }
+  return names;
+}
+
 bool is_lateral(const RobotModel& robot, std::size_t n) {
   return robot.axis_of(n, Orientation::Upright) == Axis::Lateral;
 }
@@ -57,21 +83,35 @@ bool is_lateral(const RobotModel& robot, std::size_t n) {
 }  // namespace
 
 TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]") {
-  std::size_t files = 0;
-  for (const char* dir : {"robots", "gaits", "keymaps"}) {
-    // keymaps/ arrives with the console; git keeps no empty folders.
-    if (!std::filesystem::is_directory(kRoot + "/" + dir)) continue;
+  // Every entry of each shipped folder is read (no count is assumed): each must be a .toml file
+  // of its folder's kind that passes --check, and the set found must be the set git tracks.
+  const std::vector<std::pair<std::string, FileKind>> folders = {
+      {"robots", FileKind::Robot}, {"gaits", FileKind::Gait}, {"keymaps", FileKind::Keymap}};
+  std::set<std::string> found;
+  for (const auto& [dir, kind] : folders) {
+    INFO(dir);
+    REQUIRE(std::filesystem::is_directory(kRoot + "/" + dir));
+    std::size_t in_folder = 0;
     for (const auto& entry : std::filesystem::directory_iterator(kRoot + "/" + dir)) {
-      if (entry.path().extension() != ".toml") continue;
+      const std::string name = dir + "/" + entry.path().filename().string();
+      INFO(name);
+      found.insert(name);
+      ++in_folder;
+      CHECK(entry.is_regular_file());
+      CHECK(entry.path().extension() == ".toml");
       const FileCheck check = check_file(entry.path().string());
-      INFO(entry.path());
       for (const Diagnostic& d : check.diagnostics) INFO(format_diagnostic(d));
       CHECK(check.diagnostics.empty());
-      CHECK(check.kind != FileKind::Unknown);
-      ++files;
+      CHECK(check.kind == kind);
     }
+    CHECK(in_folder > 0);
   }
-  CHECK(files >= 12);
+  const std::optional<std::set<std::string>> tracked = git_tracked({"robots", "gaits", "keymaps"});
+  if (!tracked) {
+    WARN("not a git checkout (or no git): the folders are checked without git's list");
+    return;
+  }
+  CHECK(found == *tracked);
 }
 
 TEST_CASE("The gait library holds the paper's eleven gaits", "[config]") {
