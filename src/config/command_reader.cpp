@@ -1,3 +1,5 @@
+// The action and args keys that scripts and keymaps share, read into a command.
+
 #include "command_reader.hpp"
 
 #include <array>
@@ -54,8 +56,8 @@ std::optional<CommandRead> read_command(TableReader& r) {
     r.error_at(known && arg_nodes != nullptr ? *arg_nodes : action_node, error);
     return std::nullopt;
   }
-  CommandRead out{*command, *action,
-                  position_of(arg_nodes != nullptr ? *arg_nodes : action_node).line};
+  const Position at = position_of(arg_nodes != nullptr ? *arg_nodes : action_node);
+  CommandRead out{*command, *action, at.line, at.column};
   for (const std::string& a : args) out.text.append(" ").append(a);
   return out;
 }

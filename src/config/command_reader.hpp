@@ -14,8 +14,9 @@ namespace snake::config {
 struct CommandRead {
   Command command;
   std::string
-      text;      ///< the action and its arguments as written: "gait.set lateral.amplitude_deg 35"
-  int line = 0;  ///< line of the arguments in the file (of the action when it has none)
+      text;        ///< the action and its arguments as written: "gait.set lateral.amplitude_deg 35"
+  int line = 0;    ///< line of the arguments in the file (of the action when it has none)
+  int column = 0;  ///< their column
 };
 
 /// Reads the required `action` and optional `args` (strings and numbers; numbers as the shortest

@@ -1,3 +1,5 @@
+// --check: tells a file's kind from its content and validates it with its loader.
+
 #include "snake/config/file_check.hpp"
 
 #include "snake/config/gait_loader.hpp"
@@ -24,7 +26,7 @@ const char* file_kind_name(FileKind kind) {
   return "unknown";
 }
 
-FileCheck check_file(const std::string& path) {
+FileCheck check_file(const std::string& path, const GaitLibrary* gaits) {
   FileCheck out;
   auto text = config::read_text_file(path, out.diagnostics);
   if (!text) return out;
@@ -38,7 +40,11 @@ FileCheck check_file(const std::string& path) {
     out.diagnostics = load_gait_text(*text, path).diagnostics;
   } else if (doc->contains("step")) {
     out.kind = FileKind::Script;
-    out.diagnostics = load_script_text(*text, path).diagnostics;
+    const Loaded<Script> script = load_script_text(*text, path);
+    out.diagnostics = script.diagnostics;
+    if (script.value && gaits != nullptr) {
+      out.diagnostics = check_script_against(*script.value, *gaits, path);
+    }
   } else if (doc->contains("bind")) {
     out.kind = FileKind::Keymap;
     out.diagnostics = load_keymap_text(*text, path).diagnostics;

@@ -1,9 +1,14 @@
+// Scripts: loads timed operator actions strictly, and checks them against a gait library.
+
 #include "snake/config/script_loader.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <string>
 
 #include "command_reader.hpp"
+#include "snake/core/did_you_mean.hpp"
+#include "snake/gait/gait_params.hpp"
 #include "toml_reader.hpp"
 
 namespace snake {
@@ -56,6 +61,7 @@ class ScriptReader {
     if (!command) return;
     step.command = command->command;
     step.line = command->line;
+    step.column = command->column;
     script.steps.push_back(step);
   }
 
@@ -69,6 +75,64 @@ class ScriptReader {
 
 double Script::end_s() const {
   return steps.empty() ? 0.0 : steps.back().at_s;
+}
+
+Diagnostics check_script_against(const Script& script, const GaitLibrary& gaits,
+                                 const std::string& path) {
+  // Every parameter path of the library with the widest range any gait gives it.
+  struct Known {
+    std::string path;
+    double min;
+    double max;
+  };
+  std::vector<Known> params;
+  for (GaitSpec gait : gaits.gaits) {
+    for (const ParamRef& p : gait_params(gait)) {
+      auto it = std::find_if(params.begin(), params.end(),
+                             [&](const Known& k) { return k.path == p.path; });
+      if (it == params.end()) {
+        params.push_back({p.path, p.range.min, p.range.max});
+      } else {
+        it->min = std::min(it->min, p.range.min);
+        it->max = std::max(it->max, p.range.max);
+      }
+    }
+  }
+  std::vector<std::string> param_paths;
+  for (const Known& k : params) param_paths.push_back(k.path);
+  const std::vector<std::string> gait_names = gaits.names();
+
+  Diagnostics out;
+  for (const Script::Step& step : script.steps) {
+    const Command& c = step.command;
+    const std::string text(c.text_view());
+    auto problem = [&](std::string message, const std::vector<std::string>& candidates) {
+      if (auto s = did_you_mean(text, candidates)) message += " (did you mean '" + *s + "'?)";
+      out.push_back({path, step.line, step.column, std::move(message)});
+    };
+    if (c.action == ActionId::GaitSelect && gaits.find(text) == nullptr) {
+      problem("no gait named '" + text + "'", gait_names);
+    }
+    if (c.action != ActionId::GaitSet && c.action != ActionId::GaitIncrease &&
+        c.action != ActionId::GaitDecrease) {
+      continue;
+    }
+    const auto known =
+        std::find_if(params.begin(), params.end(), [&](const Known& k) { return k.path == text; });
+    if (known == params.end()) {
+      problem("no gait has a parameter '" + text + "'", param_paths);
+      continue;
+    }
+    // NaN fails both comparisons, so it is refused here too (the loader refuses it first).
+    if (c.action == ActionId::GaitSet && !(c.value >= known->min && c.value <= known->max)) {
+      out.push_back({path, step.line, step.column,
+                     "'gait.set " + text + "' value " + config::format_number(c.value) +
+                         " is outside [" + config::format_number(known->min) + ", " +
+                         config::format_number(known->max) +
+                         "], the widest range a gait gives it"});
+    }
+  }
+  return out;
 }
 
 Loaded<Script> load_script_text(std::string_view text, const std::string& path) {

@@ -5,8 +5,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
 #include "diagnostic_text.hpp"
 #include "snake/config/file_check.hpp"
+#include "snake/config/gait_loader.hpp"
 
 using namespace snake;
 using namespace snake::testing;
@@ -34,6 +41,17 @@ args = ["lateral.amplitude_deg", 35.5]
 at_s = 10
 action = "motion.stop"
 )";
+
+/// A script file in the temp folder, removed at the end.
+struct TempScript {
+  std::string path;
+  explicit TempScript(const std::string& text) {
+    path = std::filesystem::temp_directory_path() /
+           ("snake-script-" + std::to_string(::getpid()) + ".toml");
+    std::ofstream(path) << text;
+  }
+  ~TempScript() { std::remove(path.c_str()); }
+};
 
 Errors script_errors(const std::string& text) {
   return errors_of(load_script_text(text, "s.toml"));
@@ -181,4 +199,61 @@ TEST_CASE("The example script loads and passes --check as a script", "[config]")
   CHECK(check.kind == FileKind::Script);
   CHECK(check.diagnostics.empty());
   CHECK(std::string(file_kind_name(FileKind::Script)) == "script");
+}
+
+namespace {
+
+/// The shipped gaits: what a run's --gaits holds by default.
+const GaitLibrary& shipped_gaits() {
+  static const Loaded<GaitLibrary> lib = load_gait_dir(std::string(SNAKE_SOURCE_DIR) + "/gaits");
+  REQUIRE(lib.ok());
+  return *lib.value;
+}
+
+Errors checked_against_gaits(const std::string& text) {
+  const Loaded<Script> s = load_script_text(text, "s.toml");
+  for (const Diagnostic& d : s.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(s.ok());
+  return messages(check_script_against(*s.value, shipped_gaits(), "s.toml"));
+}
+
+}  // namespace
+
+TEST_CASE("A script's gaits, parameters and values are checked against the gait library",
+          "[config]") {
+  CHECK(checked_against_gaits(kScript).empty());
+  CHECK(checked_against_gaits(edit(kScript, "[\"sidewinding\"]", "[\"sidewinder\"]")) ==
+        Errors{"s.toml:7:8: error: no gait named 'sidewinder' (did you mean 'sidewinding'?)"});
+  CHECK(checked_against_gaits(
+            edit(kScript, "\"lateral.amplitude_deg\"", "\"lateral.amplitud_deg\"")) ==
+        Errors{"s.toml:16:8: error: no gait has a parameter 'lateral.amplitud_deg' (did you mean "
+               "'lateral.amplitude_deg'?)"});
+  // Finite but far outside any gait's range: refused, not silently clamped.
+  CHECK(checked_against_gaits(edit(kScript, "35.5", "1e308")) ==
+        Errors{"s.toml:16:8: error: 'gait.set lateral.amplitude_deg' value 1e+308 is outside "
+               "[0, 90], the widest range a gait gives it"});
+  CHECK(checked_against_gaits(edit(kScript, "35.5", "-0.5")).size() == 1);
+  // In the range of one gait that has it is enough: the run clamps to the gait selected then.
+  CHECK(checked_against_gaits(edit(kScript, "35.5", "90")).empty());
+}
+
+TEST_CASE("gait.increase and gait.decrease name existing parameters", "[config]") {
+  const std::string text =
+      "schema = 1\n[[step]]\nat_s = 0\naction = \"gait.increase\"\nargs = [\"lateral.offset\"]\n";
+  CHECK(checked_against_gaits(text) ==
+        Errors{"s.toml:5:8: error: no gait has a parameter 'lateral.offset' (did you mean "
+               "'lateral.offset_deg'?)"});
+}
+
+TEST_CASE("--check of a script with the gait library checks gaits and parameters", "[config]") {
+  TempScript file(edit(kScript, "35.5", "500"));
+  const FileCheck alone = check_file(file.path);
+  CHECK(alone.kind == FileKind::Script);
+  CHECK(alone.diagnostics.empty());
+  const FileCheck with_gaits = check_file(file.path, &shipped_gaits());
+  CHECK(with_gaits.kind == FileKind::Script);
+  CHECK(messages(with_gaits.diagnostics) ==
+        Errors{file.path +
+               ":16:8: error: 'gait.set lateral.amplitude_deg' value 500 is outside [0, 90], the "
+               "widest range a gait gives it"});
 }

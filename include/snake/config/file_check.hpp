@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <string>
 
+#include "snake/config/gait_loader.hpp"
 #include "snake/core/diagnostic.hpp"
 
 namespace snake {
@@ -22,7 +23,8 @@ struct FileCheck {
 
 /// Validates any of the console's files, telling its kind from its content (a robot profile has
 /// [[module]] tables, a gait [vertical]/[lateral] tables, a script [[step]] tables, a keymap
-/// [[bind]] tables).
-FileCheck check_file(const std::string& path);
+/// [[bind]] tables). With `gaits`, a script is also checked against that library
+/// (check_script_against: gait names, parameter paths, gait.set values).
+FileCheck check_file(const std::string& path, const GaitLibrary* gaits = nullptr);
 
 }  // namespace snake

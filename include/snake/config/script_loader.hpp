@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "snake/config/gait_loader.hpp"
 #include "snake/config/loaded.hpp"
 #include "snake/control/actions.hpp"
 
@@ -18,6 +19,7 @@ struct Script {
     /// Line of the step's arguments in the file (of its action when it has none), where checks
     /// made when the run starts (gait names, parameter paths) point.
     int line = 0;
+    int column = 0;  ///< and its column
   };
 
   std::string description;
@@ -33,5 +35,14 @@ struct Script {
 /// here: the loader does not know the gait library.
 Loaded<Script> load_script_file(const std::string& path);
 Loaded<Script> load_script_text(std::string_view text, const std::string& path);
+
+/// What the loader cannot check alone, against the gait library of a run (`path` is the
+/// script's, for the messages): every gait.select names one of its gaits, every gait.set,
+/// gait.increase and gait.decrease names a parameter that some gait has, and every gait.set value
+/// lies within the widest range a gait gives that parameter (the run then clamps it to the range
+/// of the gait selected at that time). Each problem at its step's arguments, with a suggestion
+/// when a name is a typo away from a real one.
+Diagnostics check_script_against(const Script& script, const GaitLibrary& gaits,
+                                 const std::string& path);
 
 }  // namespace snake
