@@ -245,7 +245,8 @@ TEST_CASE("gait.increase and gait.decrease name existing parameters", "[config]"
                "'lateral.offset_deg'?)"});
 }
 
-TEST_CASE("--check of a script with the gait library checks gaits and parameters", "[config]") {
+TEST_CASE("check_file (--check) of a script with the gait library checks gaits and parameters",
+          "[config]") {
   TempScript file(edit(kScript, "35.5", "500"));
   const FileCheck alone = check_file(file.path);
   CHECK(alone.kind == FileKind::Script);
