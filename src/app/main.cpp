@@ -6,6 +6,7 @@
 #include <atomic>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <memory>
@@ -65,24 +66,11 @@ std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
   Diagnostics problems = script.diagnostics;
   std::vector<TimedCommand> steps;
   if (script.value) {
-    for (const Script::Step& step : script.value->steps) {
-      const Command& c = step.command;
-      const std::string text(c.text_view());
-      if (c.action == ActionId::GaitSelect && gaits.find(text) == nullptr) {
-        problems.push_back({path, step.line, 0, "no gait named '" + text + "'"});
-      }
-      if (c.action == ActionId::GaitSet || c.action == ActionId::GaitIncrease ||
-          c.action == ActionId::GaitDecrease) {
-        bool known = false;
-        for (const GaitSpec& g : gaits.gaits) {
-          GaitSpec copy = g;
-          known = known || find_gait_param(copy, text).has_value();
-        }
-        if (!known)
-          problems.push_back({path, step.line, 0, "no gait has a parameter '" + text + "'"});
-      }
-      steps.push_back({step.at_s, c});
-    }
+    // Every gait, parameter and value the script names must exist in this library and be in
+    // range, reported at its line:col, before anything moves.
+    const Diagnostics against = check_script_against(*script.value, gaits, path);
+    problems.insert(problems.end(), against.begin(), against.end());
+    for (const Script::Step& step : script.value->steps) steps.push_back({step.at_s, step.command});
   }
   if (!problems.empty()) {
     app::print_diagnostics(problems);
@@ -115,7 +103,7 @@ bool apply_set(GaitSpec& gait, const std::string& assignment) {
     fmt::print(stderr, "  (snake-console --describe-gait {} lists them)\n", gait.name);
     return false;
   }
-  if (value < param->range.min || value > param->range.max) {
+  if (!(std::isfinite(value) && value >= param->range.min && value <= param->range.max)) {
     fmt::print(stderr, "snake-console: error: --set '{}': {} is outside [{:g}, {:g}]\n", assignment,
                value, param->range.min, param->range.max);
     return false;
@@ -151,7 +139,11 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
 }
 
 int run(const app::Options& o) {
-  if (!o.check.empty()) return app::check_files(o.check);
+  if (!o.check.empty()) {
+    // Scripts are checked against the gait library they would run with.
+    const Loaded<GaitLibrary> library = load_gait_dir(app::locate(o.gaits));
+    return app::check_files(o.check, library.value ? &*library.value : nullptr);
+  }
   if (o.list_actions) {
     print_action_list();
     return 0;

@@ -56,10 +56,10 @@ void print_gait_description(GaitSpec gait, const RobotModel& robot) {
   fmt::print("  result: {}\n", report.ok() ? "ok" : "check the warnings above");
 }
 
-int check_files(const std::vector<std::string>& paths) {
+int check_files(const std::vector<std::string>& paths, const GaitLibrary* gaits) {
   int status = 0;
   for (const std::string& path : paths) {
-    const FileCheck result = check_file(path);
+    const FileCheck result = check_file(path, gaits);
     if (result.diagnostics.empty()) {
       fmt::print("{}: ok ({})\n", path, file_kind_name(result.kind));
     } else {

@@ -16,7 +16,7 @@ void print_gait_list(const GaitLibrary& library);
 void print_gait_description(GaitSpec gait, const RobotModel& robot);
 
 /// `--check FILE...`: diagnostics for each file; returns 0 when all are clean, else 2.
-int check_files(const std::vector<std::string>& paths);
+int check_files(const std::vector<std::string>& paths, const GaitLibrary* gaits = nullptr);
 
 /// Prints diagnostics to stderr, one per line.
 void print_diagnostics(const Diagnostics& diags);

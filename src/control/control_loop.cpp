@@ -41,7 +41,7 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
     }
     param_paths_.push_back(std::move(paths));
   }
-  record_.resize(robot.module_count());
+  record_.resize(robot.module_count(), max_param_count(file_gaits_));
 }
 
 ControlLoop::~ControlLoop() = default;

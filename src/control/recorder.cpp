@@ -1,4 +1,10 @@
+// The session recorder: hands ticks from the control thread to a writer thread that writes the
+// CSV recording and the flight-recorder files.
+
 #include "snake/control/recorder.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -121,17 +127,43 @@ void append_bytes(std::string& out, const std::vector<std::uint8_t>& v) {
   }
 }
 
-bool sized_for(const TickRecord& r, std::size_t n) {
-  return r.desired_deg.size() == n && r.goal_deg.size() == n && r.present_deg.size() == n &&
-         r.current_ma.size() == n && r.temperature_c.size() == n && r.error_bits.size() == n &&
-         r.stale.size() == n && r.clamp_bits.size() == n;
+bool sized_for(const TickRecord& r, std::size_t n, std::size_t params) {
+  return r.params.size() == params && r.param_count <= params && r.desired_deg.size() == n &&
+         r.goal_deg.size() == n && r.present_deg.size() == n && r.current_ma.size() == n &&
+         r.temperature_c.size() == n && r.error_bits.size() == n && r.stale.size() == n &&
+         r.clamp_bits.size() == n;
 }
 
 std::string errno_text() {
   return std::strerror(errno);
 }
 
+/// Writes all of `data` unless the file refuses; returns how much was written (errno says why
+/// when short).
+std::size_t write_all(int fd, std::string_view data) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return done;
+    }
+    if (n == 0) {
+      errno = EIO;
+      return done;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return done;
+}
+
 }  // namespace
+
+std::size_t RecorderConfig::max_params() const {
+  std::size_t n = 0;
+  for (const std::vector<std::string>& names : param_names) n = std::max(n, names.size());
+  return n;
+}
 
 std::string Recorder::csv_header(const RecorderConfig& config) {
   std::string h = "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns";
@@ -157,14 +189,6 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
             " parameter name lists for " + std::to_string(config.gait_names.size()) + " gaits";
     return nullptr;
   }
-  for (std::size_t g = 0; g < config.param_names.size(); ++g) {
-    if (config.param_names[g].size() > kMaxRecordedParams) {
-      error = "recorder: gait '" + config.gait_names[g] + "' has " +
-              std::to_string(config.param_names[g].size()) + " parameters, at most " +
-              std::to_string(kMaxRecordedParams) + " can be recorded";
-      return nullptr;
-    }
-  }
   if (config.capacity_ticks == 0) {
     error = "recorder: capacity_ticks must be at least 1";
     return nullptr;
@@ -187,18 +211,27 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
   std::unique_ptr<Recorder> recorder(new Recorder(std::move(config)));
   const RecorderConfig& c = recorder->config_;
   if (!c.path.empty()) {
-    recorder->csv_ = std::fopen(c.path.c_str(), "w");
-    if (recorder->csv_ == nullptr) {
-      error = "cannot create recording '" + c.path + "': " + errno_text();
+    // Any file the operator names may be written, a device such as /dev/null included. O_NONBLOCK
+    // only for the open: a FIFO without a reader is an error now instead of a hang; writes
+    // block as usual, on the writer thread.
+    const int fd = ::open(c.path.c_str(),
+                          O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, 0666);
+    if (fd < 0) {
+      error =
+          "cannot create recording '" + c.path + "': " +
+          (errno == ENXIO ? std::string("a FIFO (named pipe) that nothing reads") : errno_text());
       return nullptr;
     }
+    recorder->csv_fd_ = fd;
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
     const std::string line = recorder->header_ + '\n';
-    // Flushed at once so a viewer started right away sees the columns.
-    if (std::fwrite(line.data(), 1, line.size(), recorder->csv_) != line.size() ||
-        std::fflush(recorder->csv_) != 0) {
+    // Written at once so a viewer started right away sees the columns.
+    if (write_all(fd, line) != line.size()) {
       error = "cannot write recording '" + c.path + "': " + errno_text();
       return nullptr;
     }
+    recorder->csv_bytes_ = line.size();
   }
   recorder->last_flush_ns_ = steady_ns();
   if (c.start_writer) recorder->writer_ = std::thread([r = recorder.get()] { r->writer_main(); });
@@ -221,12 +254,13 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
       if (!is_base[i]) cols.extra.push_back(i);
     }
   }
+  max_params_ = config_.max_params();
   slots_.resize(config_.capacity_ticks);
-  for (TickRecord& slot : slots_) slot.resize(config_.modules);
+  for (TickRecord& slot : slots_) slot.resize(config_.modules, max_params_);
   history_.resize(config_.flight_ticks);
   history_ticks_.resize(config_.flight_ticks);
   // A row is about 10 characters per number; reserving spares the writer regrowing strings.
-  const std::size_t row_guess = 256 + config_.modules * 80;
+  const std::size_t row_guess = 256 + config_.modules * 80 + max_params_ * 40;
   for (std::string& row : history_) row.reserve(row_guess);
   scratch_row_.reserve(row_guess);
   buffer_.reserve(kWriteChunk + row_guess);
@@ -238,7 +272,7 @@ Recorder::~Recorder() {
 }
 
 bool Recorder::record(const TickRecord& record) {
-  if (closed_.load(std::memory_order_relaxed) || !sized_for(record, config_.modules)) {
+  if (closed_.load(std::memory_order_relaxed) || !sized_for(record, config_.modules, max_params_)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -274,12 +308,7 @@ std::uint64_t Recorder::close() {
   stop_.store(true, std::memory_order_release);
   if (writer_.joinable()) writer_.join();
   service(true);
-  if (csv_ != nullptr) {
-    if (std::fclose(csv_) != 0 && !csv_failed_) {
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
-    }
-    csv_ = nullptr;
-  }
+  close_csv();
   return ticks_written();
 }
 
@@ -309,14 +338,10 @@ bool Recorder::service(bool final) {
     write_flight_file(request->text_view());
     busy = true;
   }
-  write_buffer();
+  // Rows go out in chunks (drain_ticks writes a full one at once), and at least every 100 ms.
   const std::int64_t now = steady_ns();
-  if (csv_ != nullptr && unflushed_ && (final || now - last_flush_ns_ >= kFlushIntervalNs)) {
-    if (std::fflush(csv_) != 0 && !csv_failed_) {
-      csv_failed_ = true;
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
-    }
-    unflushed_ = false;
+  if (final || now - last_flush_ns_ >= kFlushIntervalNs) {
+    write_buffer();
     last_flush_ns_ = now;
   }
   if (final) {
@@ -345,7 +370,7 @@ std::size_t Recorder::drain_ticks() {
       history_size_ = std::min(history_size_ + 1, history_.size());
     }
     tail_.store(++tail, std::memory_order_release);
-    if (csv_ != nullptr) {
+    if (csv_fd_ >= 0) {
       buffer_ += row;
       ++rows_in_buffer_;
       if (buffer_.size() >= kWriteChunk) write_buffer();
@@ -384,7 +409,7 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   out += ',';
   append_uint(out, r.overruns);
 
-  const std::size_t count = std::min<std::size_t>(r.param_count, kMaxRecordedParams);
+  const std::size_t count = std::min(r.param_count, r.params.size());
   const GaitColumns* cols = r.gait < columns_.size() ? &columns_[r.gait] : nullptr;
   for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
     out += ',';
@@ -498,22 +523,48 @@ void Recorder::write_flight_file(std::string_view reason) {
 
 void Recorder::write_buffer() {
   if (buffer_.empty()) return;
-  if (csv_ != nullptr && !csv_failed_) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_) == buffer_.size()) {
+  if (csv_fd_ >= 0 && !csv_failed_) {
+    const std::size_t written = write_all(csv_fd_, buffer_);
+    if (written == buffer_.size()) {
+      csv_bytes_ += written;
       ticks_written_.fetch_add(rows_in_buffer_, std::memory_order_release);
-      unflushed_ = true;
     } else {
+      const std::string reason = errno_text();
+      // Keep the whole rows that reached the file and cut the partial one, so that the file
+      // ends at a row boundary and ticks_written() counts exactly its rows. (Cutting fails on a
+      // device, which has no length; nothing is lost by trying.)
+      const std::string_view sent(buffer_.data(), written);
+      const std::size_t last_newline = sent.rfind('\n');
+      const std::size_t whole = last_newline == std::string_view::npos ? 0 : last_newline + 1;
+      const auto rows = static_cast<std::uint64_t>(
+          std::count(sent.begin(), sent.begin() + static_cast<std::ptrdiff_t>(whole), '\n'));
+      if (whole < written) (void)::ftruncate(csv_fd_, static_cast<off_t>(csv_bytes_ + whole));
+      csv_bytes_ += whole;
+      ticks_written_.fetch_add(rows, std::memory_order_release);
       csv_failed_ = true;
-      fail("cannot write recording '" + config_.path + "': " + errno_text());
+      fail("cannot write recording '" + config_.path + "': " + reason + " after " +
+           std::to_string(ticks_written()) +
+           " rows; the recording stops there (the file ends at the last whole row)");
     }
   }
   buffer_.clear();
   rows_in_buffer_ = 0;
 }
 
+void Recorder::close_csv() {
+  if (csv_fd_ < 0) return;
+  if (::close(csv_fd_) != 0 && !csv_failed_) {
+    fail("cannot write recording '" + config_.path + "': " + errno_text());
+  }
+  csv_fd_ = -1;
+}
+
 void Recorder::fail(std::string message) {
-  const std::lock_guard lock(status_mutex_);
-  if (error_.empty()) error_ = std::move(message);
+  {
+    const std::lock_guard lock(status_mutex_);
+    if (error_.empty()) error_ = std::move(message);
+  }
+  // After the text, so that whoever sees failed() finds the reason.
   failed_.store(true, std::memory_order_release);
 }
 

@@ -124,7 +124,7 @@ void Telemetry::fill_record(TickRecord& r, double late_s) const {
   r.late_s = late_s;
   r.overruns = s.overruns;
   const std::size_t params = std::min(s.param_count, r.params.size());
-  r.param_count = static_cast<std::uint16_t>(params);
+  r.param_count = params;
   std::copy_n(s.param_value.begin(), params, r.params.begin());
   for (std::size_t n = 0; n < r.modules(); ++n) {
     const ServoFeedback& f = s.feedback[n];

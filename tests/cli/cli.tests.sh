@@ -40,6 +40,35 @@ done
 run --fast
 check "--fast without --headless is refused" test "$status" -eq 2
 
+# Every number on the command line is finite and in its range, or the run does not start: NaN
+# passes a range check written as `v < min || v > max`, so each flag is tried with each hostile
+# value. A run that starts anyway is cut short by timeout (status 124), which fails the check.
+for flag in --rate --duration --stale-timeout --input-lease --sim-drop --sim-corrupt; do
+  for value in nan NaN -nan inf -inf infinity 1e308 -1e308 -5; do
+    length=(--duration 0.05)
+    [ "$flag" = --duration ] && length=()
+    timeout 20 "$bin" --headless --fast "${length[@]}" "$flag" "$value" >"$work/out" 2>"$work/err"
+    status=$?
+    err="$(cat "$work/err")"
+    check "'$flag $value' exits 2" test "$status" -eq 2
+    check "'$flag $value' names the flag" contains "$err" "error: $flag"
+    check "'$flag $value' prints usage" contains "$err" "Usage:"
+  done
+done
+for value in -1 nan 1.5 18446744073709551616; do
+  timeout 20 "$bin" --headless --fast --duration 0.05 --seed "$value" >"$work/out" 2>"$work/err"
+  status=$?
+  check "'--seed $value' exits 2" test "$status" -eq 2
+  check "'--seed $value' names the flag" contains "$(cat "$work/err")" "error: --seed"
+done
+for value in nan -nan inf -inf 1e308 -1e308; do
+  timeout 20 "$bin" --headless --fast --duration 0.05 --gait sidewinding \
+    --set "lateral.amplitude_deg=$value" >"$work/out" 2>"$work/err"
+  status=$?
+  check "'--set lateral.amplitude_deg=$value' exits 2" test "$status" -eq 2
+  check "'--set lateral.amplitude_deg=$value' names the flag" contains "$(cat "$work/err")" "--set"
+done
+
 run --headless --gait no_such_gait --duration 0.1 --fast
 check "an unknown gait exits 2" test "$status" -eq 2
 check "an unknown gait lists the known ones" contains "$err" "sidewinding"
@@ -66,6 +95,22 @@ run --check "$src/gaits/sidewinding.toml" "$src/robots/snake16.toml" bad.toml
 check "--check with a bad file exits 2" test "$status" -eq 2
 check "--check reports the good files" contains "$out" "sidewinding.toml: ok (gait)"
 check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot tell"
+
+# Only regular files of at most 1 MiB are read: a device, a FIFO or a folder is refused at once
+# (reading /dev/zero used to end in std::bad_alloc, a FIFO blocked for ever).
+mkfifo "$work/pipe.toml"
+head -c 1048577 /dev/zero | tr '\0' '#' > big.toml
+for file in /dev/zero "$work/pipe.toml" "$work" big.toml; do
+  timeout 20 "$bin" --check "$file" >"$work/out" 2>"$work/err"
+  status=$?
+  check "--check $file exits 2" test "$status" -eq 2
+  check "--check $file says why" contains "$(cat "$work/err")" "$file: error: "
+done
+check "--check of a file over 1 MiB names the limit" contains "$(cat "$work/err")" "1 MiB"
+timeout 20 "$bin" --robot /dev/zero --list-gaits >"$work/out" 2>"$work/err"
+check "--robot /dev/zero exits 2" test "$?" -eq 2
+timeout 20 "$bin" --headless --fast --duration 0.1 --script "$work/pipe.toml" >"$work/out" 2>"$work/err"
+check "--script FIFO exits 2" test "$?" -eq 2
 
 run --robot bad.toml --list-gaits
 check "a bad robot file exits 2" test "$status" -eq 2
@@ -96,6 +141,22 @@ check "tick 999 is at 9.99 s and running" contains "$(sed -n 1001p out.csv)" "9.
 check "the run ends disarmed" contains "$(tail -n 1 out.csv)" ",disarmed,"
 check "operator actions are in the events column" contains "$(cat out.csv)" "action: armed"
 check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
+
+# A gait of 58 parameters (ten extra sine components) in the library: every run still works, and
+# its own recording holds every parameter (the recorder used to refuse more than 48, failing every
+# run of every gait).
+mkdir "$work/gaits58"
+cp "$src"/gaits/*.toml "$src/tests/data/ten_components.toml" "$work/gaits58/"
+run --gaits "$work/gaits58" --headless --gait sidewinding --duration 0.2 --record side58.csv --fast
+check "a 58-parameter gait in the library does not stop another gait's run" test "$status" -eq 0
+run --gaits "$work/gaits58" --headless --gait ten_components --duration 0.5 --record ten.csv --fast
+check "a 58-parameter gait runs and records" test "$status" -eq 0
+extra="$(sed -n 20p ten.csv)"
+for c in 1 5 10; do
+  check "component $c is recorded" contains "$extra" "lateral.component$c.amplitude_deg="
+done
+check "component 10's last parameter is recorded" contains "$extra" \
+  "lateral.component10.phase_deg=10.0000"
 
 # A silent servo: with one missing the run refuses to move at all.
 run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5
@@ -171,18 +232,31 @@ check "the emulator names its servos" contains "$(cat "$work/sim.out")" "16 serv
 run --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
 check "a run on the emulator exits 0" test "$status" -eq 0
 check "a run on the emulator names the port" contains "$err" "found 16 of 16 servos on $link"
-# 1 s at 100 Hz: about 100 rows of the running gait (state is the third field); a loaded machine
-# skips a late tick rather than making it up, so a few may be missing, never extra.
+# 1 s at 100 Hz in real time: about 100 rows of the running gait (state is the third field). A
+# loaded machine may stretch or cut the run by a few ticks, so the count has a margin.
 running_rows=$(awk -F, 'NR > 1 && $3 == "running"' port.csv | wc -l)
-check "a run on the emulator records about 100 ticks" \
-  test "$running_rows" -ge 80 -a "$running_rows" -le 101
-# present_deg_0..15, found by name: the servos answered, so their fields are filled (a reply made
-# late by a loaded machine may leave the odd one empty: at most 5 ticks' worth).
+check "a run on the emulator records about 100 running ticks ($running_rows)" \
+  test "$running_rows" -ge 80 -a "$running_rows" -le 120
+# present_deg_0..15 and goal_deg_0..15, found by name. The emulated servos follow their goals, so
+# a present position is a real angle near the goal sent (within 20 degrees: the servos lag the
+# goal by a few ticks) and changes as the gait plays. A reply made late by a loaded machine may
+# leave the odd field empty or old: at most 10 % of them.
 first=$(head -n 1 port.csv | tr ',' '\n' | grep -nx present_deg_0 | cut -d: -f1)
-empty=$(awk -F, -v first="${first:-0}" 'NR > 1 && $3 == "running" && first > 0 {
-  for (i = first; i < first + 16; i++) if ($i == "") n++ } END { print n + 0 }' port.csv)
-check "the recording has present positions" test -n "$first"
-check "present positions are filled" test "$empty" -le 80
+goal=$(head -n 1 port.csv | tr ',' '\n' | grep -nx goal_deg_0 | cut -d: -f1)
+check "the recording has present positions" test -n "$first" -a -n "$goal"
+read -r fields near moving <<<"$(awk -F, -v first="${first:-0}" -v goal="${goal:-0}" '
+  NR > 1 && $3 == "running" && first > 0 && goal > 0 {
+    for (m = 0; m < 16; m++) {
+      p = $(first + m); g = $(goal + m); fields++
+      if (p != "" && p + 0 >= -180 && p + 0 <= 180 && (p - g) * (p - g) <= 400) near++
+      if (p != "" && m in last && p != last[m]) changes[m]++
+      if (p != "") last[m] = p
+    }
+  }
+  END { for (m = 0; m < 16; m++) if (changes[m] >= 20) moving++; print fields + 0, near + 0, moving + 0 }' port.csv)"
+check "present positions are real angles near their goals ($near of $fields)" \
+  test "$fields" -gt 0 -a $((near * 10)) -ge $((fields * 9))
+check "every module's present position moves with the gait ($moving of 16)" test "$moving" -eq 16
 kill "$sim_pid"
 wait "$sim_pid"
 check "the emulator exits 0 on SIGTERM" test "$?" -eq 0

@@ -26,6 +26,7 @@ struct RecorderConfig {
   /// Indexed by TickRecord::gait.
   std::vector<std::string> gait_names;
   /// Per gait, the names (paths) of TickRecord::params in order, e.g. "lateral.amplitude_deg".
+  /// Any number: every record's params are sized for the longest list (max_params()).
   std::vector<std::vector<std::string>> param_names;
   /// How many of the most recent ticks a flight-recorder file holds.
   std::size_t flight_ticks = 200;
@@ -33,8 +34,13 @@ struct RecorderConfig {
   std::string flight_dir;
   /// Ticks the hand-off ring holds before record() refuses: 8192 is about 80 s at 100 Hz, far
   /// more than the writer ever lags (milliseconds) unless the disk stalls. Each slot is
-  /// preallocated at open(): about 1.3 kB for 16 modules, so ~11 MB by default.
+  /// preallocated at open(): about 1.3 kB for 16 modules plus 8 bytes per parameter of the
+  /// largest gait, so ~11 MB by default.
   std::size_t capacity_ticks = 8192;
+  /// The length of the longest param_names list: every TickRecord given to record() must be
+  /// resize(modules, max_params()).
+  std::size_t max_params() const;
+
   /// Tests only: false leaves the writer thread unstarted, so the ring fills deterministically;
   /// close() then drains and writes everything on the calling thread.
   bool start_writer = true;
@@ -78,8 +84,9 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   /// Control thread only (the single producer). Copies `record` into a preallocated slot; never
-  /// blocks or allocates. False, counted in dropped(), when the ring is full, when the record's
-  /// vectors are not RecorderConfig::modules long, or after close(). Push a tick's events first.
+  /// blocks or allocates. False, counted in dropped(), when the ring is full, when the record is
+  /// not sized resize(RecorderConfig::modules, RecorderConfig::max_params()) (or its
+  /// param_count exceeds its params), or after close(). Push a tick's events first.
   bool record(const TickRecord& record);
 
   /// Control thread only. Queues an event for the row of its tick (or, when that row is already
@@ -110,12 +117,14 @@ class Recorder {
   /// Path of the newest flight-recorder file, empty before the first. Any thread but the
   /// control thread (takes a mutex the writer holds briefly).
   std::string last_flight_path() const;
-  /// The first write failure (disk full, folder removed), empty while all is well. Any thread
-  /// but the control thread.
-  std::string error() const;
-  /// Whether a write has failed (then error() says how). Lock-free: the control thread asks
-  /// every tick.
+  /// True once writing the recording or a flight-recorder file has failed (disk full, I/O
+  /// error, folder removed): the CSV then ends at its last whole row and gets no more rows (ticks
+  /// are still taken, for the flight recorder); error() says what happened. Lock-free and cheap:
+  /// the control thread may call it every tick.
   bool failed() const { return failed_.load(std::memory_order_acquire); }
+  /// The first write failure (disk full, folder removed), naming the file, empty while all is
+  /// well. Any thread but the control thread.
+  std::string error() const;
 
   /// The CSV header line (without the newline) the recording would have.
   static std::string csv_header(const RecorderConfig& config);
@@ -139,12 +148,15 @@ class Recorder {
   void format_row(const TickRecord& record, std::string& out);
   void write_flight_file(std::string_view reason);
   void write_buffer();
+  void close_csv();
   void fail(std::string message);
 
   RecorderConfig config_;
   std::string header_;
   std::vector<GaitColumns> columns_;
-  std::FILE* csv_ = nullptr;
+  std::size_t max_params_ = 0;
+  int csv_fd_ = -1;              ///< the CSV; writer thread only once open() returned
+  std::uint64_t csv_bytes_ = 0;  ///< bytes of whole rows (and the header) in the CSV
 
   // Tick ring: the producer owns head_, the writer owns tail_.
   std::vector<TickRecord> slots_;
@@ -158,6 +170,8 @@ class Recorder {
   std::atomic<std::uint64_t> ticks_written_{0};
   std::atomic<std::uint64_t> flight_dumps_{0};
   std::atomic<bool> closed_{false};
+  std::atomic<bool> failed_{false};
+  static_assert(std::atomic<bool>::is_always_lock_free);
   std::atomic<bool> stop_{false};
 
   // Writer-only state.
@@ -170,13 +184,11 @@ class Recorder {
   std::size_t history_next_ = 0;
   std::size_t history_size_ = 0;
   std::int64_t last_flush_ns_ = 0;
-  bool unflushed_ = false;
   bool csv_failed_ = false;
 
   mutable std::mutex status_mutex_;  ///< guards the two strings below; never the control thread
   std::string last_flight_path_;
   std::string error_;
-  std::atomic<bool> failed_{false};
 
   std::thread writer_;
 };
