@@ -220,6 +220,18 @@ check "--set keeps the tick count" test "$(wc -l < set.csv)" -eq "$(wc -l < base
 run --headless --gait sidewinding --duration 0.1 --record /no/such/dir/x.csv --fast
 check "an unwritable recording exits 1" test "$status" -eq 1
 
+# The disk fills during a run (a file size limit stands in for it): the recording ends at a whole
+# row, the gait stops, and the run says so and exits 1.
+(trap '' XFSZ; ulimit -f 40; exec "$bin" --headless --gait sidewinding --duration 5 --fast \
+  --record "$work/full.csv" >"$work/out" 2>"$work/err")
+status=$?
+err="$(cat "$work/err")"
+check "a recording that fills the disk exits 1" test "$status" -eq 1
+check "a recording that fills the disk says so" contains "$err" "the recording failed"
+check "a recording that fills the disk stops the gait" contains "$err" "stopping the gait, holding"
+check "a recording that fills the disk ends at a whole row" \
+  test "$(tail -c 1 "$work/full.csv" | od -An -c | tr -d ' ')" = '\n'
+
 # The real serial path: the servo emulator on a pseudo-terminal behind a link, driven in real time.
 sim="$(dirname "$bin")/snake-servo-sim"
 link="$work/servos"
