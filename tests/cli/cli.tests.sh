@@ -211,6 +211,28 @@ for sig in INT TERM HUP; do
   check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",estop,"
 done
 
+# One exit rule: a run that ends latched by its own stop (here a script's stop key) exits 3; the
+# same stop asked for by a signal exits 0 (above).
+cat > estop_script.toml <<'SCRIPT'
+schema = 1
+[[step]]
+at_s = 0.0
+action = "motion.arm"
+[[step]]
+at_s = 0.1
+action = "motion.start"
+[[step]]
+at_s = 0.5
+action = "motion.estop"
+[[step]]
+at_s = 0.6
+action = "record.mark"
+args = ["after the stop"]
+SCRIPT
+run --headless --script estop_script.toml --fast
+check "a script's stop key ends the run latched: exit 3" test "$status" -eq 3
+check "a run ended latched says so" contains "$err" "ended estop (stop key)"
+
 # --set changes what is sent.
 run --headless --gait sidewinding --duration 0.5 --record base.csv --fast
 run --headless --gait sidewinding --duration 0.5 --record set.csv --fast --set lateral.amplitude_deg=10
