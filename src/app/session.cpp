@@ -12,6 +12,7 @@ std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules
   rc.modules = modules;
   for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
     rc.gait_names.push_back(loop.gaits()[g].name);
+    rc.source_kinds.emplace_back(loop.core().source(g).kind());
     rc.param_names.push_back(loop.param_paths(g));
   }
   std::string error;

@@ -166,7 +166,9 @@ std::size_t RecorderConfig::max_params() const {
 }
 
 std::string Recorder::csv_header(const RecorderConfig& config) {
-  std::string h = "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns";
+  std::string h =
+      "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
+      "overruns";
   for (const std::string_view name : kBaseParams) {
     h += ',';
     h += name;
@@ -399,7 +401,12 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
     append_uint(out, r.gait);
   }
   out += ',';
+  append_field(out, r.gait < config_.source_kinds.size() ? config_.source_kinds[r.gait]
+                                                         : std::string_view("gait"));
+  out += ',';
   append_fixed(out, r.gait_time_s, kTimeDecimals);
+  out += ',';
+  append_fixed(out, r.phase_deg, kParamDecimals);
   out += ',';
   append_fixed(out, r.speed, kParamDecimals);
   out += ',';

@@ -118,6 +118,7 @@ void Telemetry::fill_record(TickRecord& r, double late_s) const {
   r.state = s.state;
   r.gait = static_cast<std::uint16_t>(s.gait);
   r.gait_time_s = s.gait_time_s;
+  r.phase_deg = s.gait_phase_deg;
   r.speed = s.speed;
   r.direction = static_cast<std::int8_t>(s.direction);
   r.on_side = s.on_side;

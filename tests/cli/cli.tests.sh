@@ -131,7 +131,7 @@ check "every tick has a row" contains "$err" "$rows ticks recorded"
 check "the run's ticks come first" test "$rows" -ge 1000
 header="$(head -n 1 out.csv)"
 check "the header starts with time, tick, state and gait" \
-  contains "$header" "t_s,tick,state,gait,gait_time_s,speed,direction"
+  contains "$header" "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction"
 for column in desired_deg goal_deg present_deg current_ma temperature_c error stale clamp; do
   check "the header has ${column}_0 to ${column}_15" contains "$header" "${column}_0,"
   check "the header has ${column}_15" contains "$header" "${column}_15,"

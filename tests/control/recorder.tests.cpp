@@ -218,7 +218,8 @@ TEST_CASE("The header names every column in order for two modules", "[control]")
   const std::vector<std::string> lines = read_lines(path);
   REQUIRE(lines.size() == 2);
   CHECK(lines[0] ==
-        "t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns,"
+        "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
+        "overruns,"
         "vertical.offset_deg,vertical.amplitude_deg,vertical.spatial_freq_deg,"
         "vertical.temporal_freq_deg_s,vertical.phase_deg,lateral.offset_deg,"
         "lateral.amplitude_deg,lateral.spatial_freq_deg,lateral.temporal_freq_deg_s,"

@@ -588,3 +588,43 @@ TEST_CASE("servo history returns the newest samples oldest first and skips stale
   CHECK(h.recent(1, 2) == std::vector<double>{96.0, 98.0});
   CHECK(h.recent(5, 2).empty());
 }
+
+// ---- Banners: what the operator must see first ----------------------------------------------
+
+TEST_CASE("a control loop silent for 250 ms is shown as stalled, over any other banner", "[view]") {
+  ViewRig rig;
+  LoopSnapshot s = sidewinding_snapshot(rig);
+  make_running(s);
+  UiState ui;
+  ui.loop_silent_s = 0.2;  // not yet
+  CHECK_THAT(render_console(rig.info, s, filled_history(s), ui, 80, 24).to_text(),
+             !Contains("STALLED"));
+  ui.loop_silent_s = 0.3;
+  s.state = MotionState::Fault;  // the stall outranks even a fault: every value shown is old
+  const std::string text = render_console(rig.info, s, filled_history(s), ui, 80, 24).to_text();
+  CHECK_THAT(text, Contains("CONTROL LOOP STALLED: no tick for 300 ms"));
+}
+
+TEST_CASE("why arming is refused is on screen while disarmed", "[view]") {
+  ViewRig rig;
+  LoopSnapshot s = sidewinding_snapshot(rig);
+  s.state = MotionState::Disarmed;
+  s.arm_block.fill('\0');
+  const std::string reason = "servo id 3 is model 1060, the profile says xm430-w350";
+  std::copy(reason.begin(), reason.end(), s.arm_block.begin());
+  const std::string text =
+      render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text();
+  CHECK_THAT(text, Contains("cannot arm: servo id 3 is model 1060"));
+}
+
+TEST_CASE("lost commands and a failed recording get a banner", "[view]") {
+  ViewRig rig;
+  LoopSnapshot s = sidewinding_snapshot(rig);
+  make_running(s);
+  s.commands_refused = 4;
+  CHECK_THAT(render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text(),
+             Contains("4 commands lost: the command queue was full"));
+  s.recording_failed = true;
+  CHECK_THAT(render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text(),
+             Contains("RECORDING FAILED"));
+}

@@ -23,8 +23,10 @@ struct RecorderConfig {
   std::string path;
   /// Length of every TickRecord's per-module vectors.
   std::size_t modules = 0;
-  /// Indexed by TickRecord::gait.
+  /// Indexed by TickRecord::gait: the motion sources' names, and their kinds ("gait", ...;
+  /// "gait" for all when empty).
   std::vector<std::string> gait_names;
+  std::vector<std::string> source_kinds;
   /// Per gait, the names (paths) of TickRecord::params in order, e.g. "lateral.amplitude_deg".
   /// Any number: every record's params are sized for the longest list (max_params()).
   std::vector<std::vector<std::string>> param_names;

@@ -41,8 +41,9 @@ struct TickRecord {
   double t_s = 0.0;  ///< control time since start
   std::uint64_t tick = 0;
   MotionState state = MotionState::Disarmed;
-  std::uint16_t gait = 0;  ///< index into the gait list the recorder was given
-  double gait_time_s = 0.0;
+  std::uint16_t gait = 0;    ///< index into the gait list the recorder was given
+  double gait_time_s = 0.0;  ///< the motion source's own time
+  double phase_deg = 0.0;    ///< where the source is in its cycle, 0..360
   double speed = 1.0;
   std::int8_t direction = 1;
   bool on_side = false;
