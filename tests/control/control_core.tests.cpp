@@ -10,27 +10,20 @@
 #include <memory>
 #include <string>
 
+#include "control_fixtures.hpp"
 #include "snake/control/gait_motion.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;
+using snake::test::command;
 
 namespace {
 
 RobotModel robot8() {
-  RobotModel r;
-  r.name = "test";
-  for (int n = 0; n < 8; ++n) r.modules.push_back(ModuleSpec{n + 1, 0.0, 1, -90.0, 90.0});
-  return r;
+  return test::small_robot(8);
 }
-
 GaitSpec wave(double amplitude = 20.0) {
-  GaitSpec g;
-  g.name = "sidewinding";
-  g.transition_s = 0.5;
-  g.axis(Axis::Vertical).base = {amplitude, 45, 180, 0};
-  g.axis(Axis::Lateral).base = {amplitude, 45, 180, 45};
-  return g;
+  return test::sine_gait("sidewinding", amplitude);
 }
 
 /// A source that plays zeros, then a NaN from the given tick on: a broken source.
@@ -58,14 +51,6 @@ class BrokenSource final : public MotionSource {
   int nan_after_;
   int ticks_ = 0;
 };
-
-Command command(ActionId id, std::string_view text = {}, double value = 0.0) {
-  Command c;
-  c.action = id;
-  c.set_text(text);
-  c.value = value;
-  return c;
-}
 
 /// A core and the feedback it is fed: the servos are wherever the goals were last tick.
 struct CoreRig {

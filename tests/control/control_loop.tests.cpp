@@ -7,41 +7,20 @@
 
 #include <cmath>
 
+#include "control_fixtures.hpp"
 #include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;
+using snake::test::command;
 
 namespace {
 
 RobotModel robot(StopPolicy policy = StopPolicy::Hold) {
-  RobotModel r;
-  r.name = "test";
-  for (int n = 0; n < 8; ++n) r.modules.push_back(ModuleSpec{n + 1, 0.0, 1, -90.0, 90.0});
-  r.max_joint_speed_deg_s = 240.0;
-  r.max_joint_accel_deg_s2 = 3000.0;
-  r.stop_policy = policy;
-  r.temperature_limit_c = 70.0;
-  r.current_limit_ma = 1500.0;
-  return r;
+  return test::small_robot(8, policy);
 }
-
 GaitSpec wave(const char* name, double amplitude, double phase = 45.0) {
-  GaitSpec g;
-  g.name = name;
-  g.transition_s = 0.5;
-  g.axis(Axis::Vertical).base = {amplitude, 45, 180, 0};
-  g.axis(Axis::Lateral).base = {amplitude, 45, 180, phase};
-  return g;
-}
-
-Command command(ActionId id, std::string_view text = {}, double value = 0.0, bool held = false) {
-  Command c;
-  c.action = id;
-  c.set_text(text);
-  c.value = value;
-  c.held = held;
-  return c;
+  return test::sine_gait(name, amplitude, phase);
 }
 
 /// A loop on simulated servos with a virtual clock at 100 Hz.

@@ -11,40 +11,23 @@
 #include <random>
 #include <thread>
 
-#include "snake/sim/sim_bus.hpp"
+#include "control_fixtures.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/loop_runner.hpp"
 #include "snake/core/process_clock.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;
+using snake::test::command;
 
 namespace {
 
 RobotModel robot(int modules = 8) {
-  RobotModel r;
-  r.name = "test";
-  for (int n = 0; n < modules; ++n) r.modules.push_back(ModuleSpec{n + 1, 0.0, 1, -90.0, 90.0});
-  r.max_joint_speed_deg_s = 240.0;
-  r.max_joint_accel_deg_s2 = 3000.0;
-  return r;
+  return test::small_robot(modules);
 }
-
 GaitSpec wave(const char* name, double amplitude, double temporal = 180.0) {
-  GaitSpec g;
-  g.name = name;
-  g.transition_s = 1.0;
-  g.axis(Axis::Vertical).base = {amplitude, 45, temporal, 0};
-  g.axis(Axis::Lateral).base = {amplitude, 45, temporal, 45};
-  return g;
-}
-
-Command command(ActionId id, std::string_view text = {}, double value = 0.0) {
-  Command c;
-  c.action = id;
-  c.set_text(text);
-  c.value = value;
-  return c;
+  return test::sine_gait(name, amplitude, 45.0, temporal, 1.0);
 }
 
 struct Rig {
