@@ -71,14 +71,6 @@ double ControlCore::lease_left_s(double now_s) const {
   return std::max(0.0, config_.input_lease_s - (now_s - last_input_s_));
 }
 
-double ControlCore::edit_budget_deg_s() const {
-  // What the gait itself leaves of the robot's joint speed, and never less than a share of it,
-  // so an edit still progresses (slowly) on a gait that already runs at the limit.
-  const double max_speed = robot_.max_joint_speed_deg_s;
-  const double own = sources_.empty() ? 0.0 : sources_[selected_]->peak_joint_speed_deg_s();
-  return std::max(config_.min_edit_share * max_speed, max_speed - own * speed_);
-}
-
 void ControlCore::hold_present(std::span<const ServoFeedback> feedback) {
   for (std::size_t n = 0; n < present_.size() && n < feedback.size(); ++n) {
     present_[n] = feedback[n].position_deg;
@@ -293,7 +285,9 @@ void ControlCore::compute_goals(const TickInput& in) {
   step.source_dt_s = in.period_s * motion_scale_ * speed_ * direction_;
   step.orientation = orientation_;
   step.amplitude_factor = supervisor_.derate();
-  step.edit_budget_deg_s = edit_budget_deg_s();
+  step.joint_speed_limit_deg_s = robot_.max_joint_speed_deg_s;
+  step.clock_speed = speed_;
+  step.min_edit_share = config_.min_edit_share;
   MotionSource* src = sources_.empty() ? nullptr : sources_[selected_].get();
   const std::span<const double> target = setpoints_.compute(src, moving(), motion_scale_, step);
   if (setpoints_.reached_home()) events_.add(EventKind::Info, "home: holding the straight pose");
@@ -323,7 +317,13 @@ void ControlCore::compute_goals(const TickInput& in) {
 const BusRequests& ControlCore::update(const TickInput& in) {
   requests_ = BusRequests{};
   events_.stamp(in.now_s - start_s_, tick_);
-  update_arm_block(in);
+  // Why arming would be refused matters while disarmed or latched (shown, and checked by
+  // motion.arm and motion.clear_fault); a moving robot has nothing to arm.
+  if (state_ == MotionState::Disarmed || latched()) {
+    update_arm_block(in);
+  } else {
+    arm_block_[0] = '\0';
+  }
 
   // The stop comes before anything else.
   if (in.estop && state_ != MotionState::EStop) latch(MotionState::EStop, "stop requested");

@@ -202,7 +202,7 @@ void ControlLoop::publish(double now_s, double late_s) {
   drain_events();
   telemetry_.describe(core_, bus_, now_s - start_s_, now_s, late_s, tick_, overruns_,
                       commands_.refused());
-  snapshots_.back() = telemetry_.snapshot();
+  telemetry_.snapshot().copy_into(snapshots_.back());
   snapshots_.publish();
   if (recorder_ != nullptr) {
     telemetry_.fill_record(record_, late_s);

@@ -34,6 +34,14 @@ MotionParam GaitMotion::param(std::size_t i) const {
   return MotionParam{params_[i].path, *params_[i].value, targets_[i], params_[i].range};
 }
 
+void GaitMotion::param_values(std::span<double> values, std::span<double> targets) const {
+  const std::size_t n = std::min({params_.size(), values.size(), targets.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    values[i] = *params_[i].value;
+    targets[i] = targets_[i];
+  }
+}
+
 std::size_t GaitMotion::find_param(std::string_view path) const {
   std::size_t i = 0;
   while (i < params_.size() && params_[i].path != path) ++i;
@@ -43,6 +51,7 @@ std::size_t GaitMotion::find_param(std::string_view path) const {
 void GaitMotion::set_param_target(std::size_t i, double value) {
   if (i < targets_.size() && std::isfinite(value)) {
     targets_[i] = clamp_to_range(value, params_[i].range);
+    ramping_ = true;
   }
 }
 
@@ -55,10 +64,15 @@ void GaitMotion::step(const MotionStep& step, std::span<double> out_deg) {
   // the joints allows, so a spatial-frequency edit (which moves the tail most) ramps slower
   // than an offset edit. Edits under way at once share the budget: together they stay in it.
   std::size_t ramping = 0;
-  for (std::size_t i = 0; i < params_.size(); ++i) ramping += targets_[i] != *params_[i].value;
-  if (ramping == 0) ramping = 1;
-  const double budget = step.edit_budget_deg_s / static_cast<double>(ramping);
-  for (std::size_t i = 0; i < params_.size(); ++i) {
+  if (ramping_) {
+    for (std::size_t i = 0; i < params_.size(); ++i) ramping += targets_[i] != *params_[i].value;
+  }
+  ramping_ = ramping != 0;
+  // The gait's own peak speed costs a pass over its waves: only while an edit ramps.
+  const double budget = ramping == 0 ? 0.0
+                                     : edit_budget_deg_s(step, peak_joint_speed_deg_s()) /
+                                           static_cast<double>(ramping);
+  for (std::size_t i = 0; ramping_ && i < params_.size(); ++i) {
     double& v = *params_[i].value;
     const double gap = targets_[i] - v;
     if (gap == 0.0) continue;

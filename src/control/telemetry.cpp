@@ -58,15 +58,13 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
   const std::size_t params = core.source_count() > 0 ? core.source().param_count() : 0;
   if (core.source_count() > 0) {
     const MotionSource& src = core.source();
-    std::snprintf(s.source_kind.data(), s.source_kind.size(), "%.*s",
-                  static_cast<int>(src.kind().size()), src.kind().data());
+    const std::string_view kind = src.kind();
+    const std::size_t n = std::min(kind.size(), s.source_kind.size() - 1);
+    std::copy_n(kind.begin(), n, s.source_kind.begin());
+    s.source_kind[n] = '\0';
     s.gait_time_s = src.time_s();
     s.gait_phase_deg = src.phase_deg();
-    for (std::size_t i = 0; i < params && i < s.param_value.size(); ++i) {
-      const MotionParam p = src.param(i);
-      s.param_value[i] = p.value;
-      s.param_target[i] = p.target;
-    }
+    src.param_values(s.param_value, s.param_target);
   }
   s.param_count = std::min(params, s.param_value.size());
   s.speed = core.speed();

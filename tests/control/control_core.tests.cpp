@@ -39,6 +39,7 @@ class BrokenSource final : public MotionSource {
   }
   std::size_t param_count() const override { return 0; }
   MotionParam param(std::size_t) const override { return {}; }
+  void param_values(std::span<double>, std::span<double>) const override {}
   std::size_t find_param(std::string_view) const override { return 0; }
   void set_param_target(std::size_t, double) override {}
   double file_value(std::size_t) const override { return 0.0; }

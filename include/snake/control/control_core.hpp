@@ -131,7 +131,6 @@ class ControlCore {
   void on_reboot_done(const TickInput& in);
   void update_arm_block(const TickInput& in);
   void compute_goals(const TickInput& in);
-  double edit_budget_deg_s() const;
   MotionSource& selected_source() { return *sources_[selected_]; }
   double transition_s() const;
   bool latched() const { return state_ == MotionState::Fault || state_ == MotionState::EStop; }

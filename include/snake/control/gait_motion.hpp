@@ -28,6 +28,7 @@ class GaitMotion final : public MotionSource {
   void step(const MotionStep& step, std::span<double> out_deg) override;
   std::size_t param_count() const override { return params_.size(); }
   MotionParam param(std::size_t index) const override;
+  void param_values(std::span<double> values, std::span<double> targets) const override;
   std::size_t find_param(std::string_view path) const override;
   void set_param_target(std::size_t index, double value) override;
   double file_value(std::size_t index) const override { return file_values_[index]; }
@@ -50,6 +51,7 @@ class GaitMotion final : public MotionSource {
   WavePhase phase_;
   GaitFrame frame_;
   double time_s_ = 0.0;
+  bool ramping_ = false;  ///< some parameter has not reached its target yet
 };
 
 }  // namespace snake

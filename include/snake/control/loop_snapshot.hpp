@@ -10,10 +10,8 @@
 
 namespace snake {
 
-/// What the UI sees of the loop: the newest complete tick. Sized once; copying allocates nothing.
-struct LoopSnapshot {
-  static constexpr std::size_t kEvents = 24;
-
+/// What the UI sees of the loop's state after a tick (LoopSnapshot adds the newest events).
+struct LoopState {
   double t_s = 0.0;
   std::uint64_t tick = 0;
   MotionState state = MotionState::Disarmed;
@@ -58,10 +56,26 @@ struct LoopSnapshot {
   BusHealth bus;
   double bus_replies_per_s = 0.0;  ///< over the last second
   double bus_errors_per_s = 0.0;   ///< timeouts, CRC errors and faults over the last second
+};
+
+/// What the UI sees of the loop: the newest complete tick and the newest events. Sized once;
+/// copying allocates nothing. The events are most of its size and change rarely: copy_into()
+/// copies them only when there are new ones.
+struct LoopSnapshot : LoopState {
+  static constexpr std::size_t kEvents = 24;
 
   /// The newest events, oldest first; event_count counts all since start.
   std::array<ControlEvent, kEvents> events{};
   std::uint64_t event_count = 0;
+
+  /// `to` = this, skipping the events when `to` already has the same ones.
+  void copy_into(LoopSnapshot& to) const {
+    static_cast<LoopState&>(to) = *this;
+    if (to.event_count != event_count) {
+      to.events = events;
+      to.event_count = event_count;
+    }
+  }
 };
 
 }  // namespace snake

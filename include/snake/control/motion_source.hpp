@@ -17,9 +17,23 @@ struct MotionStep {
   double source_dt_s = 0.0;
   Orientation orientation = Orientation::Upright;
   double amplitude_factor = 1.0;  ///< thermal / current derating of the waves
-  /// The joint speed a parameter ramp may add on top of the source's own motion (deg/s).
-  double edit_budget_deg_s = 0.0;
+  /// What a parameter ramp may add to the joints' speed: what the source's own motion (at
+  /// `clock_speed`) leaves of `joint_speed_limit_deg_s`, and never less than `min_edit_share` of
+  /// it, so an edit still progresses on a source that already runs at the limit. The source works
+  /// it out only while an edit is under way (edit_budget_deg_s()).
+  double joint_speed_limit_deg_s = 0.0;
+  double clock_speed = 1.0;
+  double min_edit_share = 0.1;
 };
+
+/// The edit budget of `step` for a source whose own peak joint speed is `own_peak_deg_s` at clock
+/// speed 1 (see MotionStep).
+inline double edit_budget_deg_s(const MotionStep& step, double own_peak_deg_s) {
+  const double limit = step.joint_speed_limit_deg_s;
+  const double left =
+      limit - own_peak_deg_s * (step.clock_speed < 0 ? -step.clock_speed : step.clock_speed);
+  return left > step.min_edit_share * limit ? left : step.min_edit_share * limit;
+}
 
 /// One tunable number of a source, as the views and the recording see it.
 struct MotionParam {
@@ -53,6 +67,8 @@ class MotionSource {
   /// Its live-tunable parameters, in a stable order.
   virtual std::size_t param_count() const = 0;
   virtual MotionParam param(std::size_t index) const = 0;
+  /// Every parameter's value and target at once (as many as fit), for the snapshot each tick.
+  virtual void param_values(std::span<double> values, std::span<double> targets) const = 0;
   /// param_count() when there is no such parameter.
   virtual std::size_t find_param(std::string_view path) const = 0;
   /// Sets where parameter `index` ramps to; the caller has checked it is finite and clamped it to
