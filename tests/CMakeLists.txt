@@ -31,6 +31,8 @@ snake_add_tests(serial LIBS snake_serial)
 snake_add_tests(emulator LIBS snake_serial snake_config)
 add_dependencies(emulator_tests snake-servo-sim)
 target_compile_definitions(emulator_tests PRIVATE SNAKE_SERVO_SIM="$<TARGET_FILE:snake-servo-sim>")
+# A tick and a gait sample allocate nothing: a counting global allocator in its own executable.
+add_subdirectory(alloc)
 add_subdirectory(cli)
 add_subdirectory(tui)
 add_subdirectory(bench)

@@ -3,12 +3,18 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 namespace {
@@ -39,6 +45,14 @@ class FakeSysfs {
  private:
   std::filesystem::path root_;
 };
+
+/// A pseudo-terminal slave: Unix98 (majors 136-143) or a legacy BSD one (major 3).
+bool is_pty_slave(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISCHR(st.st_mode)) return false;
+  const unsigned m = major(st.st_rdev);
+  return (m >= 136 && m <= 143) || m == 3;
+}
 
 }  // namespace
 
@@ -106,11 +120,47 @@ TEST_CASE("A symlink to the adapter finds the latency timer of its tty", "[seria
         16);
 }
 
-TEST_CASE("list_ports does not crash and its text always has a line", "[serial]") {
-  // There may be no serial ports at all on a build machine.
+TEST_CASE("list_ports lists existing devices, sorted, with their timers, and never a pty",
+          "[serial]") {
+  // A pseudo-terminal open while listing: it must not show up (the emulator's never does).
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  REQUIRE(master >= 0);
+  REQUIRE(::grantpt(master) == 0);
+  REQUIRE(::unlockpt(master) == 0);
+  std::array<char, 128> pts{};
+  REQUIRE(::ptsname_r(master, pts.data(), pts.size()) == 0);
   const std::vector<snake::PortInfo> ports = snake::list_ports();
-  for (const auto& p : ports) CHECK_FALSE(p.path.empty());
-  CHECK_FALSE(snake::format_port_list(ports).empty());
+  ::close(master);
+
+  // There may be no serial ports at all on a build machine; what is listed must be real.
+  for (std::size_t i = 0; i < ports.size(); ++i) {
+    const snake::PortInfo& p = ports[i];
+    INFO(p.path);
+    CHECK_THAT(p.path, Catch::StartsWith("/dev/"));
+    CHECK(std::filesystem::exists(p.path));
+    CHECK(p.path != pts.data());
+    CHECK_FALSE(is_pty_slave(p.path));
+    CHECK(p.latency_timer_ms == snake::ftdi_latency_timer_ms(p.path));
+    if (!p.usb_id.empty()) CHECK(std::regex_match(p.usb_id, std::regex("[0-9a-f]{4}:[0-9a-f]{4}")));
+    if (i > 0) CHECK(ports[i - 1].path < p.path);
+  }
+  // The text: a line per port (starting with its path) plus a warning under each slow timer, or
+  // the one "nothing found" line.
+  const std::vector<std::string> lines = snake::format_port_list(ports);
+  std::size_t warnings = 0;
+  for (const auto& p : ports) warnings += p.latency_timer_ms && *p.latency_timer_ms > 1 ? 1 : 0;
+  if (ports.empty()) {
+    REQUIRE(lines.size() == 1);
+    CHECK_THAT(lines[0], Catch::StartsWith("no serial ports found"));
+  } else {
+    CHECK(lines.size() == ports.size() + warnings);
+    std::size_t line = 0;
+    for (const auto& p : ports) {
+      REQUIRE(line < lines.size());
+      CHECK_THAT(lines[line], Catch::StartsWith(p.path + "  "));
+      line += p.latency_timer_ms && *p.latency_timer_ms > 1 ? 2 : 1;
+    }
+  }
 }
 
 TEST_CASE("The port list text says when nothing was found", "[serial]") {

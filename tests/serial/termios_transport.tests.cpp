@@ -236,7 +236,6 @@ TEST_CASE("A read with no data times out after its timeout with nothing received
   const TransportStatus s = t->read(buf, 2ms, got);
   const auto elapsed = Clock::now() - start;
   CHECK(s == TransportStatus::Timeout);
-  CHECK(s != TransportStatus::Ok);
   CHECK(got == 0);
   CHECK(elapsed >= 2ms);
 }
@@ -319,43 +318,52 @@ TEST_CASE("Another process is refused the port while this one holds it", "[seria
 
 TEST_CASE("Programs that ignore the lock are kept out by exclusive mode until the transport closes",
           "[serial]") {
-  if (::geteuid() != 0) {
-    WARN("needs root to open the pty as another user; skipped");
-    return;
-  }
   PtyPair pty;
   REQUIRE(::chmod(pty.slave_path().c_str(), 0666) == 0);
   const std::string path = pty.slave_path();
-  // A plain open(2) by an unprivileged user, like a terminal program that knows nothing of flock.
-  const auto open_as_nobody = [&path] {
-    return as_nobody([&path] {
-      const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-      if (fd >= 0) {
-        ::close(fd);
-        return 0;
-      }
-      return errno == EBUSY ? 1 : 11;
-    });
+  // A plain open(2) by an unprivileged process, like a terminal program that knows nothing of
+  // flock. Root ignores exclusive mode, so as root the open runs as user nobody; any other user
+  // is unprivileged already and opens its own pty from a child process.
+  const auto plain_open = [&path] {
+    const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd >= 0) {
+      ::close(fd);
+      return 0;
+    }
+    return errno == EBUSY ? 1 : 11;
+  };
+  const auto open_unprivileged = [&plain_open] {
+    return ::geteuid() == 0 ? as_nobody(plain_open) : in_child_process(plain_open);
   };
   {
     auto held = open_termios(path);
-    CHECK(open_as_nobody() == 1);
+    CHECK(open_unprivileged() == 1);
   }
   // The exclusive flag belongs to the pty, which outlives our fd: it must have been cleared.
-  CHECK(open_as_nobody() == 0);
+  CHECK(open_unprivileged() == 0);
 }
 
+namespace {
+
+/// A group other than root's for the permission hint when run as root: dialout where it exists.
+const group* device_group_for_test() {
+  if (const group* dialout = ::getgrnam("dialout")) return dialout;
+  ::setgrent();
+  const group* found = nullptr;
+  while (const group* g = ::getgrent()) {
+    if (g->gr_gid != 0) {
+      found = g;
+      break;
+    }
+  }
+  ::endgrent();
+  return found;
+}
+
+}  // namespace
+
 TEST_CASE("Permission denied on a device tells the operator which group to join", "[serial]") {
-  if (::geteuid() != 0) {
-    WARN("needs root to try the device as another user; skipped");
-    return;
-  }
-  const group* dialout = ::getgrnam("dialout");
-  if (dialout == nullptr) {
-    WARN("no dialout group on this machine; skipped");
-    return;
-  }
-  // A stand-in for /dev/ttyUSB0 (root:dialout, mode 0660); the open fails before its type matters.
+  // A stand-in for /dev/ttyUSB0; the open fails before its type matters.
   TempDir dir;
   REQUIRE(::chmod(dir.path().c_str(), 0755) == 0);
   const std::string device = (dir.path() / "ttyUSB0").string();
@@ -364,33 +372,50 @@ TEST_CASE("Permission denied on a device tells the operator which group to join"
     REQUIRE(f != nullptr);
     std::fclose(f);
   }
-  REQUIRE(::chown(device.c_str(), 0, dialout->gr_gid) == 0);
-  REQUIRE(::chmod(device.c_str(), 0660) == 0);
-  const int status = as_nobody([&device] {
+  const auto hint = [&device](const std::string& group_name) {
+    return "permission denied opening " + device + ": add yourself to the " + group_name +
+           " group: sudo usermod -aG " + group_name + " $USER, then log in again";
+  };
+  if (::geteuid() == 0) {
+    // As on a real machine: root:dialout, mode 0660, tried by a user outside the group.
+    const group* g = device_group_for_test();
+    REQUIRE(g != nullptr);
+    const std::string group_name = g->gr_name;
+    REQUIRE(::chown(device.c_str(), 0, g->gr_gid) == 0);
+    REQUIRE(::chmod(device.c_str(), 0660) == 0);
+    const std::string expected = hint(group_name);
+    const int status = as_nobody([&device, &expected] {
+      const auto r = TermiosTransport::open(device, kBaud);
+      if (r || r.error.kind != OpenErrorKind::PermissionDenied) return 1;
+      return r.error.message == expected ? 0 : 2;
+    });
+    CHECK(status == 0);
+  } else {
+    // Unprivileged: a file of our own that nobody may open; the hint names its group.
+    REQUIRE(::chmod(device.c_str(), 0000) == 0);
+    struct stat st {};
+    REQUIRE(::stat(device.c_str(), &st) == 0);
+    const group* g = st.st_gid == 0 ? nullptr : ::getgrgid(st.st_gid);
+    const std::string group_name = g != nullptr ? g->gr_name : "dialout";
     const auto r = TermiosTransport::open(device, kBaud);
-    if (r || r.error.kind != OpenErrorKind::PermissionDenied) return 1;
-    const std::string expected = "permission denied opening " + device +
-                                 ": add yourself to the dialout group: sudo usermod -aG dialout "
-                                 "$USER, then log in again";
-    return r.error.message == expected ? 0 : 2;
-  });
-  CHECK(status == 0);
+    REQUIRE_FALSE(r);
+    CHECK(r.error.kind == OpenErrorKind::PermissionDenied);
+    CHECK(r.error.message == hint(group_name));
+  }
 }
 
 TEST_CASE("Permission denied on another user's pty says so instead of naming a group", "[serial]") {
-  if (::geteuid() != 0) {
-    WARN("needs root to try the pty as another user; skipped");
-    return;
-  }
   PtyPair pty;
   const std::string path = pty.slave_path();
-  REQUIRE(::chmod(path.c_str(), 0600) == 0);
-  const int status = as_nobody([&path] {
+  // Root opens anything: the open runs as user nobody. Others are refused their own pty once
+  // its mode forbids them, which takes the same path through the error handling.
+  REQUIRE(::chmod(path.c_str(), ::geteuid() == 0 ? 0600 : 0000) == 0);
+  const auto try_open = [&path] {
     const auto r = snake::open_transport(path, kBaud);
     if (r || r.error.kind != OpenErrorKind::PermissionDenied) return 1;
     return r.error.message.find("belongs to another user") != std::string::npos ? 0 : 2;
-  });
-  CHECK(status == 0);
+  };
+  CHECK((::geteuid() == 0 ? as_nobody(try_open) : try_open()) == 0);
 }
 
 TEST_CASE("The port can be opened again once the transport is destroyed", "[serial]") {

@@ -1,0 +1,7 @@
+# Allocation assertions: their own executable, because counting_allocator.cpp replaces the global
+# operator new and delete of every program it is linked into.
+add_executable(alloc_tests main.cpp counting_allocator.cpp alloc.tests.cpp)
+target_link_libraries(alloc_tests PRIVATE Catch2::Catch2 snake_control snake_config snake_gait
+                                          snake_warnings)
+target_compile_definitions(alloc_tests PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
+catch_discover_tests(alloc_tests TEST_PREFIX "alloc: ")
