@@ -44,6 +44,12 @@ Command command(ActionId id, std::string_view text = {}, double value = 0.0, boo
   return c;
 }
 
+Command reboot_command(int servo_id) {
+  Command c = command(ActionId::ServoReboot);
+  c.servo_id = servo_id;
+  return c;
+}
+
 /// A loop on simulated servos with a virtual clock at 100 Hz.
 struct Rig {
   RobotModel model;
@@ -307,15 +313,22 @@ TEST_CASE("Whatever the operator does no tick moves a joint beyond the limiter",
   std::vector<double> previous(rig.loop.goal_deg().begin(), rig.loop.goal_deg().end());
   std::vector<double> previous_v(8, 0.0);
   const double dt = Rig::kPeriod;
+  // The tick that takes the stop may drop the speed to zero at once (the stop key's row of
+  // safety.md: the robot holds within one tick); every other tick keeps the limiter's bounds.
+  bool stopping_tick = false;
   auto check_tick = [&] {
     rig.tick();
     for (std::size_t n = 0; n < 8; ++n) {
+      INFO("module " << n << ", tick " << rig.loop.ticks() << ", "
+                     << motion_state_name(rig.loop.state()));
+      REQUIRE(std::isfinite(rig.loop.goal_deg()[n]));
       const double v = (rig.loop.goal_deg()[n] - previous[n]) / dt;
       REQUIRE(std::abs(v) <= 240.0 + 1e-6);
-      REQUIRE(std::abs(v - previous_v[n]) <= 3000.0 * dt + 1e-6);
+      if (!stopping_tick) REQUIRE(std::abs(v - previous_v[n]) <= 3000.0 * dt + 1e-6);
       previous[n] = rig.loop.goal_deg()[n];
       previous_v[n] = v;
     }
+    stopping_tick = false;
   };
   const std::vector<Command> storm = {
       command(ActionId::GaitSet, "vertical.amplitude_deg", 80.0),
@@ -329,10 +342,54 @@ TEST_CASE("Whatever the operator does no tick moves a joint beyond the limiter",
       command(ActionId::MotionStart),
       command(ActionId::SteerLeft),
       command(ActionId::GaitSet, "lateral.phase_deg", -90.0),
+      // The stop key while running, then everything an operator may try while latched.
+      command(ActionId::MotionEstop),
+      command(ActionId::MotionArm),
+      command(ActionId::MotionStart),
+      command(ActionId::MotionHome),
+      command(ActionId::MotionClearFault),
+      // Armed again: home, a reboot, arm, start, and the stop key during the start blend.
+      command(ActionId::MotionHome),
+      command(ActionId::MotionArm),
+      command(ActionId::MotionStart),
+      command(ActionId::MotionEstop),
+      command(ActionId::MotionClearFault),
+      command(ActionId::MotionStart),
+      command(ActionId::MotionStop),
+      command(ActionId::MotionEstop),
+      command(ActionId::MotionClearFault),
+      command(ActionId::MotionArm),
+      command(ActionId::MotionHome),
+      command(ActionId::MotionStart),
   };
   for (const Command& c : storm) {
+    INFO(describe_command(c));
     rig.send(c);
-    for (int i = 0; i < 37; ++i) check_tick();
+    const bool estop = c.action == ActionId::MotionEstop;
+    stopping_tick = estop;
+    check_tick();
+    if (estop) {
+      // Latched and holding still: the goal does not change at all until the clear.
+      REQUIRE(rig.loop.state() == MotionState::EStop);
+      const std::vector<double> held(rig.loop.goal_deg().begin(), rig.loop.goal_deg().end());
+      for (int i = 0; i < 36; ++i) {
+        check_tick();
+        for (std::size_t n = 0; n < 8; ++n) REQUIRE(rig.loop.goal_deg()[n] == held[n]);
+      }
+    } else {
+      for (int i = 0; i < 36; ++i) check_tick();
+    }
+    if (c.action == ActionId::MotionClearFault) {
+      CHECK(rig.loop.state() == MotionState::Armed);
+    }
+  }
+  // Rebooting a servo needs the gait stopped: stop, reboot, clear, arm, start.
+  for (const Command& c : {command(ActionId::MotionStop), command(ActionId::MotionHome),
+                           reboot_command(3), command(ActionId::MotionClearFault),
+                           command(ActionId::MotionArm), command(ActionId::MotionStart)}) {
+    INFO(describe_command(c));
+    rig.send(c);
+    for (int i = 0; i < 60; ++i) check_tick();
   }
   CHECK(rig.loop.state() == MotionState::Running);
 }

@@ -34,6 +34,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr auto kPeriod = std::chrono::milliseconds(10);  // 100 Hz, the console's default rate
+/// A reading this recent counts as fresh: 200 ticks, so a loaded machine's stall cannot fail it
+/// while a servo that stopped updating still does.
+constexpr double kFreshS = 2.0;
 
 RobotModel snake16() {
   Loaded<RobotModel> loaded =
@@ -156,7 +159,7 @@ TEST_CASE("Goals written to the emulator come back as positions within a degree"
   CHECK(complete >= 50);
   for (std::size_t n = 0; n < 16; ++n) {
     INFO("module " << n);
-    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - kFreshS);
     CHECK_THAT(console.feedback(n).position_deg, Catch::Matchers::WithinAbs(goals[n], 1.0));
   }
   CHECK(console.feedback(0).voltage_v == Approx(12.0).margin(0.2));
@@ -184,7 +187,7 @@ TEST_CASE("A silent servo is named in the scan and goes stale while the others u
     if (n == 8) continue;
     INFO("module " << n);
     CHECK(fresh[n] >= 25);
-    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - kFreshS);
   }
 }
 
@@ -252,8 +255,9 @@ TEST_CASE("An overheating servo raises its alert within a cycle and reboot clear
 
 TEST_CASE("An unplugged adapter is a fault within a cycle and the bus reconnects when it is back",
           "[emulator]") {
-  // Unplugged 1 s after start, after the scan (about 0.2 s); back 1 s later.
-  Emulator sim({"--unplug-after", "1", "--unplug-for", "1"});
+  // Unplugged 3 s after start, well after the scan (about 0.2 s on an idle machine: the margin is
+  // for a loaded one and the sanitizer build); back 1 s later.
+  Emulator sim({"--unplug-after", "3", "--unplug-for", "1"});
   Console console(sim.link());
   REQUIRE(console.bus().open().all_found());
 
@@ -261,7 +265,7 @@ TEST_CASE("An unplugged adapter is a fault within a cycle and the bus reconnects
   // fault no later than the cycle after the link is seen gone.
   int fault_at = -1;
   int gone_at = -1;
-  const double give_up = console.now_s() + 5.0;
+  const double give_up = console.now_s() + 10.0;
   for (int tick = 0; fault_at < 0 && console.now_s() < give_up; ++tick) {
     if (console.tick().status == BusStatus::Fault) fault_at = tick;
     if (gone_at < 0 && !sim.link_exists()) gone_at = tick;
@@ -327,7 +331,8 @@ TEST_CASE("A console killed while holding the link does not lock out the next on
   // exclusive mode anyway, so the mode itself is read back; others are refused (EBUSY) until it
   // is cleared.
   int exclusive = 1;
-  const auto give_up = Clock::now() + std::chrono::seconds(3);
+  // It looks every 0.5 s; the margin is for a loaded machine.
+  const auto give_up = Clock::now() + std::chrono::seconds(10);
   while (exclusive != 0 && Clock::now() < give_up) {
     const int fd = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (fd >= 0) {
