@@ -48,6 +48,7 @@ struct Options {
   std::vector<int> overheat;
   int return_delay_us = 0;
   std::uint64_t seed = 1;
+  std::string log_sync_writes;
 };
 
 /// A shipped file: as given when it exists, else the same relative path in the source tree (as
@@ -124,6 +125,9 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       ->capture_default_str();
   cli.add_option("--seed", o.seed, "seed for the servos' noise and the faults")
       ->capture_default_str();
+  cli.add_option("--log-sync-writes", o.log_sync_writes,
+                 "benchmarks: log each Goal Position SYNC_WRITE to this file (CLOCK_MONOTONIC "
+                 "ns when received, then the goal ticks)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -191,9 +195,10 @@ int run(const Options& o) {
   options.link_path = o.link;
   options.unplug_after_s = o.unplug_after_s;
   options.unplug_for_s = o.unplug_for_s;
+  options.sync_write_log = o.log_sync_writes;
   servo_sim::ServoEmulator emulator(chain, options);
   std::string error;
-  if (!emulator.plug(error)) {
+  if (!emulator.open_log(error) || !emulator.plug(error)) {
     std::cerr << "snake-servo-sim: error: " << error << "\n";
     return 1;
   }

@@ -51,6 +51,38 @@ ServoEmulator::ServoEmulator(sim::SimulatedServoChain& chain, EmulatorOptions op
 
 ServoEmulator::~ServoEmulator() {
   if (!linked_target_.empty()) remove_link(options_.link_path, linked_target_);
+  if (sync_write_log_ != nullptr) std::fclose(sync_write_log_);
+}
+
+bool ServoEmulator::open_log(std::string& error) {
+  if (options_.sync_write_log.empty()) return true;
+  sync_write_log_ = std::fopen(options_.sync_write_log.c_str(), "w");
+  if (sync_write_log_ == nullptr) {
+    error =
+        "cannot write " + options_.sync_write_log + ": " + std::generic_category().message(errno);
+    return false;
+  }
+  log_parser_ = std::make_unique<dxl2::StatusParser>(dxl2::Accept::Instructions);
+  return true;
+}
+
+void ServoEmulator::log_sync_writes(std::span<const std::uint8_t> bytes, std::int64_t received_ns) {
+  log_parser_->feed(bytes, [&](const dxl2::PacketView& packet) {
+    // SYNC_WRITE parameters: address (2), length per servo (2), then id + data per servo.
+    const std::span<const std::uint8_t> p = packet.params();
+    if (packet.instruction != dxl2::Instruction::SyncWrite || p.size() < 4) return;
+    const unsigned address = p[0] | (p[1] << 8U);
+    const unsigned length = p[2] | (p[3] << 8U);
+    if (address != dxl2::xseries::kGoalPosition.address || length != 4) return;
+    std::fprintf(sync_write_log_, "%lld", static_cast<long long>(received_ns));
+    for (std::size_t i = 4; i + 5 <= p.size(); i += 5) {
+      const auto ticks = static_cast<std::int32_t>(p[i + 1] | (p[i + 2] << 8U) | (p[i + 3] << 16U) |
+                                                   (static_cast<std::uint32_t>(p[i + 4]) << 24U));
+      std::fprintf(sync_write_log_, " %d", ticks);
+    }
+    std::fputc('\n', sync_write_log_);
+    std::fflush(sync_write_log_);
+  });
 }
 
 double ServoEmulator::now_s() const {
@@ -89,6 +121,13 @@ bool ServoEmulator::receive() {
       rx_line_free_s_ = end;
       chain_.feed(std::span<const std::uint8_t>(rx_.data(), count), end);
       counters_.bytes_in += count;
+      if (sync_write_log_ != nullptr) {
+        timespec received{};
+        ::clock_gettime(CLOCK_MONOTONIC, &received);
+        log_sync_writes(
+            std::span<const std::uint8_t>(rx_.data(), count),
+            static_cast<std::int64_t>(received.tv_sec) * 1'000'000'000 + received.tv_nsec);
+      }
       return true;
     }
     if (n < 0 && errno == EINTR) continue;

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 
 #include "pseudo_terminal.hpp"
 #include "snake/bus/servo_chain.hpp"
+#include "snake/bus/status_parser.hpp"
 
 namespace snake::servo_sim {
 
@@ -27,6 +30,10 @@ struct EmulatorOptions {
   double advance_period_s = 0.01;
   /// How often a killed console's exclusive mode is looked for (PseudoTerminal).
   double exclusive_check_period_s = 0.5;
+  /// Benchmarks: where to log every Goal Position SYNC_WRITE received, one line each (receive
+  /// time, CLOCK_MONOTONIC nanoseconds, then the goal ticks in packet order), flushed per line.
+  /// Empty: no log.
+  std::string sync_write_log;
 };
 
 /// What the emulator has done, for its closing line.
@@ -54,6 +61,8 @@ class ServoEmulator {
   ServoEmulator(const ServoEmulator&) = delete;
   ServoEmulator& operator=(const ServoEmulator&) = delete;
 
+  /// Opens the SYNC_WRITE log when one is asked for. False with `error`.
+  bool open_log(std::string& error);
   /// Plugs the adapter in: a new pseudo-terminal, linked at the link path. False with `error`.
   bool plug(std::string& error);
   /// The current pseudo-terminal's slave ("/dev/pts/N"), empty while unplugged.
@@ -72,6 +81,7 @@ class ServoEmulator {
  private:
   void unplug();
   bool receive();
+  void log_sync_writes(std::span<const std::uint8_t> bytes, std::int64_t received_ns);
   void send_due(double now_s);
 
   sim::SimulatedServoChain& chain_;
@@ -86,6 +96,8 @@ class ServoEmulator {
   std::vector<std::uint8_t> rx_;
   std::vector<std::uint8_t> tx_;
   EmulatorCounters counters_;
+  std::FILE* sync_write_log_ = nullptr;
+  std::unique_ptr<dxl2::StatusParser> log_parser_;
 };
 
 }  // namespace snake::servo_sim

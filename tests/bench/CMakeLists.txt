@@ -26,3 +26,15 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE snake_view snake_warnings)
 target_compile_definitions(render_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
 add_test(NAME "bench: render benchmark runs" COMMAND render_bench 3)
+
+# Stop latency end to end: snake-console on a pseudo-terminal of its own against snake-servo-sim;
+# from the stop key written to its terminal to the first frozen SYNC_WRITE the emulator receives.
+# Real time, about 1.5 s per trial: scripts/bench runs 30 per rate; ctest only runs 3 trials.
+find_package(Threads REQUIRED)
+add_executable(stop_latency_bench stop_latency_bench.cpp)
+target_link_libraries(stop_latency_bench PRIVATE snake_warnings Threads::Threads)
+target_compile_definitions(stop_latency_bench PRIVATE SNAKE_SERVO_SIM="$<TARGET_FILE:snake-servo-sim>"
+                                                      SNAKE_CONSOLE="$<TARGET_FILE:snake-console>")
+add_dependencies(stop_latency_bench snake-servo-sim snake-console)
+add_test(NAME "bench: stop latency benchmark runs" COMMAND stop_latency_bench 3 100@1000000)
+set_tests_properties("bench: stop latency benchmark runs" PROPERTIES TIMEOUT 120)

@@ -9,7 +9,11 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -163,6 +167,52 @@ TEST_CASE("Goals written to the emulator come back as positions within a degree"
     CHECK_THAT(console.feedback(n).position_deg, Catch::Matchers::WithinAbs(goals[n], 1.0));
   }
   CHECK(console.feedback(0).voltage_v == Approx(12.0).margin(0.2));
+}
+
+TEST_CASE("The SYNC_WRITE log has each goal write with its receive time and goals", "[emulator]") {
+  // The stop-latency benchmark's clock: CLOCK_MONOTONIC nanoseconds when the packet arrived.
+  const std::string log = std::filesystem::temp_directory_path() /
+                          ("snake-sync-log-" + std::to_string(::getpid()) + ".log");
+  Emulator sim({"--log-sync-writes", log});
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  const std::vector<double> first(16, 10.0);
+  const std::vector<double> second(16, -20.0);
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  const long long before_ns = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+  REQUIRE(console.bus().write_goals(first).ok());
+  REQUIRE(console.bus().write_goals(second).ok());
+  REQUIRE(console.bus().write_goals(second).ok());
+  // Reads are not logged: only Goal Position SYNC_WRITEs.
+  console.bus().read_feedback(console.now_s());
+  std::vector<std::vector<long long>> lines;
+  const auto give_up = Clock::now() + std::chrono::seconds(10);
+  while (lines.size() < 3 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    lines.clear();
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::vector<long long> values;
+      for (long long v; words >> v;) values.push_back(v);
+      lines.push_back(values);
+    }
+  }
+  sim.stop();
+  std::filesystem::remove(log);
+  REQUIRE(lines.size() == 3);
+  for (const auto& l : lines) REQUIRE(l.size() == 17);
+  CHECK(lines[0][0] >= before_ns);
+  CHECK(lines[1][0] >= lines[0][0]);
+  CHECK(lines[2][0] >= lines[1][0]);
+  // The goals in ticks: +10 and -20 degrees about the centre (2048), whatever each module's
+  // direction, and the same goals give the same line.
+  for (std::size_t n = 1; n <= 16; ++n) {
+    CHECK(std::abs(lines[0][n] - 2048) == Approx(10.0 * 4096 / 360).margin(1.0));
+    CHECK(std::abs(lines[1][n] - 2048) == Approx(20.0 * 4096 / 360).margin(1.0));
+    CHECK(lines[2][n] == lines[1][n]);
+  }
 }
 
 TEST_CASE("A silent servo is named in the scan and goes stale while the others update",
