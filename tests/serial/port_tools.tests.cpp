@@ -7,8 +7,8 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fcntl.h>
@@ -45,6 +45,17 @@ class FakeSysfs {
  private:
   std::filesystem::path root_;
 };
+
+/// "0403:6014": vendor and product, four lower-case hex digits each.
+bool is_usb_id(const std::string& s) {
+  if (s.size() != 9 || s[4] != ':') return false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i != 4 && std::string_view("0123456789abcdef").find(s[i]) == std::string_view::npos) {
+      return false;
+    }
+  }
+  return true;
+}
 
 /// A pseudo-terminal slave: Unix98 (majors 136-143) or a legacy BSD one (major 3).
 bool is_pty_slave(const std::string& path) {
@@ -141,7 +152,7 @@ TEST_CASE("list_ports lists existing devices, sorted, with their timers, and nev
     CHECK(p.path != pts.data());
     CHECK_FALSE(is_pty_slave(p.path));
     CHECK(p.latency_timer_ms == snake::ftdi_latency_timer_ms(p.path));
-    if (!p.usb_id.empty()) CHECK(std::regex_match(p.usb_id, std::regex("[0-9a-f]{4}:[0-9a-f]{4}")));
+    if (!p.usb_id.empty()) CHECK(is_usb_id(p.usb_id));
     if (i > 0) CHECK(ports[i - 1].path < p.path);
   }
   // The text: a line per port (starting with its path) plus a warning under each slow timer, or
