@@ -5,6 +5,10 @@
 // CLOCK_MONOTONIC, the same clock as here, with the goals). Frozen: the goals every later
 // SYNC_WRITE of that stop repeats (the stop policy "hold" of robots/snake16.toml).
 //
+// At high rates a frame of the running gait can repeat the previous one (a joint moves less than
+// a goal tick in a millisecond); if that happens right before the freeze the latency reads one
+// frame short.
+//
 // Each trial: start (s) and wait for the goals to move, wait a random 0.3-0.8 s, write the stop
 // key (space), wait 0.4 s, clear the latch (c). A trial counts only when the gait was moving
 // just before the key.
@@ -189,10 +193,15 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(i, v.size() - 1)];
 }
 
+/// The goals changed over the last 20 ms: at 1000 Hz a joint moves less than a goal tick
+/// between two frames now and then, so consecutive frames may repeat while the gait runs.
 bool moving(const std::vector<Frame>& frames) {
-  const std::size_t n = frames.size();
-  return n >= 3 && frames[n - 1].goals != frames[n - 2].goals &&
-         frames[n - 2].goals != frames[n - 3].goals;
+  if (frames.size() < 2) return false;
+  const Frame& last = frames.back();
+  for (auto f = frames.rbegin() + 1; f != frames.rend(); ++f) {
+    if (last.ns - f->ns >= 20'000'000) return f->goals != last.goals;
+  }
+  return false;
 }
 
 /// Polls the log until `pred` holds or `limit` passes.
