@@ -96,7 +96,9 @@ class LogTail {
 /// snake-console with a pseudo-terminal as its terminal; the output is read and dropped.
 class ConsoleOnPty {
  public:
-  ConsoleOnPty(const std::vector<std::string>& args, const std::string& stderr_path) {
+  /// Runs in `dir`: the console writes a flight-recorder file into its folder at every stop.
+  ConsoleOnPty(const std::vector<std::string>& args, const std::string& dir) {
+    const std::string stderr_path = dir + "/console.stderr";
     master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
     if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) return;
     const char* slave = ::ptsname(master_);
@@ -115,6 +117,7 @@ class ConsoleOnPty {
       // A session of its own with the slave as its controlling terminal, as a terminal
       // emulator starts a program.
       ::setsid();
+      if (::chdir(dir.c_str()) != 0) ::_exit(125);
       const int fd = ::open(slave_path.c_str(), O_RDWR);
       if (fd < 0) ::_exit(126);
       ::ioctl(fd, TIOCSCTTY, 0);
@@ -237,7 +240,7 @@ Result measure(int rate_hz, int baud, int trials, std::mt19937_64& rng) {
     }
     ConsoleOnPty console({SNAKE_CONSOLE, "--port", sim.link(), "--baud", std::to_string(baud),
                           "--rate", std::to_string(rate_hz), "--gait", "sidewinding"},
-                         dir + "/console.stderr");
+                         dir);
     LogTail log(log_path);
     // Arm (again every half second until the console is up and writes goals).
     const bool armed = console.ok() && wait_for(
