@@ -4,14 +4,17 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <signal.h>
 
 #include "pseudo_terminal.hpp"
+#include "snake/bus/status_parser.hpp"
 #include "snake/sim/servo_chain.hpp"
 
 namespace snake::servo_sim {
@@ -28,6 +31,10 @@ struct EmulatorOptions {
   double advance_period_s = 0.01;
   /// How often a killed console's exclusive mode is looked for (PseudoTerminal).
   double exclusive_check_period_s = 0.5;
+  /// Benchmarks: where to log every Goal Position SYNC_WRITE received, one line each (receive
+  /// time, CLOCK_MONOTONIC nanoseconds, then the goal ticks in packet order), flushed per line.
+  /// Empty: no log.
+  std::string sync_write_log;
 };
 
 /// What the emulator has done, for its closing line.
@@ -55,6 +62,8 @@ class ServoEmulator {
   ServoEmulator(const ServoEmulator&) = delete;
   ServoEmulator& operator=(const ServoEmulator&) = delete;
 
+  /// Opens the SYNC_WRITE log when one is asked for. False with `error`.
+  bool open_log(std::string& error);
   /// Plugs the adapter in: a new pseudo-terminal, linked at the link path. False with `error`.
   bool plug(std::string& error);
   /// The current pseudo-terminal's slave ("/dev/pts/N"), empty while unplugged.
@@ -73,6 +82,7 @@ class ServoEmulator {
  private:
   void unplug();
   bool receive();
+  void log_sync_writes(std::span<const std::uint8_t> bytes, std::int64_t received_ns);
   void send_due(double now_s);
 
   sim::SimulatedServoChain& chain_;
@@ -87,6 +97,8 @@ class ServoEmulator {
   std::vector<std::uint8_t> rx_;
   std::vector<std::uint8_t> tx_;
   EmulatorCounters counters_;
+  std::FILE* sync_write_log_ = nullptr;
+  std::unique_ptr<dxl2::StatusParser> log_parser_;
 };
 
 }  // namespace snake::servo_sim

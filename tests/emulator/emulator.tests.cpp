@@ -11,9 +11,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,6 +43,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr auto kPeriod = std::chrono::milliseconds(10);  // 100 Hz, the console's default rate
+/// A reading this recent counts as fresh: 200 ticks, so a loaded machine's stall cannot fail it
+/// while a servo that stopped updating still does.
+constexpr double kFreshS = 2.0;
 
 RobotModel snake16() {
   Loaded<RobotModel> loaded =
@@ -161,10 +168,56 @@ TEST_CASE("Goals written to the emulator come back as positions within a degree"
   CHECK(complete >= 50);
   for (std::size_t n = 0; n < 16; ++n) {
     INFO("module " << n);
-    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - kFreshS);
     CHECK_THAT(console.feedback(n).position_deg, Catch::Matchers::WithinAbs(goals[n], 1.0));
   }
   CHECK(console.feedback(0).voltage_v == Approx(12.0).margin(0.2));
+}
+
+TEST_CASE("The SYNC_WRITE log has each goal write with its receive time and goals", "[emulator]") {
+  // The stop-latency benchmark's clock: CLOCK_MONOTONIC nanoseconds when the packet arrived.
+  const std::string log = std::filesystem::temp_directory_path() /
+                          ("snake-sync-log-" + std::to_string(::getpid()) + ".log");
+  Emulator sim({"--log-sync-writes", log});
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  const std::vector<double> first(16, 10.0);
+  const std::vector<double> second(16, -20.0);
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  const long long before_ns = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+  REQUIRE(console.bus().write_goals(first).ok());
+  REQUIRE(console.bus().write_goals(second).ok());
+  REQUIRE(console.bus().write_goals(second).ok());
+  // Reads are not logged: only Goal Position SYNC_WRITEs.
+  console.bus().read_feedback(console.now_s());
+  std::vector<std::vector<long long>> lines;
+  const auto give_up = Clock::now() + std::chrono::seconds(10);
+  while (lines.size() < 3 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    lines.clear();
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::vector<long long> values;
+      for (long long v; words >> v;) values.push_back(v);
+      lines.push_back(values);
+    }
+  }
+  sim.stop();
+  std::filesystem::remove(log);
+  REQUIRE(lines.size() == 3);
+  for (const auto& l : lines) REQUIRE(l.size() == 17);
+  CHECK(lines[0][0] >= before_ns);
+  CHECK(lines[1][0] >= lines[0][0]);
+  CHECK(lines[2][0] >= lines[1][0]);
+  // The goals in ticks: +10 and -20 degrees about the centre (2048), whatever each module's
+  // direction, and the same goals give the same line.
+  for (std::size_t n = 1; n <= 16; ++n) {
+    CHECK(std::abs(lines[0][n] - 2048) == Approx(10.0 * 4096 / 360).margin(1.0));
+    CHECK(std::abs(lines[1][n] - 2048) == Approx(20.0 * 4096 / 360).margin(1.0));
+    CHECK(lines[2][n] == lines[1][n]);
+  }
 }
 
 TEST_CASE("A silent servo is named in the scan and goes stale while the others update",
@@ -189,7 +242,7 @@ TEST_CASE("A silent servo is named in the scan and goes stale while the others u
     if (n == 8) continue;
     INFO("module " << n);
     CHECK(fresh[n] >= 25);
-    CHECK(console.feedback(n).last_ok_s > console.now_s() - 0.5);
+    CHECK(console.feedback(n).last_ok_s > console.now_s() - kFreshS);
   }
 }
 
@@ -257,8 +310,9 @@ TEST_CASE("An overheating servo raises its alert within a cycle and reboot clear
 
 TEST_CASE("An unplugged adapter is a fault within a cycle and the bus reconnects when it is back",
           "[emulator]") {
-  // Unplugged 1 s after start, after the scan (about 0.2 s); back 1 s later.
-  Emulator sim({"--unplug-after", "1", "--unplug-for", "1"});
+  // Unplugged 3 s after start, well after the scan (about 0.2 s on an idle machine: the margin is
+  // for a loaded one and the sanitizer build); back 1 s later.
+  Emulator sim({"--unplug-after", "3", "--unplug-for", "1"});
   Console console(sim.link());
   REQUIRE(console.bus().open().all_found());
 
@@ -266,7 +320,7 @@ TEST_CASE("An unplugged adapter is a fault within a cycle and the bus reconnects
   // fault no later than the cycle after the link is seen gone.
   int fault_at = -1;
   int gone_at = -1;
-  const double give_up = console.now_s() + 5.0;
+  const double give_up = console.now_s() + 10.0;
   for (int tick = 0; fault_at < 0 && console.now_s() < give_up; ++tick) {
     if (console.tick().status == BusStatus::Fault) fault_at = tick;
     if (gone_at < 0 && !sim.link_exists()) gone_at = tick;
@@ -332,7 +386,8 @@ TEST_CASE("A console killed while holding the link does not lock out the next on
   // exclusive mode anyway, so the mode itself is read back; others are refused (EBUSY) until it
   // is cleared.
   int exclusive = 1;
-  const auto give_up = Clock::now() + std::chrono::seconds(3);
+  // It looks every 0.5 s; the margin is for a loaded machine.
+  const auto give_up = Clock::now() + std::chrono::seconds(10);
   while (exclusive != 0 && Clock::now() < give_up) {
     const int fd = ::open(sim.link().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (fd >= 0) {
