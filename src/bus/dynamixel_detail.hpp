@@ -11,18 +11,23 @@
 #include <vector>
 
 #include "snake/bus/dynamixel_bus.hpp"
+#include "snake/model/servo_model.hpp"
 
 namespace snake::dynamixel_detail {
 
 /// Present Current (126) through Present Temperature (146): everything the console shows, in one
 /// contiguous block so one read per cycle gets it all.
-inline constexpr std::uint16_t kBlockAddress = 126;
-inline constexpr std::uint16_t kBlockLength = 21;
-inline constexpr std::size_t kCurrentOffset = 0;
-inline constexpr std::size_t kVelocityOffset = 2;
-inline constexpr std::size_t kPositionOffset = 6;
-inline constexpr std::size_t kVoltageOffset = 18;
-inline constexpr std::size_t kTemperatureOffset = 20;
+inline constexpr const ControlTable& kTable = kXSeriesControlTable;
+inline constexpr std::uint16_t kBlockAddress = kTable.present_current.address;
+inline constexpr std::uint16_t kBlockLength = static_cast<std::uint16_t>(
+    kTable.present_temperature.address + kTable.present_temperature.size - kBlockAddress);
+inline constexpr std::size_t kCurrentOffset = kTable.present_current.address - kBlockAddress;
+inline constexpr std::size_t kVelocityOffset = kTable.present_velocity.address - kBlockAddress;
+inline constexpr std::size_t kPositionOffset = kTable.present_position.address - kBlockAddress;
+inline constexpr std::size_t kVoltageOffset = kTable.present_input_voltage.address - kBlockAddress;
+inline constexpr std::size_t kTemperatureOffset =
+    kTable.present_temperature.address - kBlockAddress;
+static_assert(kBlockAddress == 126 && kBlockLength == 21, "the X-series feedback block");
 
 inline constexpr std::size_t kStatusOverhead = 11;  ///< header, id, LEN, 0x55, ERR, CRC
 inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
@@ -30,7 +35,6 @@ inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
 inline constexpr double kFactoryReturnDelayS = 250 * 2e-6;
 inline constexpr std::uint8_t kPositionMode = 3;
 inline constexpr std::uint8_t kUnknownMode = 0xFF;
-inline constexpr std::uint8_t kFirstFastFirmware = 45;
 /// A lost reply is asked for again this often before the servo counts as not answering.
 inline constexpr int kScanAttempts = 3;
 
@@ -47,9 +51,11 @@ inline std::chrono::microseconds micros(double seconds) {
   return std::chrono::microseconds(static_cast<std::int64_t>(std::ceil(seconds * 1e6)));
 }
 
+/// Whether a servo of this model number and firmware answers FAST_SYNC_READ (the model table
+/// says from which firmware; a model the table does not know is not trusted with it).
 inline bool supports_fast_read(std::uint16_t model, std::uint8_t firmware) {
-  // X430 and X540 (model numbers 1000..1200) from firmware 45; not MX (2.0) or older firmware.
-  return model >= 1000 && model < 1200 && firmware >= kFirstFastFirmware;
+  const ServoModelInfo* info = servo_model_numbered(model);
+  return info != nullptr && info->supports_fast_read(firmware);
 }
 
 /// "0.5", "2.54", "nan": a setting as the operator wrote it, for messages.

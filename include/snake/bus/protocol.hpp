@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "snake/model/servo_model.hpp"
+
 /// Dynamixel Protocol 2.0 codec: packet layout, CRC, byte stuffing, instruction and status
 /// encoders, and decoders for the fields inside a status packet. Pure: no I/O, no threads, no
 /// clock, never throws. Every function may be called from any thread; encoders append to a
@@ -54,49 +56,49 @@ std::string_view instruction_name(Instruction instruction);
 
 // ---- X-series control table ------------------------------------------------------------------
 
-/// One control-table item: where it is and how many bytes it takes.
-struct ControlItem {
-  std::uint16_t address = 0;
-  std::uint16_t size = 0;
-};
+/// One control-table item: where it is and how many bytes it takes (the model table's type).
+using ControlItem = snake::ControlItem;
 
-/// The X-series (XM430-W350, XL430-W250) items the console uses. EEPROM items (below
-/// kRamStart) are writable only with torque off.
+/// The X-series items the console uses, by name: views of the one servo-model table
+/// (snake/model/servo_model.hpp), so the codec, the bus, the simulator and the emulator cannot
+/// disagree on an address. EEPROM items (below kRamStart) are writable only with torque off.
 namespace xseries {
-inline constexpr std::uint16_t kRamStart = 64;
+inline constexpr const ControlTable& kTable = kXSeriesControlTable;
+inline constexpr std::uint16_t kRamStart = kTable.ram_start;
 
-inline constexpr ControlItem kModelNumber{0, 2};
-inline constexpr ControlItem kFirmwareVersion{6, 1};
-inline constexpr ControlItem kId{7, 1};
-inline constexpr ControlItem kBaudRate{8, 1};
-inline constexpr ControlItem kReturnDelayTime{9, 1};  ///< 2 us units
-inline constexpr ControlItem kDriveMode{10, 1};
-inline constexpr ControlItem kOperatingMode{11, 1};
-inline constexpr ControlItem kTemperatureLimit{31, 1};
-inline constexpr ControlItem kMaxVoltageLimit{32, 2};
-inline constexpr ControlItem kMinVoltageLimit{34, 2};
-inline constexpr ControlItem kCurrentLimit{38, 2};  ///< XM only
-inline constexpr ControlItem kVelocityLimit{44, 4};
-inline constexpr ControlItem kMaxPositionLimit{48, 4};
-inline constexpr ControlItem kMinPositionLimit{52, 4};
-inline constexpr ControlItem kShutdown{63, 1};
-inline constexpr ControlItem kTorqueEnable{64, 1};
-inline constexpr ControlItem kLed{65, 1};
-inline constexpr ControlItem kStatusReturnLevel{68, 1};
-inline constexpr ControlItem kHardwareErrorStatus{70, 1};
-inline constexpr ControlItem kBusWatchdog{98, 1};           ///< 20 ms units
-inline constexpr ControlItem kProfileAcceleration{108, 4};  ///< 214.577 rev/min^2 units
-inline constexpr ControlItem kProfileVelocity{112, 4};      ///< 0.229 rev/min units
-inline constexpr ControlItem kGoalPosition{116, 4};         ///< ticks, 4096 per turn
-inline constexpr ControlItem kMoving{122, 1};
-inline constexpr ControlItem kMovingStatus{123, 1};
-inline constexpr ControlItem kPresentCurrent{126, 2};  ///< signed; Present Load on the XL430
-inline constexpr ControlItem kPresentVelocity{128, 4};
-inline constexpr ControlItem kPresentPosition{132, 4};
-inline constexpr ControlItem kPresentInputVoltage{144, 2};  ///< 0.1 V
-inline constexpr ControlItem kPresentTemperature{146, 1};   ///< deg C
-inline constexpr ControlItem kIndirectAddress1{168, 2};
-inline constexpr ControlItem kIndirectData1{224, 1};
+inline constexpr ControlItem kModelNumber = kTable.model_number;
+inline constexpr ControlItem kFirmwareVersion = kTable.firmware_version;
+inline constexpr ControlItem kId = kTable.id;
+inline constexpr ControlItem kBaudRate = kTable.baud_rate;
+inline constexpr ControlItem kReturnDelayTime = kTable.return_delay_time;  ///< 2 us units
+inline constexpr ControlItem kDriveMode = kTable.drive_mode;
+inline constexpr ControlItem kOperatingMode = kTable.operating_mode;
+inline constexpr ControlItem kTemperatureLimit = kTable.temperature_limit;
+inline constexpr ControlItem kMaxVoltageLimit = kTable.max_voltage_limit;
+inline constexpr ControlItem kMinVoltageLimit = kTable.min_voltage_limit;
+inline constexpr ControlItem kCurrentLimit = kTable.current_limit;  ///< with a current sensor
+inline constexpr ControlItem kVelocityLimit = kTable.velocity_limit;
+inline constexpr ControlItem kMaxPositionLimit = kTable.max_position_limit;
+inline constexpr ControlItem kMinPositionLimit = kTable.min_position_limit;
+inline constexpr ControlItem kShutdown = kTable.shutdown;
+inline constexpr ControlItem kTorqueEnable = kTable.torque_enable;
+inline constexpr ControlItem kLed = kTable.led;
+inline constexpr ControlItem kStatusReturnLevel = kTable.status_return_level;
+inline constexpr ControlItem kHardwareErrorStatus = kTable.hardware_error_status;
+inline constexpr ControlItem kBusWatchdog = kTable.bus_watchdog;  ///< 20 ms units
+inline constexpr ControlItem kProfileAcceleration = kTable.profile_acceleration;
+inline constexpr ControlItem kProfileVelocity = kTable.profile_velocity;
+inline constexpr ControlItem kGoalPosition = kTable.goal_position;  ///< ticks, 4096 per turn
+inline constexpr ControlItem kMoving = kTable.moving;
+inline constexpr ControlItem kMovingStatus = kTable.moving_status;
+/// Signed; Present Load on models without a current sensor (XL430).
+inline constexpr ControlItem kPresentCurrent = kTable.present_current;
+inline constexpr ControlItem kPresentVelocity = kTable.present_velocity;
+inline constexpr ControlItem kPresentPosition = kTable.present_position;
+inline constexpr ControlItem kPresentInputVoltage = kTable.present_input_voltage;  ///< 0.1 V
+inline constexpr ControlItem kPresentTemperature = kTable.present_temperature;     ///< deg C
+inline constexpr ControlItem kIndirectAddress1 = kTable.indirect_address_1;
+inline constexpr ControlItem kIndirectData1 = kTable.indirect_data_1;
 }  // namespace xseries
 
 // ---- CRC and byte stuffing ---------------------------------------------------------------------
