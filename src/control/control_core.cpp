@@ -299,12 +299,12 @@ void ControlCore::compute_goals(const TickInput& in) {
     limiter_.reset(present_);
     return;
   }
-  if (latched()) return;  // holding the latched pose exactly
-  if (!std::all_of(target.begin(), target.end(), [](double d) { return std::isfinite(d); })) {
+  if (latched()) return;               // holding the latched pose exactly
+  limiter_.step(target, in.period_s);  // holds any non-finite target's goal where it was
+  if (limiter_.nonfinite_count() != 0) {
     latch(MotionState::Fault, "the motion source produced a non-finite angle");
     return;
   }
-  limiter_.step(target, in.period_s);
   // A stop whose ramp has brought the source to rest, and whose goals have caught up and stand
   // still, becomes an exact hold: from here the goal does not change at all.
   if (state_ == MotionState::Stopping && motion_scale_ <= 0.0 && limiter_.at_rest(target)) {

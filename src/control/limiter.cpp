@@ -43,13 +43,16 @@ void Limiter::step(std::span<const double> target_deg, double dt_s) {
   const double v_max = robot_.max_joint_speed_deg_s;
   const double a_max = robot_.max_joint_accel_deg_s2;
   clamp_count_ = 0;
+  nonfinite_count_ = 0;
   if (dt_s <= 0.0) return;
   const std::size_t count = std::min(goal_.size(), target_deg.size());
   for (std::size_t n = 0; n < count; ++n) {
     const ModuleSpec& m = robot_.modules[n];
     std::uint8_t bits = 0;
-    // A non-finite target holds the goal where it is (the loop faults on it before here).
-    double target = std::isfinite(target_deg[n]) ? target_deg[n] : goal_[n];
+    // A non-finite target holds the goal where it is, counted: the loop faults on it.
+    const bool finite = std::isfinite(target_deg[n]);
+    nonfinite_count_ += finite ? 0 : 1;
+    double target = finite ? target_deg[n] : goal_[n];
     if (target < m.min_deg || target > m.max_deg) {
       target = std::clamp(target, m.min_deg, m.max_deg);
       bits |= clamp_bits::kPosition;

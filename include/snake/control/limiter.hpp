@@ -39,6 +39,8 @@ class Limiter {
   /// clamp_bits per module from the last step.
   std::span<const std::uint8_t> clamps() const { return clamps_; }
   std::size_t clamp_count() const { return clamp_count_; }
+  /// Targets of the last step that were not finite numbers (each held its goal instead).
+  std::size_t nonfinite_count() const { return nonfinite_count_; }
 
  private:
   const RobotModel& robot_;
@@ -47,6 +49,7 @@ class Limiter {
   std::vector<std::uint8_t> clamps_;
   std::vector<double> previous_target_;
   std::size_t clamp_count_ = 0;
+  std::size_t nonfinite_count_ = 0;
 };
 
 }  // namespace snake
