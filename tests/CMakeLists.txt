@@ -21,11 +21,6 @@ endfunction()
 snake_add_tests(model LIBS snake_model)
 # gait: the shipped gaits are loaded through config, as the shipped-files tests do.
 snake_add_tests(gait LIBS snake_gait snake_config)
-# Sampling and phase advance allocate nothing: a counting operator new of its own, apart from
-# every other test so that it replaces the allocator for nothing else.
-add_executable(gait_alloc_tests gait/no_allocation.cpp)
-target_link_libraries(gait_alloc_tests PRIVATE snake_catch_main snake_gait snake_warnings)
-catch_discover_tests(gait_alloc_tests TEST_PREFIX "gait alloc: ")
 snake_add_tests(config LIBS snake_config)
 snake_add_tests(control LIBS snake_control snake_sim)
 snake_add_tests(view LIBS snake_view)

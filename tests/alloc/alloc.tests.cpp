@@ -19,8 +19,6 @@
 
 #include "counting_allocator.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
-#include "snake/sim/servo_chain.hpp"
-#include "snake/sim/sim_bus.hpp"
 #include "snake/bus/transport.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
@@ -28,6 +26,8 @@
 #include "snake/control/recorder.hpp"
 #include "snake/gait/gait_sampler.hpp"
 #include "snake/gait/wave_phase.hpp"
+#include "snake/sim/servo_chain.hpp"
+#include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
 using snake::testing::CountAllocations;
