@@ -189,11 +189,8 @@ void ControlCore::clear_fault(const TickInput& in) {
     // Torque is off (or the servos cannot be trusted): observe until the operator arms.
     state_ = MotionState::Disarmed;
     limp_ = false;
-    if (torque_on() || std::any_of(torque_expected_.begin(), torque_expected_.end(),
-                                   [](std::uint8_t t) { return t != 0; })) {
-      requests_.torque = false;
-      requests_.watchdog_s = 0.0;
-    }
+    requests_.torque = false;  // whatever still had torque lets go, as "disarmed" says
+    requests_.watchdog_s = 0.0;
     events_.add(EventKind::Action, "fault cleared: disarmed%s%s",
                 arm_block_[0] != '\0' ? "; cannot arm yet: " : "", arm_block_.data());
     return;
@@ -207,7 +204,7 @@ void ControlCore::clear_fault(const TickInput& in) {
   }
 }
 
-void ControlCore::on_bus_fault(const TickInput& in) {
+void ControlCore::on_bus_fault() {
   if (!bus_fault_reported_) {
     if (state_ != MotionState::Disarmed && !latched()) {
       latch(MotionState::Fault, "bus fault: serial adapter unplugged or failing");
@@ -216,10 +213,9 @@ void ControlCore::on_bus_fault(const TickInput& in) {
     }
   }
   bus_fault_reported_ = true;
-  (void)in;
 }
 
-void ControlCore::on_reconnected(const TickInput& in) {
+void ControlCore::on_reconnected() {
   bus_fault_reported_ = false;
   // Back, but the servos may have lost power: torque is off as far as anyone knows. A latched
   // stop stays latched until the operator clears it; otherwise observe until armed again.
@@ -234,7 +230,6 @@ void ControlCore::on_reconnected(const TickInput& in) {
     events_.add(EventKind::Info, "bus reconnected: disarmed, re-seeding from the servos");
   }
   motion_scale_ = 0.0;
-  (void)in;
 }
 
 void ControlCore::on_reboot_done(const TickInput& in) {
@@ -330,12 +325,12 @@ const BusRequests& ControlCore::update(const TickInput& in) {
   for (const Command& c : in.commands) handle(c, in);
 
   if (in.read == BusStatus::Fault || !in.connected) {
-    on_bus_fault(in);
+    on_bus_fault();
   } else {
     bus_fault_reported_ = false;
     supervise(in);
   }
-  if (in.reconnected) on_reconnected(in);
+  if (in.reconnected) on_reconnected();
 
   if (in.reboot_done) on_reboot_done(in);
   if (in.recording_failed && !recording_failed_) {

@@ -8,8 +8,7 @@
 
 namespace snake {
 
-void ControlCore::select_source(std::size_t next, const TickInput& in) {
-  (void)in;
+void ControlCore::select_source(std::size_t next) {
   if (next == selected_) return;
   const bool was_moving = moving();
   selected_ = next;
@@ -134,7 +133,7 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
         events_.add(EventKind::Warning, "no gait named '%s'", c.text.data());
         break;
       }
-      select_source(next, in);
+      select_source(next);
       break;
     }
     case ActionId::GaitNext:
@@ -142,8 +141,7 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
       const std::size_t count = sources_.size();
       if (count == 0) break;
       select_source(c.action == ActionId::GaitNext ? (selected_ + 1) % count
-                                                   : (selected_ + count - 1) % count,
-                    in);
+                                                   : (selected_ + count - 1) % count);
       break;
     }
     case ActionId::GaitSet:

@@ -115,7 +115,7 @@ class ControlCore {
   void handle_edit(const Command& command);
   void handle_steer(const Command& command);
   void handle_reboot(const Command& command);
-  void select_source(std::size_t index, const TickInput& in);
+  void select_source(std::size_t index);
 
   // control_core.cpp: the state machine.
   void arm(const TickInput& in);
@@ -126,8 +126,8 @@ class ControlCore {
   void hold_present(std::span<const ServoFeedback> feedback);
   void hold_goal();
   void supervise(const TickInput& in);
-  void on_bus_fault(const TickInput& in);
-  void on_reconnected(const TickInput& in);
+  void on_bus_fault();
+  void on_reconnected();
   void on_reboot_done(const TickInput& in);
   void update_arm_block(const TickInput& in);
   void compute_goals(const TickInput& in);
