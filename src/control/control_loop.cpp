@@ -182,7 +182,8 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
     core_.reboot_started(*r.reboot, ok, why, now_s);
     if (ok) reboot_module_ = *r.reboot;
   }
-  if (core_.torque_on() && bus_.health().connected) {
+  // Asked for, and still wanted after the torque result (a refused arming takes it back).
+  if (r.write_goals && core_.torque_on() && bus_.health().connected) {
     core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
   }
 }
