@@ -1,3 +1,4 @@
+// Where shipped files are found: the path given, the current folder, then the source tree.
 #include "file_locator.hpp"
 
 #include <filesystem>

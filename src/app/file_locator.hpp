@@ -1,3 +1,4 @@
+// Where shipped files are found: the path given, the current folder, then the source tree.
 #pragma once
 
 #include <string>

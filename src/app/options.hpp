@@ -1,3 +1,4 @@
+// The command line's options as plain data, checked by command_line.cpp.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 // The Dynamixel bus's per-tick cycles and whole-bus writes (torque, goals, Bus Watchdog); the scan
-// is in dynamixel_scan.cpp, reboot and reconnect steps in dynamixel_recovery.cpp.
+// is in dynamixel_scan.cpp, reboot and reconnect steps in dynamixel_recovery.cpp. (Slightly over
+// 500 lines: the FAST and SYNC_READ cycles and their fallback are one mechanism.)
 #include "snake/bus/dynamixel_bus.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Reads an action and its arguments from a TOML table (scripts and keymaps share it).
 #pragma once
 
 // Private to the config module: the `action` and `args` keys that scripts and keymaps share.

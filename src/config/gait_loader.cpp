@@ -1,3 +1,4 @@
+// Loads gaits/*.toml into GaitSpecs, every problem reported at path:line:col.
 #include "snake/config/gait_loader.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Loads keymaps/*.toml into a Keymap, every problem reported at path:line:col.
 #include "snake/config/keymap_loader.hpp"
 
 #include <algorithm>

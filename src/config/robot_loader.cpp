@@ -1,3 +1,4 @@
+// Loads robots/*.toml into a RobotModel, every problem reported at path:line:col.
 #include "snake/config/robot_loader.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Strict reading of TOML tables (the only toml++ user): known keys, types, ranges, finiteness.
 #pragma once
 
 // Private to the config module: the only place that sees toml++ types.

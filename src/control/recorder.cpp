@@ -1,5 +1,6 @@
 // The session recorder: hands ticks from the control thread to a writer thread that writes the
-// CSV recording and the flight-recorder files.
+// CSV recording and the flight-recorder files. (Over 500 lines: the lock-free hand-off, the row
+// format and the write-failure handling share the ring's invariants, so they stay in one file.)
 
 #include "snake/control/recorder.hpp"
 
