@@ -16,78 +16,14 @@
 #include <thread>
 #include <vector>
 
+#include "recorder_fixtures.hpp"
 #include "snake/control/tick_record.hpp"
 
 using namespace snake;
 using Catch::Matchers::WithinAbs;
-
-// Counts heap allocations made by the thread that opened a window, so the writer thread's own
-// allocations do not count. Replacing the global operator new covers every container.
-namespace {
-thread_local bool t_counting = false;
-thread_local std::size_t t_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (t_counting) ++t_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return ::operator new(size);
-}
-// Catch allocates with the nothrow form: it must come from the same malloc as the deletes below.
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (t_counting) ++t_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
-  return ::operator new(size, tag);
-}
-// GCC pairs the inlined free() with the operator new it can see and warns of a mismatch that is
-// not there: both replacements use malloc and free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
+using namespace snake::test;
 
 namespace {
-
-namespace fs = std::filesystem;
-
-/// A fresh folder under the system's temp dir, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() /
-           ("snake-recorder-" + std::to_string(stamp) + "-" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path);
@@ -149,15 +85,6 @@ bool wait_for(Predicate done, std::chrono::milliseconds limit = std::chrono::sec
   return true;
 }
 
-RecorderConfig config_for(std::string path, std::size_t modules) {
-  RecorderConfig c;
-  c.path = std::move(path);
-  c.modules = modules;
-  c.gait_names = {"lateral_undulation"};
-  c.param_names = {{"lateral.amplitude_deg", "vertical.offset_deg", "head.lateral.phase_deg"}};
-  return c;
-}
-
 /// While alive, no file of this process may grow beyond `bytes`: a write past it fails with
 /// EFBIG, as a full disk fails with ENOSPC, on the real write path. SIGXFSZ, which would kill the
 /// process instead, is ignored meanwhile.
@@ -176,36 +103,6 @@ struct FileSizeLimit {
     std::signal(SIGXFSZ, old_handler);
   }
 };
-
-std::unique_ptr<Recorder> open_or_fail(RecorderConfig config) {
-  std::string error;
-  std::unique_ptr<Recorder> r = Recorder::open(std::move(config), error);
-  INFO(error);
-  REQUIRE(r != nullptr);
-  return r;
-}
-
-TickRecord tick_record(std::size_t modules, std::uint64_t tick, std::size_t params = 3) {
-  TickRecord r;
-  r.resize(modules, params);
-  r.tick = tick;
-  r.t_s = static_cast<double>(tick) * 0.01;
-  r.state = MotionState::Running;
-  r.param_count = 3;
-  r.params[0] = 30.0;
-  r.params[1] = -5.0;
-  r.params[2] = 45.0;
-  return r;
-}
-
-ControlEvent event_at(std::uint64_t tick, EventKind kind, std::string_view text) {
-  ControlEvent e;
-  e.tick = tick;
-  e.t_s = static_cast<double>(tick) * 0.01;
-  e.kind = kind;
-  e.set_text(text);
-  return e;
-}
 
 }  // namespace
 
@@ -507,37 +404,6 @@ TEST_CASE("open reports a recording that cannot be created", "[control]") {
   CHECK(error == "recorder: 1 parameter name lists for 2 gaits");
 }
 
-TEST_CASE("record does not allocate after open", "[control]") {
-  TempDir dir;
-  RecorderConfig config = config_for(dir.file("run.csv"), 16);
-  auto recorder = open_or_fail(config);
-  TickRecord r = tick_record(16, 0);
-  const ControlEvent e = event_at(0, EventKind::Mark, "a mark");
-
-  // The counter itself must see an allocation, or this test could not fail.
-  t_allocations = 0;
-  t_counting = true;
-  std::vector<double> probe(16);
-  t_counting = false;
-  REQUIRE(t_allocations > 0);
-
-  std::uint64_t accepted = 0;
-  t_allocations = 0;
-  t_counting = true;
-  for (std::uint64_t t = 0; t < 1000; ++t) {
-    r.tick = t;
-    r.goal_deg[t % 16] = static_cast<double>(t);
-    if (t % 100 == 0) recorder->record_event(e);
-    if (recorder->record(r)) ++accepted;
-  }
-  recorder->request_flight_dump("allocation check");
-  t_counting = false;
-  CHECK(t_allocations == 0);
-  CHECK(accepted == 1000);
-  CHECK(recorder->close() == 1000);
-  CHECK(recorder->flight_dumps() == 1);
-}
-
 TEST_CASE("Event text is truncated to fit without splitting a character", "[control]") {
   ControlEvent e;
   constexpr std::size_t kRoom = ControlEvent::kTextCapacity - 1;
@@ -607,20 +473,6 @@ TEST_CASE("A gait of 58 parameters records every one, beside a gait of 3", "[con
   CHECK(rows[1].at("extra_params") == extra);
   CHECK(rows[1].at("extra_params").find("lateral.component10.phase_deg=57.5000") !=
         std::string::npos);
-}
-
-TEST_CASE("Copying a TickRecord into one of the same size does not allocate", "[control]") {
-  TickRecord from = tick_record(16, 7, 58);
-  TickRecord to;
-  to.resize(16, 58);
-  t_allocations = 0;
-  t_counting = true;
-  to = from;
-  t_counting = false;
-  CHECK(t_allocations == 0);
-  CHECK(to.params.size() == 58);
-  CHECK(to.params[2] == 45.0);
-  CHECK(to.tick == 7);
 }
 
 TEST_CASE("A recording that cannot be written sets failed(), ends at a whole row, never blocks",
