@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include "../temp_dir.hpp"
 #include "counting_allocator.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/bus/transport.hpp"
@@ -31,6 +32,7 @@
 
 using namespace snake;
 using snake::testing::CountAllocations;
+using test::TempDir;
 
 namespace {
 
@@ -60,18 +62,6 @@ Command command(ActionId id, std::string_view text = {}, double value = 0.0) {
 }
 
 /// A fresh directory for the flight recorder, removed afterwards.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "snake-alloc-XXXXXX").string();
-    REQUIRE(::mkdtemp(pattern.data()) != nullptr);
-    path = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
 
 /// The dry run's wire with the simulated servos taken out of the count: SimBus's loopback (bytes
 /// to a SimulatedServoChain on a virtual clock), but every call into the chain runs with

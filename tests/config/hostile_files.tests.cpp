@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "../temp_dir.hpp"
 #include "diagnostic_text.hpp"
 #include "snake/config/file_check.hpp"
 #include "snake/config/gait_loader.hpp"
@@ -30,25 +31,9 @@ using namespace snake::testing;
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
 const std::string kRoot = SNAKE_SOURCE_DIR;
-
-/// A fresh folder under the system's temp dir, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() /
-           ("snake-hostile-" + std::to_string(stamp) + "-" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

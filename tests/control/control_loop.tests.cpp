@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "control_fixtures.hpp"
+#include "loop_rig.hpp"
 #include "snake/sim/sim_bus.hpp"
 
 using namespace snake;
@@ -30,36 +30,9 @@ Command reboot_command(int servo_id) {
 }
 
 /// A loop on simulated servos with a virtual clock at 100 Hz.
-struct Rig {
-  RobotModel model;
-  SimBus bus;
-  ControlLoop loop;
-  double t = 0.0;
-  static constexpr double kPeriod = 0.01;
-
+struct Rig : test::LoopRig {
   explicit Rig(StopPolicy policy = StopPolicy::Hold)
-      : model(robot(policy)),
-        bus(model),
-        loop(model, {wave("sidewinding", 25.0), wave("rolling", 15.0, 90.0)}, bus) {
-    loop.start(t);
-  }
-
-  void tick(int n = 1) {
-    for (int i = 0; i < n; ++i) {
-      t += kPeriod;
-      loop.tick(t, kPeriod);
-    }
-  }
-  void send(const Command& c) { REQUIRE(loop.submit(c)); }
-  void arm_and_start(bool held = false) {
-    send(command(ActionId::MotionArm));
-    tick();
-    REQUIRE(loop.state() == MotionState::Armed);
-    send(command(ActionId::MotionStart, {}, 0.0, held));
-    tick();
-    REQUIRE(loop.state() == MotionState::Running);
-  }
-  const sim::SimulatedServo& servo(std::uint8_t id) { return *bus.chain().servo(id); }
+      : LoopRig(robot(policy), {wave("sidewinding", 25.0), wave("rolling", 15.0, 90.0)}) {}
 };
 
 }  // namespace

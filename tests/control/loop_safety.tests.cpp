@@ -11,7 +11,7 @@
 #include <random>
 #include <thread>
 
-#include "control_fixtures.hpp"
+#include "loop_rig.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/loop_runner.hpp"
 #include "snake/core/process_clock.hpp"
@@ -30,37 +30,10 @@ GaitSpec wave(const char* name, double amplitude, double temporal = 180.0) {
   return test::sine_gait(name, amplitude, 45.0, temporal, 1.0);
 }
 
-struct Rig {
-  RobotModel model;
-  SimBus bus;
-  ControlLoop loop;
-  double t = 0.0;
-  static constexpr double kPeriod = 0.01;
-
+struct Rig : test::LoopRig {
   explicit Rig(std::vector<GaitSpec> gaits = {wave("sidewinding", 30.0), wave("rolling", 15.0)},
                int modules = 8)
-      : model(robot(modules)), bus(model), loop(model, std::move(gaits), bus) {
-    loop.start(t);
-  }
-  void tick(int n = 1) {
-    for (int i = 0; i < n; ++i) {
-      t += kPeriod;
-      loop.tick(t, kPeriod);
-    }
-  }
-  void send(const Command& c) { REQUIRE(loop.submit(c)); }
-  void arm_and_start() {
-    send(command(ActionId::MotionArm));
-    tick();
-    REQUIRE(loop.state() == MotionState::Armed);
-    send(command(ActionId::MotionStart));
-    tick();
-    REQUIRE(loop.state() == MotionState::Running);
-  }
-  std::vector<double> goals() const { return {loop.goal_deg().begin(), loop.goal_deg().end()}; }
-  std::vector<double> desired() const {
-    return {loop.last_snapshot().desired_deg.begin(), loop.last_snapshot().desired_deg.end()};
-  }
+      : LoopRig(robot(modules), std::move(gaits)) {}
 };
 
 double max_abs_change(const std::vector<double>& a, const std::vector<double>& b) {

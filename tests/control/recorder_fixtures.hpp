@@ -10,29 +10,13 @@
 #include <string>
 #include <string_view>
 
+#include "../temp_dir.hpp"
 #include "snake/control/recorder.hpp"
 #include "snake/control/tick_record.hpp"
 
 namespace snake::test {
 
 namespace fs = std::filesystem;
-
-/// A fresh folder under the system's temp dir, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() /
-           ("snake-recorder-" + std::to_string(stamp) + "-" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 inline RecorderConfig config_for(std::string path, std::size_t modules) {
   RecorderConfig c;

@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../temp_dir.hpp"
 #include "snake/serial/open_transport.hpp"
 #include "snake/serial/serial_port_transport.hpp"
 
@@ -48,6 +49,7 @@ using snake::OpenErrorKind;
 using snake::TermiosTransport;
 using snake::TransportKind;
 using snake::TransportStatus;
+using snake::test::TempDir;
 using Bytes = std::vector<std::uint8_t>;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
@@ -112,25 +114,6 @@ class PtyPair {
 };
 
 /// A fresh directory under the system temp directory, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("snake-serial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 std::unique_ptr<TermiosTransport> open_termios(const std::string& path, int baud = kBaud) {
   auto result = TermiosTransport::open(path, baud);
@@ -365,8 +348,8 @@ const group* device_group_for_test() {
 TEST_CASE("Permission denied on a device tells the operator which group to join", "[serial]") {
   // A stand-in for /dev/ttyUSB0; the open fails before its type matters.
   TempDir dir;
-  REQUIRE(::chmod(dir.path().c_str(), 0755) == 0);
-  const std::string device = (dir.path() / "ttyUSB0").string();
+  REQUIRE(::chmod(dir.path.c_str(), 0755) == 0);
+  const std::string device = (dir.path / "ttyUSB0").string();
   {
     std::FILE* f = std::fopen(device.c_str(), "w");
     REQUIRE(f != nullptr);
@@ -460,7 +443,7 @@ TEST_CASE("A non-positive baud rate is refused", "[serial]") {
 
 TEST_CASE("A regular file is refused as not a serial port", "[serial]") {
   TempDir dir;
-  const std::string file = (dir.path() / "not-a-tty").string();
+  const std::string file = (dir.path / "not-a-tty").string();
   {
     std::FILE* f = std::fopen(file.c_str(), "w");
     REQUIRE(f != nullptr);
@@ -488,7 +471,7 @@ TEST_CASE("open_transport picks termios for a pseudo-terminal", "[serial]") {
 
 TEST_CASE("open_transport reports a missing path with the list-ports hint", "[serial]") {
   TempDir dir;
-  const std::string missing = (dir.path() / "ttyUSB9").string();
+  const std::string missing = (dir.path / "ttyUSB9").string();
   CHECK(snake::choose_transport_kind(missing) == TransportKind::None);
   const auto r = snake::open_transport(missing, kBaud);
   REQUIRE_FALSE(r);
@@ -499,7 +482,7 @@ TEST_CASE("open_transport reports a missing path with the list-ports hint", "[se
 
 TEST_CASE("open_transport on a dangling symlink names the missing target", "[serial]") {
   TempDir dir;
-  const auto link = dir.path() / "snake-emu";
+  const auto link = dir.path / "snake-emu";
   std::filesystem::create_symlink("/dev/pts/999999", link);
   const auto r = snake::open_transport(link.string(), kBaud);
   REQUIRE_FALSE(r);
@@ -512,7 +495,7 @@ TEST_CASE("open_transport on a dangling symlink names the missing target", "[ser
 TEST_CASE("A symlink to the pty slave works like the slave itself", "[serial]") {
   PtyPair pty;
   TempDir dir;
-  const auto link = dir.path() / "snake-emu";
+  const auto link = dir.path / "snake-emu";
   std::filesystem::create_symlink(pty.slave_path(), link);
   auto r = snake::open_transport(link.string(), kBaud);
   INFO(r.error.message);
@@ -532,7 +515,7 @@ TEST_CASE("A pty that reappears behind the same symlink can be opened again", "[
   // The emulator restarted with the same --link: the old pty is gone, a new one sits behind the
   // same name, and the bus simply calls open_transport again.
   TempDir dir;
-  const auto link = dir.path() / "snake-emu";
+  const auto link = dir.path / "snake-emu";
   auto first_pty = std::make_unique<PtyPair>();
   std::filesystem::create_symlink(first_pty->slave_path(), link);
   auto first = snake::open_transport(link.string(), kBaud);
@@ -549,7 +532,7 @@ TEST_CASE("A pty that reappears behind the same symlink can be opened again", "[
   }
 
   PtyPair second_pty;
-  const auto staging = dir.path() / "snake-emu.new";
+  const auto staging = dir.path / "snake-emu.new";
   std::filesystem::create_symlink(second_pty.slave_path(), staging);
   std::filesystem::rename(staging, link);  // atomic, as an emulator should replace its link
 
