@@ -80,6 +80,7 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
                     const Keymap& keymap, const ConsoleRunConfig& config,
                     const std::atomic<bool>& keep_going) {
   ControlLoop loop(robot, std::move(gaits), bus, config.loop);
+  loop.enable_event_queue();  // the console's log keeps every line of the run
   const std::unique_ptr<Recorder> recorder =
       attach_recorder(loop, robot.module_count(), config.record);
   if (!recorder) return 1;

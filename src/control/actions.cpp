@@ -58,12 +58,23 @@ constexpr std::array kActions = {
                "go straight again (the lateral offset back to the gait file's value)"},
     ActionInfo{ActionId::BodySwapAxes, "body.swap_axes", None, "body.swap_axes",
                "the robot has rolled onto its side: swap vertical and lateral modules"},
-    ActionInfo{ActionId::ServoReboot, "servo.reboot", ServoId, "servo.reboot ID",
+    ActionInfo{ActionId::ServoReboot, "servo.reboot", ServoId, "servo.reboot [ID]",
                "reboot one servo (clears its hardware error; re-arm afterwards)"},
+    ActionInfo{ActionId::ServoPing, "servo.ping", ServoId, "servo.ping [ID]",
+               "ping one servo: is it there, which model and firmware"},
+    ActionInfo{ActionId::ServoLed, "servo.led", ServoId, "servo.led [ID]",
+               "switch one servo's LED on or off (find it on the robot)"},
+    ActionInfo{ActionId::ServoTorque, "servo.torque", ServoId, "servo.torque [ID]",
+               "switch one servo's torque on or off (only while nothing runs)"},
+    ActionInfo{ActionId::ServoInspect, "servo.inspect", ServoId, "servo.inspect [ID]",
+               "read one servo's control table (limits, modes, state) for the detail view"},
     ActionInfo{ActionId::RecordMark, "record.mark", Text, "record.mark TEXT",
                "drop an annotation into the recording"},
     ActionInfo{ActionId::AppQuit, "app.quit", None, "app.quit",
                "stop the robot and leave the console"},
+    ActionInfo{
+        ActionId::GaitSave, "gait.save", None, "gait.save",
+        "save the gait in effect as NAME-tuned.toml in its folder (press twice to overwrite)"},
     ActionInfo{ActionId::UiHelp, "ui.help", None, "ui.help", "show or hide the keymap help"},
     ActionInfo{ActionId::UiGaitPicker, "ui.gait_picker", None, "ui.gait_picker",
                "open the gait picker (choose with the parameter keys, confirm with start)"},
@@ -79,6 +90,16 @@ constexpr std::array kActions = {
                "scroll the servo table up"},
     ActionInfo{ActionId::UiScrollDown, "ui.scroll_down", None, "ui.scroll_down",
                "scroll the servo table down"},
+    ActionInfo{ActionId::UiServoPrev, "ui.servo_prev", None, "ui.servo_prev",
+               "move the servo cursor up the table"},
+    ActionInfo{ActionId::UiServoNext, "ui.servo_next", None, "ui.servo_next",
+               "move the servo cursor down the table"},
+    ActionInfo{ActionId::UiServoDetail, "ui.servo_detail", None, "ui.servo_detail",
+               "open or close the detail view of the servo under the cursor"},
+    ActionInfo{ActionId::UiLog, "ui.log", None, "ui.log",
+               "open or close the full-screen log (scrollback of the whole run, filters)"},
+    ActionInfo{ActionId::UiMark, "ui.mark", None, "ui.mark",
+               "type a mark for the recording and the log (enter drops it, esc cancels)"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -86,7 +107,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::UiScrollDown;
+  return kActions.back().id == ActionId::UiMark;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 
@@ -224,7 +245,9 @@ std::optional<Command> make_command(std::string_view action, std::span<const std
     return std::nullopt;
   }
   const ActionInfo& info = action_info(*id);
-  if (args.size() != argument_count(info.args)) {
+  // A servo action's ID may be left out: a keymap binding acts on the servo under the cursor.
+  const bool id_left_out = info.args == ServoId && args.empty();
+  if (args.size() != argument_count(info.args) && !id_left_out) {
     error = quoted(info.name) + "takes " +
             (info.args == None ? std::string("no arguments") : std::string(arguments_of(info)));
     return std::nullopt;
@@ -252,6 +275,7 @@ std::optional<Command> make_command(std::string_view action, std::span<const std
       command.set_text(args[0]);
       break;
     case ServoId: {
+      if (id_left_out) break;
       const auto servo = read_servo_id(info, args[0], error);
       if (!servo) return std::nullopt;
       command.servo_id = *servo;
@@ -285,7 +309,7 @@ std::string describe_command(const Command& command) {
       break;
     }
     case ServoId:
-      out.append(" ").append(std::to_string(command.servo_id));
+      if (command.servo_id >= 0) out.append(" ").append(std::to_string(command.servo_id));
       break;
   }
   return out;

@@ -178,6 +178,13 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::ServoReboot:
       handle_reboot(c);
       break;
+    case ActionId::ServoPing:
+    case ActionId::ServoLed:
+    case ActionId::ServoTorque:
+    case ActionId::ServoInspect:
+      // Interface step of issue 9: the bus side of these lands with the servo actions.
+      events_.add(EventKind::Warning, "%s: not available yet", action_info(c.action).name.data());
+      break;
     case ActionId::RecordMark:
       events_.add(EventKind::Mark, "%s", c.text.data());
       break;
@@ -193,6 +200,12 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::UiParamDecrease:
     case ActionId::UiScrollUp:
     case ActionId::UiScrollDown:
+    case ActionId::UiServoPrev:
+    case ActionId::UiServoNext:
+    case ActionId::UiServoDetail:
+    case ActionId::UiLog:
+    case ActionId::UiMark:
+    case ActionId::GaitSave:
       break;  // the console's own: nothing for the robot
   }
 }

@@ -344,7 +344,8 @@ class KeyHandler {
 }  // namespace
 
 int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
-                const std::atomic<bool>& keep_going) {
+                const std::atomic<bool>& keep_going, ConsoleHooks hooks) {
+  (void)hooks;  // gait.save lands with the console's key handling (issue 9)
   const char* no_color = std::getenv("NO_COLOR");
   const bool want_colour = no_color == nullptr || no_color[0] == '\0';
   std::setlocale(LC_ALL, "");
@@ -359,6 +360,7 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
     UiState ui;
     ui.color = screen.colour();
     ServoHistory history(info.robot != nullptr ? info.robot->module_count() : 0);
+    LogBook log;  // every event of the run, from the loop's event queue
     KeyHandler keys(loop, info, keymap, ui);
     auto snapshots = &loop.snapshots();
     auto next_frame = std::chrono::steady_clock::now();
@@ -381,6 +383,10 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
       // A loop that stops ticking publishes nothing: the UI notices by itself.
       const bool stalled = loop_silent_s(loop) > kStalledAfterS;
       if (stalled || stalled != (ui.loop_silent_s > kStalledAfterS)) dirty = true;
+      while (const std::optional<ControlEvent> e = loop.pop_event()) {
+        log.add(*e);
+        dirty = true;
+      }
       if (snapshots->refresh()) {
         history.add(snapshots->front());
         dirty = true;
@@ -393,7 +399,7 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
       screen.size(w, h);
       ui.loop_silent_s = loop_silent_s(loop);
       const LoopSnapshot& shown = snapshots->front();
-      screen.draw(render_console(info, shown, history, ui, w, h));
+      screen.draw(render_console(info, shown, history, log, ui, w, h));
       dirty = false;
       const bool moving =
           shown.state == MotionState::Running || shown.state == MotionState::Stopping;

@@ -10,6 +10,7 @@ add_library(snake_view
   servo_table.cpp
   servo_history.cpp
   shape_view.cpp
+  log_book.cpp
   log_pane.cpp
   overlays.cpp)
 target_link_libraries(snake_view PUBLIC snake_control snake_model snake_gait snake_bus

@@ -86,7 +86,8 @@ Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
 }  // namespace
 
 TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
-                          const ServoHistory& history, const UiState& ui, int width, int height) {
+                          const ServoHistory& history, const LogBook& log_book, const UiState& ui,
+                          int width, int height) {
   TextCanvas canvas(width, height);
   const int w = canvas.width(), h = canvas.height();
   if (w < kMinWidth || h < kMinHeight) {
@@ -123,7 +124,7 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   y += panels;
   draw_servo_table(canvas, 0, y, w, table, info, snapshot, history, ui);
   y += table;
-  draw_log(canvas, 1, y, w - 1, log, snapshot);
+  draw_log(canvas, 1, y, w - 1, log, log_book);
   canvas.put(1, footer_y, fit_footer(info.footer, w - 2), Role::Normal);
 
   if (ui.overlay == Overlay::Help) {

@@ -1,4 +1,4 @@
-// The log pane: the newest control events, oldest at the top, as the control loop wrote them.
+// The log pane: the newest lines of the run's log, oldest at the top.
 
 #include <algorithm>
 #include <string>
@@ -30,19 +30,18 @@ Role role_of(EventKind kind) {
 
 }  // namespace
 
-void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LoopSnapshot& snapshot) {
+void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log) {
   view::Area area(canvas, x, y, w, h);
   area.fill(0, 0, w, h);
   if (h <= 0) return;
-  const auto valid = static_cast<std::size_t>(
-      std::min<std::uint64_t>(snapshot.event_count, LoopSnapshot::kEvents));
+  const std::size_t valid = log.size();
   // Newest at the bottom; a long message wraps onto further lines instead of being cut.
   constexpr int kTextColumn = kTimeWidth + kKindWidth + 2;
   const int text_w = std::max(1, w - kTextColumn);
   int bottom = h;
   for (std::size_t k = 0; k < valid && bottom > 0; ++k) {
-    const ControlEvent& e = snapshot.events[LoopSnapshot::kEvents - 1 - k];
-    const std::vector<std::string> lines = view::wrap(e.text_view(), text_w);
+    const LogEntry& e = log.at(valid - 1 - k);
+    const std::vector<std::string> lines = view::wrap(e.text, text_w);
     const int top = bottom - static_cast<int>(lines.size());
     const Role role = role_of(e.kind);
     for (std::size_t l = 0; l < lines.size(); ++l) {

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   LoopSnapshot snapshot = sidewinding_snapshot(rig);
   make_running(snapshot);
   const ServoHistory history = filled_history(snapshot);
+  const LogBook log = log_of(snapshot);
   UiState ui;
   std::size_t cells = 0;
   std::printf("%-8s %14s\n", "size", "us/frame");
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       for (int i = 0; i < frames; ++i) {
         snapshot.t_s += 0.033;
-        const TextCanvas canvas = render_console(rig.info, snapshot, history, ui, w, h);
+        const TextCanvas canvas = render_console(rig.info, snapshot, history, log, ui, w, h);
         cells += static_cast<std::size_t>(canvas.at(0, 0).ch);
       }
       const auto end = std::chrono::steady_clock::now();

@@ -33,7 +33,7 @@ std::string bad(std::string_view action, const Args& args = {}) {
 
 TEST_CASE("The action table has one row per action in enum order", "[control]") {
   const auto table = action_table();
-  REQUIRE(table.size() == static_cast<std::size_t>(ActionId::UiScrollDown) + 1);
+  REQUIRE(table.size() == static_cast<std::size_t>(ActionId::UiMark) + 1);
   std::set<std::string_view> names;
   for (std::size_t i = 0; i < table.size(); ++i) {
     const ActionInfo& row = table[i];
@@ -139,11 +139,16 @@ TEST_CASE("gait.increase and gait.decrease take a parameter path only", "[contro
         "'gait.increase' AXIS.KEY is too long (max 95 characters)");
 }
 
-TEST_CASE("servo.reboot takes a servo id from 0 to 252", "[control]") {
+TEST_CASE("servo.reboot takes a servo id from 0 to 252, or none for the selected servo",
+          "[control]") {
   CHECK(good("servo.reboot", {"6"}).servo_id == 6);
   CHECK(good("servo.reboot", {"0"}).servo_id == 0);
   CHECK(good("servo.reboot", {"252"}).servo_id == 252);
-  CHECK(bad("servo.reboot") == "'servo.reboot' takes ID");
+  // A keymap binds the action without an id: the console fills in the servo under its cursor.
+  CHECK(good("servo.reboot").servo_id == -1);
+  CHECK(describe_command(good("servo.ping")) == "servo.ping");
+  CHECK(describe_command(good("servo.led", {"4"})) == "servo.led 4");
+  CHECK(bad("servo.reboot", {"1", "2"}) == "'servo.reboot' takes [ID]");
   for (const char* id : {"253", "-1", "6.5", "six", ""}) {
     CHECK(bad("servo.reboot", {id}) ==
           "'servo.reboot' ID must be a servo id from 0 to 252, not '" + std::string(id) + "'");

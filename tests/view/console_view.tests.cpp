@@ -338,14 +338,14 @@ TEST_CASE("the log pane shows the newest events with their kinds", "[view]") {
   for (int k = 0; k < 30; ++k) add_event(s, 20.0 + k, EventKind::Info, "tick " + std::to_string(k));
   add_event(s, 51.24, EventKind::Mark, "started to slip");
   TextCanvas c(80, 3);
-  draw_log(c, 0, 0, 80, 3, s);
+  draw_log(c, 0, 0, 80, 3, log_of(s));
   CHECK(c.to_text() ==
         "   48.0s info    tick 28\n"
         "   49.0s info    tick 29\n"
         "   51.2s mark    started to slip");
   CHECK(c.at(20, 2).role == Role::Highlight);
   TextCanvas f(200, 2);
-  draw_log(f, 0, 0, 200, 2, overheat_fault(rig));
+  draw_log(f, 0, 0, 200, 2, log_of(overheat_fault(rig)));
   CHECK(f.at(20, 1).role == Role::Fault);
   CHECK(f.at(20, 0).role == Role::Warn);
 }
@@ -358,7 +358,7 @@ TEST_CASE("a log message longer than the pane wraps and is never cut", "[view]")
       "--fix-latency or set it to 1 ms in /sys/bus/usb-serial/devices/ttyUSB0/latency_timer";
   add_event(s, 3.0, EventKind::Warning, text);
   TextCanvas c(60, 6);
-  draw_log(c, 0, 0, 60, 6, s);
+  draw_log(c, 0, 0, 60, 6, log_of(s));
   const std::string shown = c.to_text();
   // Every word of the message is on screen, in order, across the lines.
   std::string joined;
@@ -386,7 +386,7 @@ TEST_CASE("the full screen at 80 x 24 fits every part", "[view]") {
   make_running(s);
   UiState ui;
   ui.param_cursor = 10;
-  const TextCanvas c = render_console(rig.info, s, filled_history(s), ui, 80, 24);
+  const TextCanvas c = render_console(rig.info, s, filled_history(s), log_of(s), ui, 80, 24);
   check_fits(c);
   check_golden("screen_80x24", c.to_text());
   const std::string text = c.to_text();
@@ -402,7 +402,7 @@ TEST_CASE("the full screen at 200 x 50 shows every module with sparklines", "[vi
   make_running(s);
   UiState ui;
   ui.param_cursor = 10;
-  const TextCanvas c = render_console(rig.info, s, filled_history(s), ui, 200, 50);
+  const TextCanvas c = render_console(rig.info, s, filled_history(s), log_of(s), ui, 200, 50);
   check_fits(c);
   check_golden("screen_200x50", c.to_text());
   const std::string text = c.to_text();
@@ -416,7 +416,7 @@ TEST_CASE("the full screen at 200 x 50 shows every module with sparklines", "[vi
 TEST_CASE("a fault screen at 80 x 24 shows the reason in full in a banner", "[view]") {
   ViewRig rig;
   const LoopSnapshot s = overheat_fault(rig);
-  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), UiState{}, 80, 24);
+  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), log_of(s), UiState{}, 80, 24);
   check_fits(c);
   check_golden("screen_fault_80x24", c.to_text());
   // The badge says FAULT; the banner gives the whole reason, even at 80 columns.
@@ -430,13 +430,14 @@ TEST_CASE("a fault screen at 80 x 24 shows the reason in full in a banner", "[vi
 TEST_CASE("a terminal smaller than 80 x 24 gets a centred message", "[view]") {
   ViewRig rig;
   const LoopSnapshot s = sidewinding_snapshot(rig);
-  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), UiState{}, 60, 20);
+  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), log_of(s), UiState{}, 60, 20);
   check_golden("too_small_60x20", c.to_text());
   CHECK(c.row_text(9) ==
         std::string(9, ' ') + "terminal too small: 60 x 20, need 80 x 24" + std::string(10, ' '));
   const auto [w, h] =
       GENERATE(table<int, int>({{79, 24}, {80, 23}, {30, 5}, {12, 2}, {1, 1}, {0, 0}}));
-  const TextCanvas small = render_console(rig.info, s, ServoHistory(16), UiState{}, w, h);
+  const TextCanvas small =
+      render_console(rig.info, s, ServoHistory(16), log_of(s), UiState{}, w, h);
   check_fits(small);
   if (w >= 30) CHECK_THAT(small.to_text(), Contains("terminal too small"));
   CHECK_THAT(small.to_text(), !Contains("DISARMED"));
@@ -451,7 +452,7 @@ TEST_CASE("the ASCII mode draws with ASCII characters only", "[view]") {
   s.feedback[15].stale = true;
   UiState ui;
   ui.param_cursor = 10;
-  const TextCanvas c = render_console(rig.info, s, filled_history(s), ui, 80, 24);
+  const TextCanvas c = render_console(rig.info, s, filled_history(s), log_of(s), ui, 80, 24);
   check_golden("screen_ascii_80x24", c.to_text());
   for (int y = 0; y < c.height(); ++y) {
     for (int x = 0; x < c.width(); ++x) {
@@ -460,7 +461,7 @@ TEST_CASE("the ASCII mode draws with ASCII characters only", "[view]") {
     }
   }
   ui.overlay = Overlay::Help;
-  const TextCanvas help = render_console(rig.info, s, filled_history(s), ui, 120, 40);
+  const TextCanvas help = render_console(rig.info, s, filled_history(s), log_of(s), ui, 120, 40);
   for (int y = 0; y < help.height(); ++y) {
     for (int x = 0; x < help.width(); ++x) REQUIRE(help.at(x, y).ch < 0x80);
   }
@@ -471,12 +472,12 @@ TEST_CASE("the help overlay lists every binding with hold bindings marked", "[vi
   const LoopSnapshot s = sidewinding_snapshot(rig);
   UiState ui;
   ui.overlay = Overlay::Help;
-  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), ui, 80, 24);
+  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), log_of(s), ui, 80, 24);
   check_fits(c);
   check_golden("help_80x24", c.to_text());
   CHECK_THAT(c.to_text(), Contains("(hold)") && Contains("? closes"));
   // With room, every binding gets its chord, its action and its description on one line.
-  const TextCanvas wide = render_console(rig.info, s, ServoHistory(16), ui, 200, 50);
+  const TextCanvas wide = render_console(rig.info, s, ServoHistory(16), log_of(s), ui, 200, 50);
   check_fits(wide);
   for (const KeyHelp& k : rig.info.keys) {
     const int y = row_with(wide, k.description);
@@ -493,7 +494,7 @@ TEST_CASE("the gait picker marks the cursor and the gait in use", "[view]") {
   UiState ui;
   ui.overlay = Overlay::GaitPicker;
   ui.picker_cursor = 2;
-  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), ui, 80, 24);
+  const TextCanvas c = render_console(rig.info, s, ServoHistory(16), log_of(s), ui, 80, 24);
   check_fits(c);
   check_golden("picker_80x24", c.to_text());
   const int in_use = row_with(c, "● sidewinding");
@@ -527,7 +528,7 @@ TEST_CASE("no render has a line wider than the terminal", "[view]") {
       ui.overlay = overlay;
       ui.param_cursor = 17;
       ui.table_scroll = 5;
-      const TextCanvas c = render_console(rig.info, s, h, ui, w, ht);
+      const TextCanvas c = render_console(rig.info, s, h, log_of(s), ui, w, ht);
       INFO(w << " x " << ht);
       REQUIRE(c.width() == w);
       REQUIRE(c.height() == ht);
@@ -561,7 +562,7 @@ TEST_CASE("each piece draws nothing outside its rectangle", "[view]") {
   check_inside([&](TextCanvas& c) { draw_gait_panel(c, x0, y0, w, ht, rig.info, s, ui); });
   check_inside([&](TextCanvas& c) { draw_servo_table(c, x0, y0, w, ht, rig.info, s, h, ui); });
   check_inside([&](TextCanvas& c) { draw_shape_view(c, x0, y0, w, ht, rig.info, s); });
-  check_inside([&](TextCanvas& c) { draw_log(c, x0, y0, w, ht, s); });
+  check_inside([&](TextCanvas& c) { draw_log(c, x0, y0, w, ht, log_of(s)); });
   check_inside([&](TextCanvas& c) { draw_help(c, x0, y0, w, ht, rig.info); });
   check_inside([&](TextCanvas& c) { draw_gait_picker(c, x0, y0, w, ht, rig.info, s, ui); });
   if (ht >= 2) check_inside([&](TextCanvas& c) { draw_status_bar(c, x0, y0, w, rig.info, s); });
@@ -597,11 +598,12 @@ TEST_CASE("a control loop silent for 250 ms is shown as stalled, over any other 
   make_running(s);
   UiState ui;
   ui.loop_silent_s = 0.2;  // not yet
-  CHECK_THAT(render_console(rig.info, s, filled_history(s), ui, 80, 24).to_text(),
+  CHECK_THAT(render_console(rig.info, s, filled_history(s), log_of(s), ui, 80, 24).to_text(),
              !Contains("STALLED"));
   ui.loop_silent_s = 0.3;
   s.state = MotionState::Fault;  // the stall outranks even a fault: every value shown is old
-  const std::string text = render_console(rig.info, s, filled_history(s), ui, 80, 24).to_text();
+  const std::string text =
+      render_console(rig.info, s, filled_history(s), log_of(s), ui, 80, 24).to_text();
   CHECK_THAT(text, Contains("CONTROL LOOP STALLED: no tick for 300 ms"));
 }
 
@@ -613,7 +615,7 @@ TEST_CASE("why arming is refused is on screen while disarmed", "[view]") {
   const std::string reason = "servo id 3 is model 1060, the profile says xm430-w350";
   std::copy(reason.begin(), reason.end(), s.arm_block.begin());
   const std::string text =
-      render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text();
+      render_console(rig.info, s, filled_history(s), log_of(s), UiState{}, 100, 30).to_text();
   CHECK_THAT(text, Contains("cannot arm: servo id 3 is model 1060"));
 }
 
@@ -622,9 +624,11 @@ TEST_CASE("lost commands and a failed recording get a banner", "[view]") {
   LoopSnapshot s = sidewinding_snapshot(rig);
   make_running(s);
   s.commands_refused = 4;
-  CHECK_THAT(render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text(),
-             Contains("4 commands lost: the command queue was full"));
+  CHECK_THAT(
+      render_console(rig.info, s, filled_history(s), log_of(s), UiState{}, 100, 30).to_text(),
+      Contains("4 commands lost: the command queue was full"));
   s.recording_failed = true;
-  CHECK_THAT(render_console(rig.info, s, filled_history(s), UiState{}, 100, 30).to_text(),
-             Contains("RECORDING FAILED"));
+  CHECK_THAT(
+      render_console(rig.info, s, filled_history(s), log_of(s), UiState{}, 100, 30).to_text(),
+      Contains("RECORDING FAILED"));
 }

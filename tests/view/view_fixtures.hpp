@@ -145,6 +145,18 @@ inline void add_event(LoopSnapshot& s, double t, EventKind kind, std::string_vie
   ++s.event_count;
 }
 
+/// The console's log of a snapshot's events (the UI keeps every event; a test's snapshot has
+/// the newest ones).
+inline LogBook log_of(const LoopSnapshot& s) {
+  LogBook log;
+  const auto valid =
+      static_cast<std::size_t>(std::min<std::uint64_t>(s.event_count, LoopSnapshot::kEvents));
+  for (std::size_t k = LoopSnapshot::kEvents - valid; k < LoopSnapshot::kEvents; ++k) {
+    log.add(s.events[k]);
+  }
+  return log;
+}
+
 /// Sidewinding at gait time `t` on every module: desired = goal, actual lagging a little, all
 /// servos read, the bus healthy, the loop on time. Disarmed until the test says otherwise.
 inline LoopSnapshot sidewinding_snapshot(const ViewRig& rig, double t = 1.18) {

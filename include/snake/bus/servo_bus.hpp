@@ -1,10 +1,12 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace snake {
@@ -36,11 +38,31 @@ struct ServoFeedback {
   /// wrong model): the values above are not trusted, the servo counts as faulty and arming is
   /// refused until a good reading replaces it.
   bool implausible = false;
+  bool led_on = false;      ///< LED as the bus last set it (servo.led)
   double last_ok_s = -1.0;  ///< bus time of the last successful read (seconds)
 
   std::uint32_t timeouts = 0;    ///< reads that got no reply in time
   std::uint32_t crc_errors = 0;  ///< replies that arrived damaged
   std::uint32_t alerts = 0;      ///< replies with the Alert bit
+};
+
+/// One value of a servo's control table in the program's units, for the detail view.
+struct ControlValue {
+  std::string_view name;  ///< the control table's name ("Temperature Limit"); static storage
+  double value = 0.0;
+  std::string_view unit;  ///< "C", "V", "deg", "mA", "%", "" (a count, a mode, a flag)
+};
+
+/// A servo's control table as read on request (servo.inspect): identity, limits, modes and
+/// state. Fixed-size, so it travels in the loop's snapshot without allocating.
+struct ServoDetails {
+  static constexpr std::size_t kMaxValues = 48;
+  int module = -1;          ///< -1: nothing read yet
+  double read_at_s = -1.0;  ///< run time of the read
+  bool ok = false;          ///< false: the read failed (error says why)
+  std::array<char, 96> error{};
+  std::array<ControlValue, kMaxValues> values{};
+  std::size_t count = 0;
 };
 
 /// How a bus call went.

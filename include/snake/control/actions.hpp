@@ -34,10 +34,15 @@ enum class ActionId : std::uint8_t {
   SteerCenter,
   BodySwapAxes,
   ServoReboot,
+  ServoPing,
+  ServoLed,
+  ServoTorque,
+  ServoInspect,
   RecordMark,
   AppQuit,
-  // The console's own actions: they change what the screen shows, never the robot (the control
-  // loop ignores them).
+  // The console's own actions: the console handles them on its own thread (file I/O, what the
+  // screen shows); the control loop ignores them and scripts cannot use them.
+  GaitSave,
   UiHelp,
   UiGaitPicker,
   UiParamNext,
@@ -46,11 +51,16 @@ enum class ActionId : std::uint8_t {
   UiParamDecrease,
   UiScrollUp,
   UiScrollDown,
+  UiServoPrev,
+  UiServoNext,
+  UiServoDetail,
+  UiLog,
+  UiMark,
 };
 
-/// True for the ui.* actions, which only the console handles.
+/// True for the actions only the console handles (ui.*, gait.save): never the control loop's.
 constexpr bool is_ui_action(ActionId id) {
-  return id >= ActionId::UiHelp;
+  return id >= ActionId::GaitSave;
 }
 
 /// What arguments an action takes.
@@ -59,7 +69,7 @@ enum class ActionArgs : std::uint8_t {
   GaitName,    ///< gait.select NAME
   ParamValue,  ///< gait.set AXIS.KEY VALUE
   Param,       ///< gait.increase AXIS.KEY
-  ServoId,     ///< servo.reboot ID
+  ServoId,     ///< servo.reboot [ID]: without ID (a keymap), the servo under the console's cursor
   Text,        ///< record.mark TEXT
 };
 
@@ -85,10 +95,15 @@ struct Command {
   /// Gait name, parameter path or mark text, NUL-terminated, truncated to fit.
   std::array<char, kTextCapacity> text{};
   double value = 0.0;  ///< gait.set's value
-  int servo_id = -1;   ///< servo.reboot's id
+  /// servo.*'s id; -1 = none given (a keymap binding: the console fills in the selected servo,
+  /// and the control loop refuses a servo command that still has none).
+  int servo_id = -1;
   /// Sent by a held ("momentary") binding: renews the operator-input lease, and a held
   /// motion.start makes motion depend on the lease.
   bool held = false;
+  /// The held key was let go (terminals that report key release, such as the kitty keyboard
+  /// protocol): the lease ends at once instead of timing out.
+  bool released = false;
 
   std::string_view text_view() const;
   void set_text(std::string_view s);

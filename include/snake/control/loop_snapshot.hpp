@@ -36,6 +36,7 @@ struct LoopState {
   std::vector<std::uint8_t> clamp_bits;
   std::vector<std::uint8_t> torque_expected;  ///< per module, as the console commanded it
   int rebooting_module = -1;                  ///< module being rebooted, -1 for none
+  ServoDetails details;  ///< the newest servo.inspect read (module -1 before the first)
 
   // Safety lamps.
   bool lease_required = false;

@@ -1,6 +1,11 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "snake/control/control_loop.hpp"
 #include "snake/input/keymap.hpp"
@@ -8,10 +13,28 @@
 
 namespace snake {
 
+/// What saving a tuned gait did.
+struct GaitSaveResult {
+  enum class Status { Saved, Exists, Failed };
+  Status status = Status::Failed;
+  std::string path;                  ///< the file written (or found, for Exists)
+  std::string message;               ///< for the log: what went wrong, or what was saved
+  std::vector<std::string> changes;  ///< "lateral.amplitude_deg 30 -> 35"
+};
+
+/// What the console asks of the program around it, for work that is not the screen's: the app
+/// wires these to the config module (the console links no file-format library).
+struct ConsoleHooks {
+  /// gait.save: writes gait `gait` (the loop's index) with the parameter `values` in effect (in
+  /// its param_paths order) as NAME-tuned.toml in its folder; Exists without `overwrite`.
+  std::function<GaitSaveResult(std::size_t gait, std::span<const double> values, bool overwrite)>
+      save_gait;
+};
+
 /// The interactive console: owns the terminal (curses) on the calling thread while the control
 /// loop runs on its own. Returns when the operator quits or `keep_going` turns false (a signal);
 /// the terminal is restored in every case, also when an exception leaves.
 int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
-                const std::atomic<bool>& keep_going);
+                const std::atomic<bool>& keep_going, ConsoleHooks hooks = {});
 
 }  // namespace snake

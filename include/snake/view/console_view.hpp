@@ -9,6 +9,7 @@
 #include "snake/control/control_loop.hpp"
 #include "snake/gait/gait_spec.hpp"
 #include "snake/model/robot_model.hpp"
+#include "snake/view/log_book.hpp"
 #include "snake/view/text_canvas.hpp"
 
 namespace snake {
@@ -54,15 +55,32 @@ class ServoHistory {
 };
 
 /// Which overlay covers the screen.
-enum class Overlay : std::uint8_t { None, Help, GaitPicker };
+enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail };
+
+/// Which lines the full-screen log shows.
+enum class LogFilter : std::uint8_t { All, Faults, Warnings, Actions, Marks };
 
 /// What the operator's cursor keys move: the UI thread owns it.
 struct UiState {
   std::size_t param_cursor = 0;
   std::size_t table_scroll = 0;  ///< first module row shown
   std::size_t picker_cursor = 0;
+  std::size_t servo_cursor = 0;  ///< module index of the selected servo (the table's cursor)
   Overlay overlay = Overlay::None;
   bool color = true;
+  // The full-screen log.
+  std::size_t log_scroll = 0;  ///< lines up from the newest (0 = follow the newest)
+  LogFilter log_filter = LogFilter::All;
+  /// The start-up findings (warnings and faults before the first tick) stay pinned above the
+  /// log pane until the operator acknowledges them.
+  bool findings_acknowledged = false;
+  // The status line's text entry (a typed mark): shown while prompt_active.
+  bool prompt_active = false;
+  std::string prompt_label;  ///< "mark: "
+  std::string prompt_text;   ///< what has been typed so far
+  /// A question or notice in the status line, e.g. "gait running: press A again within 1 s to
+  /// disarm"; empty for none.
+  std::string notice;
   /// Seconds since the control loop last finished a tick (the UI measures it): above
   /// kStalledAfterS the screen says the loop has stalled, whatever the last snapshot says.
   double loop_silent_s = 0.0;
@@ -79,7 +97,8 @@ inline constexpr int kMinHeight = 24;
 /// view, servo table with sparklines, log pane and footer, with an overlay on top. Uses the space
 /// of larger terminals; below kMinWidth x kMinHeight it says the terminal is too small.
 TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
-                          const ServoHistory& history, const UiState& ui, int width, int height);
+                          const ServoHistory& history, const LogBook& log, const UiState& ui,
+                          int width, int height);
 
 // The pieces, for tests and for layouts that place them differently. Each draws into the given
 // rectangle of `canvas` and nothing outside it.
@@ -91,7 +110,7 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
                       const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui);
 void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot);
-void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LoopSnapshot& snapshot);
+void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
 void draw_help(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info);
 void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                       const LoopSnapshot& snapshot, const UiState& ui);
