@@ -36,6 +36,9 @@ struct LoopState {
   std::vector<std::uint8_t> clamp_bits;
   std::vector<std::uint8_t> torque_expected;  ///< per module, as the console commanded it
   int rebooting_module = -1;                  ///< module being rebooted, -1 for none
+  /// The module whose hardware error latched the Fault (the banner names the keys that reboot
+  /// it and clear the fault), -1 for none.
+  int fault_module = -1;
   ServoDetails details;  ///< the newest servo.inspect read (module -1 before the first)
 
   // Safety lamps.
