@@ -21,7 +21,8 @@ endfunction()
 snake_add_tests(model LIBS snake_model)
 # gait: the shipped gaits are loaded through config, as the shipped-files tests do.
 snake_add_tests(gait LIBS snake_gait snake_config)
-snake_add_tests(config LIBS snake_config)
+# config: the saved-gait proof runs the control loop on simulated servos.
+snake_add_tests(config LIBS snake_config snake_sim)
 snake_add_tests(control LIBS snake_control snake_sim)
 snake_add_tests(view LIBS snake_view)
 snake_add_tests(kinematics LIBS snake_kinematics)
