@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "session.hpp"
+#include "snake/config/gait_writer.hpp"
 #include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "snake/tui/console_app.hpp"
@@ -74,6 +75,35 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
   return info;
 }
 
+/// gait.save for the console: the loop's gait `gait` (its file, with the values in effect in the
+/// loop's parameter order) saved as NAME-tuned.toml beside it. Runs on the UI thread; reads only
+/// what the loop never changes after construction.
+GaitSaveResult save_gait(const ControlLoop& loop, std::size_t gait, std::span<const double> values,
+                         bool overwrite) {
+  GaitSaveResult out;
+  if (gait >= loop.gaits().size()) {
+    out.message = "not saved: no gait " + std::to_string(gait);
+    return out;
+  }
+  SaveGaitOutcome saved =
+      save_tuned_gait(loop.gaits()[gait], loop.param_paths(gait), values, overwrite);
+  switch (saved.status) {
+    case SaveGaitOutcome::Status::Saved:
+      out.status = GaitSaveResult::Status::Saved;
+      break;
+    case SaveGaitOutcome::Status::Exists:
+      out.status = GaitSaveResult::Status::Exists;
+      break;
+    case SaveGaitOutcome::Status::Failed:
+      out.status = GaitSaveResult::Status::Failed;
+      break;
+  }
+  out.path = std::move(saved.path);
+  out.message = std::move(saved.message);
+  out.changes = std::move(saved.changes);
+  return out;
+}
+
 }  // namespace
 
 int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
@@ -90,8 +120,12 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   loop.start(process_seconds());
   loop.set_script(opening_commands(config.gait, config.orientation, config.script));
 
-  const int status =
-      run_console(loop, console_info(robot, loop, bus, keymap, config), keymap, keep_going);
+  ConsoleHooks hooks;
+  hooks.save_gait = [&loop](std::size_t gait, std::span<const double> values, bool overwrite) {
+    return save_gait(loop, gait, values, overwrite);
+  };
+  const int status = run_console(loop, console_info(robot, loop, bus, keymap, config), keymap,
+                                 keep_going, std::move(hooks));
   bus.close();
   const std::uint64_t written = recorder->close();
   fmt::print(
