@@ -1,1 +1,7 @@
 add_test(NAME "cli: command line contract" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+# A tuned gait saved as the console's gait.save saves it replays the tuned run (issue 9).
+add_executable(gait_save_driver gait_save_driver.cpp)
+target_link_libraries(gait_save_driver PRIVATE snake_config snake_warnings)
+add_test(NAME "cli: a saved tuned gait replays the tuned run"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gait_save.tests.sh $<TARGET_FILE:snake-console>
+                 $<TARGET_FILE:gait_save_driver> ${SNAKE_SOURCE_DIR})
