@@ -1,10 +1,11 @@
-# tui: the curses adapter and the UI loop; the only code that includes curses.h.
+# tui: the curses adapter and the UI loop (console_app.cpp, the only code that includes curses.h)
+# and the key handling it feeds (key_handler.cpp, pure).
 set(CURSES_NEED_NCURSES TRUE)
 set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(snake_tui console_app.cpp)
+add_library(snake_tui console_app.cpp key_handler.cpp)
 target_link_libraries(snake_tui PUBLIC snake_view snake_input snake_control
                                 PRIVATE ${CURSES_LIBRARIES} Threads::Threads snake_warnings)
 target_include_directories(snake_tui PRIVATE ${CURSES_INCLUDE_DIRS})

@@ -1,11 +1,13 @@
-// The curses adapter: the only code that includes curses.h. It turns key presses into actions of
-// the active keymap, and copies the pure views' text canvas to the terminal at most 30 times a
-// second. The control loop runs on its own thread; nothing here can stall it.
+// The curses adapter: the only code that includes curses.h. It reads the terminal's keys (the
+// kitty keyboard protocol when the terminal has it) into key events for the key handler, and
+// copies the pure views' text canvas to the terminal at most 30 times a second. The control loop
+// runs on its own thread; nothing here can stall it.
 
 #include "snake/tui/console_app.hpp"
 
 #include <curses.h>
 #include <langinfo.h>
+#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <chrono>
 #include <clocale>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
@@ -20,6 +23,9 @@
 #include <thread>
 
 #include "snake/core/process_clock.hpp"
+#include "snake/input/kitty_keys.hpp"
+#include "snake/input/terminal_caps.hpp"
+#include "snake/tui/key_handler.hpp"
 
 namespace snake {
 namespace {
@@ -29,11 +35,17 @@ constexpr auto kFrame = std::chrono::milliseconds(33);  // at most ~30 redraws p
 // keep it current and keep an idle console cheap.
 constexpr auto kIdleFrame = std::chrono::milliseconds(100);
 constexpr int kEscDelayMs = 25;  // ncurses waits a full second after ESC by default
+// The rest of a key's escape sequence arrives together with its start; over a slow link it may
+// lag a little. A lone ESC after this long is the esc key.
+constexpr auto kSequenceWait = std::chrono::milliseconds(kEscDelayMs);
+// How long the terminal gets to answer the kitty protocol query at start.
+constexpr int kDetectTimeoutMs = 150;
 
 /// Colour pairs, one per role, defined in one place.
 enum Pair : short { kPairOk = 1, kPairWarn, kPairFault, kPairStale, kPairTitle, kPairHighlight };
 
 volatile std::sig_atomic_t g_curses_active = 0;
+volatile std::sig_atomic_t g_kitty_active = 0;  // the kitty keyboard flags were pushed
 termios g_saved_termios{};  // the terminal's settings before curses, for the crash path
 
 /// Restores the terminal on the way out of a crash, then lets the signal do what it does.
@@ -42,8 +54,14 @@ termios g_saved_termios{};  // the terminal's settings before curses, for the cr
 /// from here; the servos' Bus Watchdog, set while armed, stops them when the bus goes quiet.
 extern "C" void restore_and_reraise(int sig) {
   if (g_curses_active) {
+    // The keyboard mode is popped before the alternate screen is left: each screen has its own.
+    static const char kPopKeyboard[] = "\033[<u";
     static const char kReset[] = "\033[0m\033[?25h\033[?1049l\r\n";
     tcsetattr(STDIN_FILENO, TCSANOW, &g_saved_termios);
+    if (g_kitty_active) {
+      const ssize_t ignored = write(STDOUT_FILENO, kPopKeyboard, sizeof kPopKeyboard - 1);
+      (void)ignored;
+    }
     const ssize_t ignored = write(STDOUT_FILENO, kReset, sizeof kReset - 1);
     (void)ignored;
   }
@@ -61,7 +79,7 @@ double loop_silent_s(const ControlLoop& loop) {
 /// exception, or signal-driven quit).
 class Screen {
  public:
-  explicit Screen(bool want_colour) {
+  Screen(bool want_colour, bool kitty) : kitty_(kitty) {
     std::setlocale(LC_ALL, "");
     tcgetattr(STDIN_FILENO, &g_saved_termios);
     initscr();
@@ -69,7 +87,9 @@ class Screen {
     for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE}) std::signal(sig, restore_and_reraise);
     cbreak();  // Ctrl-C still raises SIGINT: the console stops and restores the terminal
     noecho();
-    keypad(stdscr, TRUE);
+    // With the kitty protocol the key parser reads the raw bytes (ncurses knows none of its
+    // sequences); otherwise ncurses decodes the terminal's keys from terminfo.
+    keypad(stdscr, kitty_ ? FALSE : TRUE);
     nodelay(stdscr, FALSE);
     curs_set(0);
     set_escdelay(kEscDelayMs);
@@ -84,8 +104,17 @@ class Screen {
       init_pair(kPairTitle, COLOR_CYAN, -1);
       init_pair(kPairHighlight, COLOR_BLACK, COLOR_CYAN);
     }
+    if (kitty_) {
+      refresh();  // the alternate screen is on: the flags are pushed onto its stack
+      write_raw(kitty::push(kitty::kConsoleFlags));
+      g_kitty_active = 1;
+    }
   }
   ~Screen() {
+    if (kitty_) {
+      write_raw(kitty::kPop);
+      g_kitty_active = 0;
+    }
     endwin();
     g_curses_active = 0;
   }
@@ -93,6 +122,7 @@ class Screen {
   Screen& operator=(const Screen&) = delete;
 
   bool colour() const { return colour_; }
+  bool kitty() const { return kitty_; }
 
   /// Waits up to `timeout` for a key; ERR when none.
   int key(std::chrono::milliseconds timeout) {
@@ -163,6 +193,16 @@ class Screen {
     return A_NORMAL;
   }
 
+  static void write_raw(std::string_view bytes) {
+    std::fflush(stdout);
+    while (!bytes.empty()) {
+      const ssize_t n = write(STDOUT_FILENO, bytes.data(), bytes.size());
+      if (n <= 0) return;
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+  }
+
+  bool kitty_ = false;
   bool colour_ = false;
   TextCanvas last_{0, 0};  ///< what the terminal shows now
 };
@@ -218,150 +258,134 @@ std::string chord_of(int key) {
   return {};
 }
 
-Command action(ActionId id, std::string_view text = {}) {
-  Command c;
-  c.action = id;
-  c.set_text(text);
-  return c;
+/// Whether the terminal speaks the kitty keyboard protocol: asks (the flags, then the device
+/// attributes) and reads the replies for a short while. Before curses starts, on the raw tty.
+/// SNAKE_NO_KITTY=1 skips the question (a terminal that misbehaves on it, a slow link).
+bool detect_kitty() {
+  const char* off = std::getenv("SNAKE_NO_KITTY");
+  if (off != nullptr && off[0] != '\0' && std::strcmp(off, "0") != 0) return false;
+  if (isatty(STDIN_FILENO) == 0 || isatty(STDOUT_FILENO) == 0) return false;
+  termios saved{};
+  if (tcgetattr(STDIN_FILENO, &saved) != 0) return false;
+  termios raw = saved;
+  raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+  raw.c_cc[VMIN] = 0;
+  raw.c_cc[VTIME] = 0;
+  tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+  const ssize_t sent = write(STDOUT_FILENO, kitty::kQuery.data(), kitty::kQuery.size());
+  std::string replies;
+  KittyDetection found;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kDetectTimeoutMs);
+  while (sent > 0 && found.state == KittyDetection::State::Waiting) {
+    const auto left =
+        std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    if (poll(&in, 1, static_cast<int>(left.count())) <= 0) continue;
+    char buf[256];
+    const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+    if (n <= 0) break;
+    replies.append(buf, static_cast<std::size_t>(n));
+    found = parse_kitty_detection(replies);
+  }
+  tcsetattr(STDIN_FILENO, TCSANOW, &saved);
+  return found.state == KittyDetection::State::Supported || found.flags_reply;
 }
 
-/// Everything the UI thread does with one key press.
-class KeyHandler {
+/// Reads what the terminal sent into key events. ncurses decodes the keys terminfo knows; an
+/// ESC it did not match (an unknown sequence, a late reply to the start-up query) and every byte
+/// in kitty mode go through the key parser, which never turns a reply into keys.
+class KeyReader {
  public:
-  KeyHandler(ControlLoop& loop, const ConsoleInfo& info, const Keymap& keymap, UiState& ui)
-      : loop_(loop), info_(info), keymap_(keymap), ui_(ui) {}
+  explicit KeyReader(Screen& screen) : screen_(screen) {}
 
-  void handle(int key, const LoopSnapshot& snapshot) {
-    const std::string chord = chord_of(key);
-    const Binding* binding = chord.empty() ? nullptr : keymap_.find(chord);
-    if (binding == nullptr) {
-      // Unbound keys close an overlay, so the operator is never stuck in one.
-      if (ui_.overlay != Overlay::None && (chord == "esc" || chord == "enter"))
-        close_overlay(chord);
-      return;
+  /// The events that `first` (a getch() result, not ERR) starts; `resized` set on KEY_RESIZE.
+  std::vector<KeyEvent> read(int first, bool& resized) {
+    std::vector<KeyEvent> events;
+    if (!screen_.kitty() && first != 27) {
+      add_curses_key(first, events, resized);
+      return events;
     }
-    const Command& c = binding->command;
-    // The stop comes first, in every overlay: an atomic flag, never a queued message.
-    if (c.action == ActionId::MotionEstop) {
-      loop_.request_estop();
-      return;
+    std::string bytes;
+    collect(first, bytes, events, resized);
+    drain(bytes, events, resized);
+    parser_.feed(bytes, events);
+    if (parser_.pending()) {
+      // The rest of a sequence may lag: wait a little for it, then a lone ESC is esc.
+      bytes.clear();
+      const int next = screen_.key(kSequenceWait);
+      if (next != ERR) {
+        collect(next, bytes, events, resized);
+        drain(bytes, events, resized);
+        parser_.feed(bytes, events);
+      }
+      if (parser_.pending()) parser_.flush(events);
     }
-    if (ui_.overlay == Overlay::Help) {
-      // Any key closes the help; quit also quits.
-      ui_.overlay = Overlay::None;
-      if (c.action == ActionId::AppQuit) loop_.submit(c);
-      return;
-    }
-    if (ui_.overlay == Overlay::GaitPicker && picker_key(c, snapshot)) return;
-    if (is_ui_action(c.action)) {
-      ui_action(c.action, snapshot);
-      return;
-    }
-    loop_.submit(c);
+    return events;
   }
 
  private:
-  void close_overlay(const std::string& chord) {
-    if (ui_.overlay == Overlay::GaitPicker && chord == "enter") choose_picked();
-    ui_.overlay = Overlay::None;
-  }
-
-  void choose_picked() {
-    if (ui_.picker_cursor < info_.gaits.size()) {
-      loop_.submit(action(ActionId::GaitSelect, info_.gaits[ui_.picker_cursor]->name));
+  /// Everything already waiting, without blocking.
+  void drain(std::string& bytes, std::vector<KeyEvent>& events, bool& resized) {
+    for (int i = 0; i < 512; ++i) {
+      const int c = screen_.key(std::chrono::milliseconds(0));
+      if (c == ERR) return;
+      collect(c, bytes, events, resized);
     }
   }
 
-  /// In the gait picker the parameter keys move its cursor and start picks.
-  bool picker_key(const Command& c, const LoopSnapshot& snapshot) {
-    const std::size_t count = info_.gaits.size();
-    switch (c.action) {
-      case ActionId::UiParamNext:
-      case ActionId::GaitNext:
-        ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + 1) % count;
-        return true;
-      case ActionId::UiParamPrev:
-      case ActionId::GaitPrev:
-        ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + count - 1) % count;
-        return true;
-      case ActionId::UiGaitPicker:
-        ui_.overlay = Overlay::None;
-        return true;
-      case ActionId::MotionStart:
-        choose_picked();
-        ui_.overlay = Overlay::None;
-        return false;  // and start it
-      default:
-        (void)snapshot;
-        return false;
+  void collect(int c, std::string& bytes, std::vector<KeyEvent>& events, bool& resized) {
+    if (c >= 0 && c < 256) {
+      bytes += static_cast<char>(c);
+    } else {
+      // A key ncurses decoded itself: what came before it first.
+      parser_.feed(bytes, events);
+      bytes.clear();
+      add_curses_key(c, events, resized);
     }
   }
 
-  void ui_action(ActionId id, const LoopSnapshot& snapshot) {
-    const std::vector<std::string>& paths = info_.param_paths[snapshot.gait];
-    switch (id) {
-      case ActionId::UiHelp:
-        ui_.overlay = Overlay::Help;
-        break;
-      case ActionId::UiGaitPicker:
-        ui_.overlay = Overlay::GaitPicker;
-        ui_.picker_cursor = snapshot.gait;
-        break;
-      case ActionId::UiParamNext:
-        if (!paths.empty()) ui_.param_cursor = (ui_.param_cursor + 1) % paths.size();
-        break;
-      case ActionId::UiParamPrev:
-        if (!paths.empty()) ui_.param_cursor = (ui_.param_cursor + paths.size() - 1) % paths.size();
-        break;
-      case ActionId::UiParamIncrease:
-      case ActionId::UiParamDecrease:
-        if (ui_.param_cursor < paths.size()) {
-          Command c = action(
-              id == ActionId::UiParamIncrease ? ActionId::GaitIncrease : ActionId::GaitDecrease,
-              paths[ui_.param_cursor]);
-          loop_.submit(c);
-        }
-        break;
-      case ActionId::UiScrollUp:
-        ui_.table_scroll = ui_.table_scroll > 4 ? ui_.table_scroll - 4 : 0;
-        break;
-      case ActionId::UiScrollDown: {
-        const std::size_t modules = snapshot.goal_deg.size();
-        ui_.table_scroll = std::min(ui_.table_scroll + 4, modules > 0 ? modules - 1 : 0);
-        break;
-      }
-      default:
-        break;
+  static void add_curses_key(int c, std::vector<KeyEvent>& events, bool& resized) {
+    if (c == KEY_RESIZE) {
+      resized = true;  // ncurses handles SIGWINCH itself; the screen redraws at the new size
+      return;
     }
+    KeyEvent e;
+    e.chord = chord_of(c);
+    if (!e.chord.empty()) events.push_back(std::move(e));
   }
 
-  ControlLoop& loop_;
-  const ConsoleInfo& info_;
-  const Keymap& keymap_;
-  UiState& ui_;
+  Screen& screen_;
+  KittyKeyParser parser_;
 };
 
 }  // namespace
 
 int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
                 const std::atomic<bool>& keep_going, ConsoleHooks hooks) {
-  (void)hooks;  // gait.save lands with the console's key handling (issue 9)
   const char* no_color = std::getenv("NO_COLOR");
   const bool want_colour = no_color == nullptr || no_color[0] == '\0';
   std::setlocale(LC_ALL, "");
   const char* codeset = nl_langinfo(CODESET);
-  // Box drawing and block characters need a UTF-8 terminal; anything else gets plain ASCII.
-  info.ascii = info.ascii || codeset == nullptr || std::strcmp(codeset, "UTF-8") != 0;
+  const bool kitty = detect_kitty();
 
   std::thread control([&] { loop.run(keep_going); });
   int status = 0;
   try {
-    Screen screen(want_colour);
+    Screen screen(want_colour, kitty);
+    // Box drawing and block characters need a UTF-8 locale and a terminal that draws them.
+    const char* term = termname();
+    info.ascii = info.ascii || !terminal_draws_unicode(codeset != nullptr ? codeset : "",
+                                                       term != nullptr ? term : "",
+                                                       tigetnum("colors"), tigetnum("U8"));
     UiState ui;
     ui.color = screen.colour();
     ServoHistory history(info.robot != nullptr ? info.robot->module_count() : 0);
     LogBook log;  // every event of the run, from the loop's event queue
-    KeyHandler keys(loop, info, keymap, ui);
+    KeyOutput out{[&loop](const Command& c) { loop.submit(c); }, [&loop] { loop.request_estop(); }};
+    KeyHandler keys(std::move(out), info, keymap, ui, log, std::move(hooks));
+    KeyReader reader(screen);
     auto snapshots = &loop.snapshots();
     auto next_frame = std::chrono::steady_clock::now();
     bool dirty = true;
@@ -373,12 +397,20 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
                             ? std::chrono::ceil<std::chrono::milliseconds>(next_frame - now)
                             : std::chrono::milliseconds(0);
       const int key = screen.key(wait);
-      if (key == KEY_RESIZE) {
-        dirty = true;  // ncurses handles SIGWINCH itself; we only redraw at the new size
-      } else if (key != ERR) {
-        keys.handle(key, snapshots->front());
+      if (key != ERR) {
+        bool resized = false;
+        for (const KeyEvent& e : reader.read(key, resized)) {
+          // With the kitty protocol ctrl+c is a key, not SIGINT: unbound, it still interrupts.
+          if (e.chord == "ctrl+c" && keymap.find("ctrl+c") == nullptr) {
+            std::raise(SIGINT);
+            continue;
+          }
+          keys.handle(e, snapshots->front(), process_seconds());
+        }
         dirty = true;
+        (void)resized;
       }
+      if (keys.tick(snapshots->front(), process_seconds())) dirty = true;
       if (std::chrono::steady_clock::now() < next_frame && !dirty) continue;
       // A loop that stops ticking publishes nothing: the UI notices by itself.
       const bool stalled = loop_silent_s(loop) > kStalledAfterS;
@@ -397,6 +429,7 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
       }
       int w = 0, h = 0;
       screen.size(w, h);
+      keys.set_screen_rows(h);
       ui.loop_silent_s = loop_silent_s(loop);
       const LoopSnapshot& shown = snapshots->front();
       screen.draw(render_console(info, shown, history, log, ui, w, h));

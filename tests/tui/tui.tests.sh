@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # End to end: the real binary in tmux at 80x24 and 200x50. Select sidewinding, arm, start, raise
 # an amplitude, stop with the stop key, quit; assert on the captured screen and the recording.
-# Then a resize storm, a tiny terminal and a terminal without colour.
+# Then a resize storm, a tiny terminal and a terminal without colour; then the operator's day:
+# overlays that let the stop and `c` through, the picker that only selects, the two-press
+# guards, the servo cursor, the log view, typed marks, saving a tuned gait, ASCII on a vt100, and
+# a held `w` with a keyboard's repeat delay.
 # Usage: tui.tests.sh BINARY
 set -u
 bin="$1"
+source_root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 # Each session gets its own tmux server: a server that is shutting down refuses new sessions.
 sessions=0
@@ -21,6 +25,11 @@ check() {
 }
 screen() { tmux_ capture-pane -p -t console; }
 contains() { [[ "$1" == *"$2"* ]]; }
+keys() { tmux_ send-keys -t console "$@"; }
+# on_screen TEXT / word_on_screen WORD: now, without waiting (a word: DISARMED is not ARMED).
+on_screen() { screen | grep -qF -- "$1"; }
+word_on_screen() { screen | grep -qw -- "$1"; }
+not_on_screen() { ! screen | grep -qF -- "$1"; }
 # wait_for TEXT [SECONDS]: until the screen shows TEXT.
 wait_for() {
   local deadline=$((SECONDS + ${2:-10}))
@@ -38,11 +47,26 @@ start() {
   sessions=$((sessions + 1))
   socket="snake-tui-test-$$-$sessions"
   tmux_ -f /dev/null new-session -d -s console -x "$w" -y "$h" \
-    "TERM=${TERM_FOR_TEST:-xterm-256color} $bin $* 2>$work/stderr; echo \$? > $work/status; sleep 30"
+    "TERM=${TERM_FOR_TEST:-xterm-256color} ${ENV_FOR_TEST:-} $bin $* 2>$work/stderr; echo \$? > $work/status; sleep 30"
   tmux_ set-option -t console status off >/dev/null
 }
+# wait_word WORD [SECONDS]: until the screen shows WORD as a word.
+wait_word() {
+  local deadline=$((SECONDS + ${2:-10}))
+  while [ $SECONDS -lt $deadline ]; do
+    screen 2>/dev/null | grep -qw -- "$1" && return 0
+    sleep 0.1
+  done
+  echo "--- screen while waiting for the word '$1':"; screen 2>/dev/null
+  return 1
+}
+# csv_column NAME FILE: that column's values, one a line.
+csv_column() {
+  awk -F, -v name="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+                         c { print $c }' "$2"
+}
 exited() {
-  local deadline=$((SECONDS + 10))
+  local deadline=$((SECONDS + ${1:-10}))
   while [ $SECONDS -lt $deadline ]; do [ -s "$work/status" ] && return 0; sleep 0.1; done
   return 1
 }
@@ -76,7 +100,8 @@ drive() {  # drive W H: the operator's first session at that size
   check "${w}x${h}: the raised amplitude ramps to 34" wait_for "34.0"
   tmux_ send-keys -t console Space
   check "${w}x${h}: the stop key shows STOP" wait_for "STOP"
-  tmux_ send-keys -t console q
+  # The stop holds (torque on): quitting asks for a second press.
+  tmux_ send-keys -t console q q
   check "${w}x${h}: quit ends the console" exited
   check "${w}x${h}: the console exits 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
   check "${w}x${h}: the recording exists" test -s "$rec"
@@ -106,7 +131,7 @@ for i in $(seq 1 40); do
 done
 tmux_ resize-window -t console -x 100 -y 30
 check "resize storm: still running" wait_for "RUNNING"
-tmux_ send-keys -t console Space q
+tmux_ send-keys -t console Space q q
 check "resize storm: exits cleanly" exited
 check "resize storm: status 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
 # Redrawing must not hold up the control thread, but a loaded 2-core machine may delay the odd
@@ -152,9 +177,156 @@ tmux_ -f /dev/null new-session -d -s console -x 80 -y 24 \
   "NO_COLOR=1 TERM=vt100 $bin 2>$work/stderr; echo \$? > $work/status; sleep 30"
 check "no colour: opens" wait_for "DISARMED"
 tmux_ send-keys -t console a
-check "no colour: arms" wait_for "ARMED"
-tmux_ send-keys -t console q
+check "no colour: arms" wait_word "ARMED"
+tmux_ send-keys -t console q q
 check "no colour: exits" exited
+
+# --- The operator's day (issue 9) -------------------------------------------------------------
+# Which parts these need beyond the key handling: [view] the log view, notices and the prompt
+# drawn; [control] servo.reboot that clears a latched hardware error, the longer first lease.
+
+# Help lets `c` through; the picker only selects; disarm while running and quit while armed ask;
+# a typed mark reaches the log and the recording; the log view scrolls back to the start.
+rm -f "$work/status"
+start 100 30 --record "$work/day.csv"
+wait_for "DISARMED" >/dev/null
+keys a
+wait_word "ARMED" >/dev/null
+keys Space
+check "day: the stop is latched" wait_for "stop yes"
+keys '?'
+check "day: help opens" wait_for "? closes"
+keys c
+check "day: help then c clears the stop (help does not swallow c)" wait_for "stop no"
+check "day: and the help is closed" not_on_screen "? closes"
+keys g
+check "day: the picker opens" wait_for "rotate_in_place"
+# The picker starts on sidewinding; one down is slithering; `s` picks it and starts nothing.
+keys Down s
+check "day: s in the picker selects the gait" wait_for "gait: slithering"
+sleep 1
+check "day: s in the picker does not start it" word_on_screen "ARMED"
+check "day: the picker is closed" not_on_screen "rotate_in_place"
+keys s
+check "day: s on the main screen starts" wait_word "RUNNING"
+keys A
+sleep 0.3
+check "day: A while running asks [view]" on_screen "press A again within 1 s to disarm"
+sleep 1.2
+check "day: one A and 1.5 s later, still running" word_on_screen "RUNNING"
+check "day: the question is gone after 1 s [view]" not_on_screen "press A again"
+keys A A
+check "day: a second A within 1 s disarms" wait_for "DISARMED"
+keys m
+sleep 0.3
+check "day: m opens the mark prompt, naming the stop key [view]" on_screen "mark (space = STOP):"
+# Space is the stop, so the mark has no space.
+keys -l "slip-here"
+keys Enter
+check "day: the typed mark is in the log" wait_for "slip-here"
+# Enough lines that the first ones are off the full-screen log, then back to them.
+for _ in $(seq 1 30); do keys M; done
+sleep 0.5
+keys L
+sleep 0.3
+check "day: L shows the full-screen log, newest lines [view]" \
+  test "$(screen | grep -cE 'mark +mark *$')" -ge 15
+check "day: the start-up lines are above the page" not_on_screen "found 16 of 16 servos"
+keys PPage PPage PPage
+check "day: page up scrolls back to the start-up lines [view]" wait_for "found 16 of 16 servos"
+keys Escape
+sleep 0.2  # esc then a key at once reads as alt+key, which no keymap names
+keys a
+wait_word "ARMED" >/dev/null
+keys q
+sleep 0.3
+check "day: quit while armed asks [view]" on_screen "press q again within 1 s to quit"
+check "day: one q does not quit" test ! -s "$work/status"
+keys q
+check "day: a second q quits" exited
+check "day: the mark is in the recording" grep -q "slip-here" "$work/day.csv"
+
+# The servo cursor: the overheated servo (id 3, module 2) is rebooted with `b`, then `c` clears.
+rm -f "$work/status"
+start 100 30 --sim-overheat 3
+wait_for "DISARMED" >/dev/null
+keys a s
+check "overheat: the hot servo faults" wait_word "FAULT" 20
+keys ] ]
+keys b
+sleep 1
+keys c
+check "overheat: after b on its row, c clears the fault [control]" wait_for "stop no"
+keys Space q q
+exited
+
+# gait.save: tune, save into a copy of the gait folder, refuse to overwrite on one press; the
+# saved gait replays with the tuned value.
+rm -rf "$work/gaits" "$work/status"
+cp -r "$source_root/gaits" "$work/gaits"
+start 100 30 --gaits "$work/gaits"
+wait_for "DISARMED" >/dev/null
+keys a s
+wait_word "RUNNING" >/dev/null
+on_it=1
+for _ in $(seq 1 20); do
+  if screen | grep -Eq "(▶|>) *lat(eral)?\.amplitude_deg"; then on_it=0; break; fi
+  keys Down
+  sleep 0.1
+done
+keys + + +
+check "save: the amplitude is tuned to 32" wait_for "32.0"
+keys S
+check "save: S saves and says so in the log" wait_for "saved tuned gait to"
+check "save: the tuned file is in the gait folder" test -s "$work/gaits/sidewinding-tuned.toml"
+saved_at=$(stat -c %Y.%s "$work/gaits/sidewinding-tuned.toml" 2>/dev/null; md5sum < "$work/gaits/sidewinding-tuned.toml" 2>/dev/null)
+sleep 1.2
+keys S
+sleep 0.3
+check "save: a second S asks before overwriting [view]" on_screen "exists: press S again"
+sleep 1
+check "save: one S does not overwrite" test "$(stat -c %Y.%s "$work/gaits/sidewinding-tuned.toml" 2>/dev/null; md5sum < "$work/gaits/sidewinding-tuned.toml" 2>/dev/null)" = "$saved_at"
+keys Space q q
+exited
+check "save: the saved gait passes --check" "$bin" --check "$work/gaits/sidewinding-tuned.toml"
+rm -f "$work/status"
+start 100 30 --gaits "$work/gaits" --gait sidewinding_tuned --record "$work/replay.csv"
+check "save: the saved gait loads" wait_for "sidewinding_tuned"
+keys a s
+wait_word "RUNNING" >/dev/null
+sleep 0.5
+keys Space q q
+exited
+check "save: the replay runs the saved gait" grep -q ",running,sidewinding_tuned," "$work/replay.csv"
+check "save: the replay has the tuned amplitude" \
+  test "$(csv_column lateral.amplitude_deg "$work/replay.csv" | tail -n 1)" = "32.0000"
+
+# A vt100 with a UTF-8 locale draws ASCII only.
+rm -f "$work/status"
+TERM_FOR_TEST=vt100 ENV_FOR_TEST="LC_ALL=C.UTF-8" start 100 30
+check "vt100: opens" wait_for "DISARMED"
+check "vt100: no byte >= 0x80 on screen" test "$(screen | LC_ALL=C grep -c $'[\x80-\xff]')" -eq 0
+keys q
+exited
+
+# Hold `w` as a keyboard does: one press, the repeat delay (500 ms), then repeats every 40 ms
+# for 2 s. One continuous run: no "stopping" until the repeats end.
+rm -f "$work/status"
+start 100 30 --record "$work/hold.csv"
+wait_for "DISARMED" >/dev/null
+keys a
+wait_word "ARMED" >/dev/null
+keys w
+sleep 0.5
+for _ in $(seq 1 50); do keys w; sleep 0.04; done
+check "hold: running while the repeats come [control]" word_on_screen "RUNNING"
+check "hold: no stopping while the repeats come [control]" not_on_screen "stopping:"
+check "hold: stops soon after the repeats end" wait_for "stopping:" 3
+keys Space q q
+exited
+starts=$(awk -F, 'NR > 1 { if ($3 == "running" && prev != "running") n++; prev = $3 } END { print n + 0 }' "$work/hold.csv")
+check "hold: one continuous run, not $starts [control]" test "$starts" -eq 1
+check "hold: one start in the log [control]" test "$(grep -o 'action: start ' "$work/hold.csv" | wc -l)" -eq 1
 
 echo "tui: $passed passed, $failed failed"
 test "$failed" -eq 0

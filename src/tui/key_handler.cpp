@@ -1,0 +1,507 @@
+// The console's key handling: key events -> commands for the loop and the UI's own state.
+#include "snake/tui/key_handler.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <filesystem>
+#include <string_view>
+#include <utility>
+
+namespace snake {
+namespace {
+
+Command action(ActionId id, std::string_view text = {}) {
+  Command c;
+  c.action = id;
+  c.set_text(text);
+  return c;
+}
+
+bool moving(const LoopSnapshot& s) {
+  return s.state == MotionState::Running || s.state == MotionState::Stopping;
+}
+
+/// Keys that act in every overlay: stops and the way out.
+bool acts_everywhere(ActionId a) {
+  return a == ActionId::MotionStop || a == ActionId::MotionClearFault || a == ActionId::AppQuit;
+}
+
+/// Keys that only switch the view: from the help they open theirs.
+bool opens_a_view(ActionId a) {
+  return a == ActionId::UiLog || a == ActionId::UiGaitPicker || a == ActionId::UiServoDetail ||
+         a == ActionId::UiMark;
+}
+
+LogFilter next_filter(LogFilter f) {
+  switch (f) {
+    case LogFilter::All:
+      return LogFilter::Faults;
+    case LogFilter::Faults:
+      return LogFilter::Warnings;
+    case LogFilter::Warnings:
+      return LogFilter::Actions;
+    case LogFilter::Actions:
+      return LogFilter::Marks;
+    case LogFilter::Marks:
+      return LogFilter::All;
+  }
+  return LogFilter::All;
+}
+
+/// `text` cut to fit a Command's text (record.mark), marked as cut.
+std::string fit_command_text(std::string text) {
+  constexpr std::size_t kMax = Command::kTextCapacity - 1;
+  if (text.size() > kMax) text = text.substr(0, kMax - 3) + "...";
+  return text;
+}
+
+}  // namespace
+
+KeyHandler::KeyHandler(KeyOutput out, const ConsoleInfo& info, const Keymap& keymap, UiState& ui,
+                       LogBook& log, ConsoleHooks hooks)
+    : out_(std::move(out)),
+      info_(info),
+      keymap_(keymap),
+      ui_(ui),
+      log_(log),
+      hooks_(std::move(hooks)) {}
+
+void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s) {
+  if (key.type == KeyEventType::Release) {
+    release(key);
+    return;
+  }
+  const Binding* b = key.chord.empty() ? nullptr : keymap_.find(key.chord);
+  // The stop comes first, everywhere, also while typing: an atomic flag, never a queued message.
+  if (b != nullptr && b->command.action == ActionId::MotionEstop) {
+    out_.estop();
+    clear_question();
+    return;
+  }
+  if (ui_.prompt_active) {
+    prompt_key(key);
+    return;
+  }
+  if (key.type == KeyEventType::Repeat) {
+    // An auto-repeat is no second press: a held `A` must not answer its own question.
+    const std::string& k = key.chord;
+    const bool scrolling =
+        ui_.overlay == Overlay::Log && (k == "up" || k == "down" || k == "pgup" || k == "pgdn");
+    if (!scrolling && (b == nullptr || !repeats(*b))) return;
+  }
+  // Any other key closes an open question: the second press must follow the first.
+  if (guard_.asking(now_s) &&
+      (b == nullptr || !guard_.asking(static_cast<int>(b->command.action), now_s))) {
+    clear_question();
+  }
+  switch (ui_.overlay) {
+    case Overlay::Help:
+      help_key(b, key, s, now_s);
+      return;
+    case Overlay::GaitPicker:
+      picker_key(b, key, s, now_s);
+      return;
+    case Overlay::Log:
+      log_key(b, key, s, now_s);
+      return;
+    case Overlay::ServoDetail:
+      detail_key(b, key, s, now_s);
+      return;
+    case Overlay::None:
+      break;
+  }
+  if (b != nullptr) act(*b, key, s, now_s);
+}
+
+bool KeyHandler::tick(const LoopSnapshot& s, double now_s) {
+  (void)s;
+  bool changed = false;
+  if (!ui_.notice.empty() && now_s > notice_until_s_) {
+    ui_.notice.clear();
+    notice_is_question_ = false;
+    changed = true;
+  }
+  if (ui_.overlay == Overlay::ServoDetail && now_s >= next_inspect_s_) inspect(now_s);
+  return changed;
+}
+
+void KeyHandler::release(const KeyEvent& key) {
+  const auto it = held_.find(key.key);
+  const Binding* b = it != held_.end() ? it->second : nullptr;
+  if (it != held_.end()) held_.erase(it);
+  if (b == nullptr) return;
+  Command c = b->command;
+  c.released = true;  // the lease ends now, not when it times out
+  submit(c);
+}
+
+bool KeyHandler::repeats(const Binding& b) const {
+  if (b.mode == BindingMode::Hold) return true;
+  switch (b.command.action) {
+    case ActionId::UiParamNext:
+    case ActionId::UiParamPrev:
+    case ActionId::UiParamIncrease:
+    case ActionId::UiParamDecrease:
+    case ActionId::UiScrollUp:
+    case ActionId::UiScrollDown:
+    case ActionId::UiServoPrev:
+    case ActionId::UiServoNext:
+    case ActionId::GaitIncrease:
+    case ActionId::GaitDecrease:
+    case ActionId::GaitFaster:
+    case ActionId::GaitSlower:
+    case ActionId::SteerLeft:
+    case ActionId::SteerRight:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& s, double now_s) {
+  Command c = b.command;
+  if (c.action == ActionId::GaitSave) {
+    save_gait(key.chord, s, now_s);
+    return;
+  }
+  if (is_ui_action(c.action)) {
+    ui_action(c.action, s, now_s);
+    return;
+  }
+  if (!guarded(c.action, key.chord, s, now_s)) return;
+  switch (c.action) {
+    case ActionId::ServoReboot:
+    case ActionId::ServoPing:
+    case ActionId::ServoLed:
+    case ActionId::ServoTorque:
+    case ActionId::ServoInspect:
+      if (c.servo_id < 0) c.servo_id = selected_servo_id();
+      if (c.servo_id < 0) {
+        notice("no servo selected", now_s, kNoticeS);
+        return;
+      }
+      break;
+    default:
+      break;
+  }
+  if (b.mode == BindingMode::Hold && key.key != 0) held_[key.key] = &b;
+  submit(c);
+}
+
+bool KeyHandler::guarded(ActionId a, const std::string& chord, const LoopSnapshot& s,
+                         double now_s) {
+  const char* question = nullptr;
+  if ((a == ActionId::MotionDisarm || a == ActionId::MotionHome) && moving(s)) {
+    question = a == ActionId::MotionDisarm ? "disarm" : "home";
+  } else if (a == ActionId::AppQuit && s.torque_on) {
+    question = "quit";
+  } else {
+    return true;
+  }
+  if (guard_.press(static_cast<int>(a), now_s)) {
+    clear_question();
+    return true;
+  }
+  const std::string why = a == ActionId::AppQuit ? "armed" : "gait running";
+  notice(why + ": press " + chord + " again within 1 s to " + question, now_s, guard_.window_s());
+  notice_is_question_ = true;
+  return false;
+}
+
+void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
+  const std::vector<std::string>* paths =
+      s.gait < info_.param_paths.size() ? &info_.param_paths[s.gait] : nullptr;
+  const std::size_t count = paths != nullptr ? paths->size() : 0;
+  switch (id) {
+    case ActionId::UiHelp:
+      ui_.overlay = ui_.overlay == Overlay::Help ? Overlay::None : Overlay::Help;
+      break;
+    case ActionId::UiGaitPicker:
+      ui_.overlay = Overlay::GaitPicker;
+      ui_.picker_cursor = s.gait;
+      break;
+    case ActionId::UiParamNext:
+      if (count > 0) ui_.param_cursor = (ui_.param_cursor + 1) % count;
+      break;
+    case ActionId::UiParamPrev:
+      if (count > 0) ui_.param_cursor = (ui_.param_cursor + count - 1) % count;
+      break;
+    case ActionId::UiParamIncrease:
+    case ActionId::UiParamDecrease:
+      if (ui_.param_cursor < count) {
+        submit(action(
+            id == ActionId::UiParamIncrease ? ActionId::GaitIncrease : ActionId::GaitDecrease,
+            (*paths)[ui_.param_cursor]));
+      }
+      break;
+    case ActionId::UiScrollUp:
+      ui_.table_scroll = ui_.table_scroll > 4 ? ui_.table_scroll - 4 : 0;
+      break;
+    case ActionId::UiScrollDown: {
+      const std::size_t modules = s.goal_deg.size();
+      ui_.table_scroll = std::min(ui_.table_scroll + 4, modules > 0 ? modules - 1 : 0);
+      break;
+    }
+    case ActionId::UiServoPrev:
+      move_servo_cursor(-1, now_s);
+      break;
+    case ActionId::UiServoNext:
+      move_servo_cursor(+1, now_s);
+      break;
+    case ActionId::UiServoDetail:
+      if (ui_.overlay == Overlay::ServoDetail) {
+        ui_.overlay = Overlay::None;
+      } else {
+        ui_.overlay = Overlay::ServoDetail;
+        inspect(now_s);
+      }
+      break;
+    case ActionId::UiLog:
+      if (ui_.overlay == Overlay::Log) {
+        ui_.overlay = Overlay::None;
+      } else {
+        ui_.overlay = Overlay::Log;
+        ui_.log_scroll = 0;
+        ui_.findings_acknowledged = true;  // the operator has seen the whole log
+      }
+      break;
+    case ActionId::UiMark: {
+      ui_.prompt_active = true;
+      ui_.prompt_text.clear();
+      // The stop key still stops while typing: a printable one cannot be typed, and says so.
+      const std::string stop = keymap_.chord_for(ActionId::MotionEstop);
+      const bool printable_stop = stop == "space" || stop.size() == 1;
+      ui_.prompt_label = printable_stop ? "mark (" + stop + " = STOP): " : "mark: ";
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+void KeyHandler::help_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
+                          double now_s) {
+  ui_.overlay = Overlay::None;
+  if (b == nullptr) return;
+  const ActionId a = b->command.action;
+  if (acts_everywhere(a) || opens_a_view(a)) act(*b, key, s, now_s);
+}
+
+void KeyHandler::picker_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
+                            double now_s) {
+  const std::size_t count = info_.gaits.size();
+  if (key.chord == "enter") {
+    choose_picked();
+    ui_.overlay = Overlay::None;
+    return;
+  }
+  if (key.chord == "esc" && (b == nullptr || b->command.action == ActionId::UiGaitPicker)) {
+    ui_.overlay = Overlay::None;
+    return;
+  }
+  if (b == nullptr) return;
+  switch (b->command.action) {
+    case ActionId::UiParamNext:
+    case ActionId::GaitNext:
+      ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + 1) % count;
+      return;
+    case ActionId::UiParamPrev:
+    case ActionId::GaitPrev:
+      ui_.picker_cursor = count == 0 ? 0 : (ui_.picker_cursor + count - 1) % count;
+      return;
+    case ActionId::UiGaitPicker:
+      ui_.overlay = Overlay::None;
+      return;
+    case ActionId::MotionStart:
+      // The picker only selects: starting is a separate, deliberate press.
+      choose_picked();
+      ui_.overlay = Overlay::None;
+      return;
+    default:
+      if (acts_everywhere(b->command.action)) act(*b, key, s, now_s);
+      return;
+  }
+}
+
+void KeyHandler::log_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
+                         double now_s) {
+  const std::size_t page = static_cast<std::size_t>(std::max(1, screen_rows_ - 4));
+  const std::size_t most = log_.size() > 0 ? log_.size() - 1 : 0;
+  // The keymap's own cursor and scroll keys scroll too (j/k and ctrl+u/ctrl+d in vim's).
+  std::string k = key.chord;
+  if (b != nullptr) {
+    switch (b->command.action) {
+      case ActionId::UiParamPrev:
+        k = "up";
+        break;
+      case ActionId::UiParamNext:
+        k = "down";
+        break;
+      case ActionId::UiScrollUp:
+        k = "pgup";
+        break;
+      case ActionId::UiScrollDown:
+        k = "pgdn";
+        break;
+      default:
+        break;
+    }
+  }
+  if (k == "up") {
+    ui_.log_scroll = std::min(most, ui_.log_scroll + 1);
+  } else if (k == "down") {
+    ui_.log_scroll = ui_.log_scroll > 0 ? ui_.log_scroll - 1 : 0;
+  } else if (k == "pgup") {
+    ui_.log_scroll = std::min(most, ui_.log_scroll + page);
+  } else if (k == "pgdn") {
+    ui_.log_scroll = ui_.log_scroll > page ? ui_.log_scroll - page : 0;
+  } else if (k == "home") {
+    ui_.log_scroll = most;
+  } else if (k == "end") {
+    ui_.log_scroll = 0;
+  } else if (k == "f") {
+    ui_.log_filter = next_filter(ui_.log_filter);
+    ui_.log_scroll = 0;
+  } else if (k == "esc" || k == "enter") {
+    ui_.overlay = Overlay::None;
+  } else if (b != nullptr) {
+    const ActionId a = b->command.action;
+    if (a == ActionId::UiLog) {
+      ui_.overlay = Overlay::None;
+    } else if (acts_everywhere(a) || a == ActionId::UiMark || a == ActionId::UiHelp) {
+      act(*b, key, s, now_s);
+    }
+  }
+}
+
+void KeyHandler::detail_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
+                            double now_s) {
+  if (key.chord == "esc" || (key.chord == "enter" && b == nullptr)) {
+    ui_.overlay = Overlay::None;
+    return;
+  }
+  // The detail view is the selected servo's page: every key acts as on the main screen (the
+  // servo keys on the servo shown, the cursor keys move to the next one), ui.servo_detail closes.
+  if (b != nullptr) act(*b, key, s, now_s);
+}
+
+void KeyHandler::prompt_key(const KeyEvent& key) {
+  const std::string& k = key.chord;
+  if (k == "esc") {
+    ui_.prompt_active = false;
+    ui_.prompt_text.clear();
+  } else if (k == "enter") {
+    if (!ui_.prompt_text.empty()) submit(action(ActionId::RecordMark, ui_.prompt_text));
+    ui_.prompt_active = false;
+    ui_.prompt_text.clear();
+  } else if (k == "backspace") {
+    if (!ui_.prompt_text.empty()) ui_.prompt_text.pop_back();
+  } else if (ui_.prompt_text.size() + 1 < Command::kTextCapacity) {
+    // Marks are ASCII: the recording is a CSV read by many tools.
+    if (k == "space") ui_.prompt_text += ' ';
+    if (k.size() == 1) ui_.prompt_text += k;
+  }
+}
+
+void KeyHandler::save_gait(const std::string& chord, const LoopSnapshot& s, double now_s) {
+  constexpr int kSave = static_cast<int>(ActionId::GaitSave);
+  if (!hooks_.save_gait) {
+    notice("saving is not available", now_s, kNoticeS);
+    return;
+  }
+  if (s.gait >= info_.gaits.size()) return;
+  const bool overwrite = guard_.asking(kSave, now_s);
+  clear_question();
+  const std::size_t n = std::min(s.param_count, s.param_value.size());
+  const std::vector<double> values(s.param_value.begin(),
+                                   s.param_value.begin() + static_cast<std::ptrdiff_t>(n));
+  GaitSaveResult r;
+  try {
+    r = hooks_.save_gait(s.gait, values, overwrite);
+  } catch (const std::exception& e) {
+    r.status = GaitSaveResult::Status::Failed;
+    r.message = e.what();
+  }
+  const std::string file = r.path.empty() ? info_.gaits[s.gait]->name + "-tuned.toml"
+                                          : std::filesystem::path(r.path).filename().string();
+  ControlEvent line;
+  line.t_s = s.t_s;
+  line.tick = s.tick;
+  switch (r.status) {
+    case GaitSaveResult::Status::Exists:
+      guard_.ask(kSave, now_s);
+      notice(file + " exists: press " + chord + " again within 1 s to overwrite", now_s,
+             guard_.window_s());
+      notice_is_question_ = true;
+      return;
+    case GaitSaveResult::Status::Saved: {
+      std::string changes;
+      for (const std::string& c : r.changes) changes += (changes.empty() ? "" : ", ") + c;
+      if (changes.empty()) changes = "no changes";
+      // The recording gets the short form (a command's text is short), the log everything.
+      const std::string where = r.path.size() <= 48 ? r.path : file;
+      submit(action(ActionId::RecordMark,
+                    fit_command_text("saved tuned gait to " + where + ": " + changes)));
+      line.kind = EventKind::Action;
+      line.set_text("gait.save: saved tuned gait to " + r.path + ": " + changes +
+                    (r.message.empty() ? "" : " (" + r.message + ")"));
+      log_.add(line);
+      notice("saved " + file, now_s, kNoticeS);
+      return;
+    }
+    case GaitSaveResult::Status::Failed:
+      submit(action(ActionId::RecordMark, fit_command_text("gait.save failed: " + r.message)));
+      line.kind = EventKind::Warning;
+      line.set_text("gait.save failed: " + r.message);
+      log_.add(line);
+      notice("saving failed: see the log", now_s, kNoticeS);
+      return;
+  }
+}
+
+void KeyHandler::move_servo_cursor(int step, double now_s) {
+  const std::size_t modules = info_.robot != nullptr ? info_.robot->module_count() : 0;
+  if (modules == 0) return;
+  if (step < 0 && ui_.servo_cursor > 0) --ui_.servo_cursor;
+  if (step > 0 && ui_.servo_cursor + 1 < modules) ++ui_.servo_cursor;
+  ui_.servo_cursor = std::min(ui_.servo_cursor, modules - 1);
+  // Keep the cursor in the table: above the first row shown scrolls up (the view scrolls down).
+  ui_.table_scroll = std::min(ui_.table_scroll, ui_.servo_cursor);
+  if (ui_.overlay == Overlay::ServoDetail) inspect(now_s);
+}
+
+void KeyHandler::inspect(double now_s) {
+  next_inspect_s_ = now_s + kInspectEveryS;
+  const int id = selected_servo_id();
+  if (id < 0) return;
+  Command c = action(ActionId::ServoInspect);
+  c.servo_id = id;
+  submit(c);
+}
+
+void KeyHandler::choose_picked() {
+  if (ui_.picker_cursor < info_.gaits.size()) {
+    submit(action(ActionId::GaitSelect, info_.gaits[ui_.picker_cursor]->name));
+  }
+}
+
+void KeyHandler::notice(std::string text, double now_s, double for_s) {
+  ui_.notice = std::move(text);
+  notice_until_s_ = now_s + for_s;
+  notice_is_question_ = false;
+}
+
+void KeyHandler::clear_question() {
+  guard_.cancel();
+  if (notice_is_question_) {
+    ui_.notice.clear();
+    notice_is_question_ = false;
+  }
+}
+
+int KeyHandler::selected_servo_id() const {
+  if (info_.robot == nullptr || ui_.servo_cursor >= info_.robot->module_count()) return -1;
+  return info_.robot->modules[ui_.servo_cursor].servo_id;
+}
+
+}  // namespace snake
