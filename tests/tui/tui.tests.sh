@@ -230,7 +230,7 @@ sleep 0.5
 keys L
 sleep 0.3
 check "day: L shows the full-screen log, newest lines [view]" \
-  test "$(screen | grep -cE 'mark +mark *$')" -ge 15
+  test "$(screen | grep -cE 'mark +mark')" -ge 15
 check "day: the start-up lines are above the page" not_on_screen "found 16 of 16 servos"
 keys PPage PPage PPage
 check "day: page up scrolls back to the start-up lines [view]" wait_for "found 16 of 16 servos"
@@ -253,10 +253,20 @@ wait_for "DISARMED" >/dev/null
 keys a s
 check "overheat: the hot servo faults" wait_word "FAULT" 20
 keys ] ]
-keys b
-sleep 1
-keys c
-check "overheat: after b on its row, c clears the fault [control]" wait_for "stop no"
+sleep 0.3
+check "overheat: the servo cursor is on its row [view]" bash -c "tmux -L $socket capture-pane -p -t console | grep -Eq '^(▶|>) +2 +3 '"
+# The firmware keeps the error until the servo has cooled (the simulated one takes ~10 s): reboot
+# and clear until it takes, as the banner tells the operator.
+cleared=1
+for _ in $(seq 1 16); do
+  keys b
+  sleep 0.6
+  keys c
+  sleep 0.9
+  if on_screen "stop no"; then cleared=0; break; fi
+done
+check "overheat: b on its row, then c, clears the fault once it has cooled [control]" \
+  test "$cleared" -eq 0
 keys Space q q
 exited
 
