@@ -265,7 +265,7 @@ for _ in $(seq 1 16); do
   sleep 0.9
   if on_screen "stop no"; then cleared=0; break; fi
 done
-check "overheat: b on its row, then c, clears the fault once it has cooled [control]" \
+check "overheat: b on its row, then c, clears the fault once it has cooled" \
   test "$cleared" -eq 0
 keys Space q q
 exited
