@@ -295,7 +295,7 @@ void KeyHandler::picker_key(const Binding* b, const KeyEvent& key, const LoopSna
     ui_.overlay = Overlay::None;
     return;
   }
-  if (key.chord == "esc" && (b == nullptr || b->command.action == ActionId::UiGaitPicker)) {
+  if (key.chord == "esc") {  // as in every overlay: esc closes, whatever the keymap binds to it
     ui_.overlay = Overlay::None;
     return;
   }
