@@ -29,6 +29,13 @@ snake_add_tests(input LIBS snake_input)
 snake_add_tests(bus LIBS snake_bus snake_sim)
 snake_add_tests(sim LIBS snake_sim)
 snake_add_tests(serial LIBS snake_serial)
+# app: the headless run's ending on simulated servos; the app is an executable, so the sources
+# under test are compiled in.
+snake_add_tests(app LIBS snake_config snake_control snake_sim snake_bus snake_gait snake_model
+                snake_core fmt::fmt)
+target_sources(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app/headless_run.cpp
+                                 ${SNAKE_SOURCE_DIR}/src/app/session.cpp)
+target_include_directories(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app)
 # The real serial path against snake-servo-sim on a pseudo-terminal.
 snake_add_tests(emulator LIBS snake_serial snake_config)
 add_dependencies(emulator_tests snake-servo-sim)

@@ -103,6 +103,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--duration", o.duration_s,
                  "seconds to run headless (default 10; a script runs to its last step)")
       ->check(finite_in(0.0, kMaxDurationS, true));
+  std::string end_text = "hold";
+  CLI::Option* end =
+      cli.add_option("--end", end_text,
+                     "how a headless or scripted run leaves the robot: hold (the gait ramped to "
+                     "rest, torque on, holding the last pose) or disarm (torque off, limp). A run "
+                     "stopped by a signal or latched in a fault keeps the stop policy's result. "
+                     "In the console a script's end changes nothing: the operator stays in charge")
+          ->check(CLI::IsMember({"hold", "disarm"}).description(""))
+          ->type_name("hold|disarm")
+          ->capture_default_str();
   cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
       ->check(finite_in(1.0, 1000.0))
       ->capture_default_str();
@@ -168,6 +178,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   }
   if (o.fast && !o.headless) {
     std::cerr << "snake-console: error: --fast needs --headless (the console keeps real time)\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
+  if (end->count() != 0 && !o.headless) {
+    std::cerr << "snake-console: error: --end needs --headless (in the console the operator "
+                 "ends the run; a script's end changes nothing)\n\n"
               << cli.help();
     return {std::nullopt, 2};
   }

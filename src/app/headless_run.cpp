@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include "session.hpp"
@@ -28,10 +29,37 @@ void print_events(ControlLoop& loop) {
 /// Everything the control thread does, from the first tick to the last.
 struct ControlThreadResult {
   bool interrupted = false;
+  /// Left armed with torque on at the end (--end hold): what turning the Bus Watchdog off gave.
+  std::optional<BusResult> holding;
 };
 
-ControlThreadResult drive(ControlLoop& loop, LoopRunner& runner, double end_s,
-                          const std::atomic<bool>& keep_going) {
+/// The end of a run that was not interrupted: ramp the gait to rest, then hold or disarm.
+/// Runs on the control thread, the only one that talks to the bus.
+void end_run(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, RunEnd end,
+             ControlThreadResult& result) {
+  loop.submit(CommandSource::Script, simple_command(ActionId::MotionStop));
+  const auto limit = static_cast<int>(5.0 * loop.rate_hz());
+  for (int i = 0;
+       i < limit && (loop.state() == MotionState::Running || loop.state() == MotionState::Stopping);
+       ++i) {
+    runner.step();
+  }
+  // A latched stop stays as the stop policy left it (hold or limp), and a robot the script
+  // disarmed stays disarmed.
+  if (loop.state() != MotionState::Armed) return;
+  if (end == RunEnd::Disarm) {
+    loop.submit(CommandSource::Script, simple_command(ActionId::MotionDisarm));
+    runner.step();
+    return;
+  }
+  // Holding: the servos keep their last goal with torque on after we stop sending. The Bus
+  // Watchdog, set while armed, would stop them once the bus goes quiet; off, they hold until
+  // someone disarms them (or power goes).
+  result.holding = bus.set_bus_watchdog(0.0);
+}
+
+ControlThreadResult drive(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, double end_s,
+                          RunEnd end, const std::atomic<bool>& keep_going) {
   ControlThreadResult result;
   // The run's length is time on its clock, not a count of ticks: a run asked for more than the
   // bus can carry still lasts as long as asked, its late ticks counted as overruns.
@@ -49,19 +77,21 @@ ControlThreadResult drive(ControlLoop& loop, LoopRunner& runner, double end_s,
     runner.step();
     return result;
   }
-  // The end of the run: ramp the gait to rest, then disarm.
-  loop.submit(CommandSource::Script, simple_command(ActionId::MotionStop));
-  const auto limit = static_cast<int>(5.0 * loop.rate_hz());
-  for (int i = 0;
-       i < limit && (loop.state() == MotionState::Running || loop.state() == MotionState::Stopping);
-       ++i) {
-    runner.step();
-  }
-  if (loop.state() != MotionState::Fault && loop.state() != MotionState::EStop) {
-    loop.submit(CommandSource::Script, simple_command(ActionId::MotionDisarm));
-    runner.step();
-  }
+  end_run(loop, runner, bus, end, result);
   return result;
+}
+
+/// What the summary line says about a robot left holding.
+std::string holding_text(const std::optional<BusResult>& holding) {
+  if (!holding) return "";
+  std::string text =
+      "; left holding: torque on, the last pose, until disarmed (motion.disarm in the console; "
+      "the next run's start-up also turns torque off; --end disarm ends runs limp)";
+  if (!holding->ok()) {
+    text += "; the Bus Watchdog could not be turned off (" + holding->message +
+            "): the servos stop when it trips, torque on";
+  }
+  return text;
 }
 
 }  // namespace
@@ -107,7 +137,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   std::atomic<bool> finished{false};
   ControlThreadResult result;
   std::thread control([&] {
-    result = drive(loop, runner, end_s, keep_going);
+    result = drive(loop, runner, bus, end_s, config.end, keep_going);
     finished.store(true, std::memory_order_release);
   });
   while (!finished.load(std::memory_order_acquire)) {
@@ -130,13 +160,13 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   const std::uint64_t lost = recorder->dropped();
   const std::uint64_t overruns = loop.overruns();
 
-  fmt::print(stderr, "{} ticks at {:g} Hz on {}; ended {}{}{}{}{}{}\n", loop.ticks(),
+  fmt::print(stderr, "{} ticks at {:g} Hz on {}; ended {}{}{}{}{}{}{}\n", loop.ticks(),
              config.loop.rate_hz, bus.describe(), motion_state_name(final_state),
              reason.empty() ? "" : fmt::format(" ({})", reason),
              result.interrupted ? " after a signal" : "",
              overruns ? fmt::format("; {} late ticks (overruns)", overruns) : "",
              config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "",
-             lost ? fmt::format("; {} TICKS LOST", lost) : "");
+             lost ? fmt::format("; {} TICKS LOST", lost) : "", holding_text(result.holding));
   if (recorder->failed()) {
     fmt::print(stderr, "snake-console: error: the recording failed: {}\n", recorder->error());
     return 1;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "options.hpp"
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/gait/gait_spec.hpp"
@@ -24,15 +25,20 @@ struct HeadlessRunConfig {
   std::optional<std::string> gait;
   std::vector<TimedCommand> script;
   std::vector<std::string> warnings;  ///< start-up findings for the log
+  /// How the run leaves the robot when it ends by itself (its duration or its script is over).
+  RunEnd end = RunEnd::Hold;
 };
 
 /// Exit status of a run that ended latched in Fault or EStop (the run itself worked).
 inline constexpr int kEndedInFault = 3;
 
 /// Runs the control loop with no terminal UI: the start-up self-test, then a script (or, with a
-/// gait and no script: arm, start, and at the end of the duration stop and disarm), one tick per
-/// control period, every tick recorded. Ends early, with a stop frame, when `keep_going` turns
-/// false (a signal). Returns the exit status.
+/// gait and no script: arm and start), one tick per control period, every tick recorded. At the
+/// end (of the duration, of the script, or app.quit) the gait ramps to rest (motion.stop); then
+/// per `config.end` the robot is left holding its last pose with torque on and the servos' Bus
+/// Watchdog turned off, so that they keep holding once our frames stop, or it is disarmed. A run
+/// that ended latched (Fault, EStop) is left as the stop policy made it. Ends early, with a stop
+/// frame per the stop policy, when `keep_going` turns false (a signal). Returns the exit status.
 int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                  const HeadlessRunConfig& config, const std::atomic<bool>& keep_going);
 

@@ -228,6 +228,7 @@ int run(const app::Options& o) {
   install_signal_handlers();
   if (o.headless) {
     config.duration_s = o.duration_s;
+    config.end = o.end;
     if (!o.script && !config.duration_s) config.duration_s = 10.0;
     return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
   }

@@ -8,6 +8,13 @@
 
 namespace snake::app {
 
+/// How a headless or scripted run leaves the robot when it ends by itself (not after a signal
+/// or latched in a fault, which keep the stop policy's result).
+enum class RunEnd {
+  Hold,    ///< the gait ramped to rest, torque on with the last pose, Bus Watchdog off
+  Disarm,  ///< torque off: the robot goes limp
+};
+
 /// Everything the command line can say. Names mirror the flags.
 struct Options {
   std::string robot = "robots/snake16.toml";
@@ -16,6 +23,7 @@ struct Options {
   std::vector<std::string> set;  ///< AXIS.KEY=VALUE
   bool headless = false;
   std::optional<double> duration_s;
+  RunEnd end = RunEnd::Hold;
   double rate_hz = 100.0;
   double stale_timeout_ms = 100.0;  ///< feedback older than this, with torque on, is a fault
   double input_lease_ms = 300.0;    ///< held motion stops this long after the last repeat

@@ -138,9 +138,40 @@ for column in desired_deg goal_deg present_deg current_ma temperature_c error st
 done
 check "the header ends with the events" test "${header##*,}" = "events"
 check "tick 999 is at 9.99 s and running" contains "$(sed -n 1001p out.csv)" "9.990000,999,running,sidewinding"
-check "the run ends disarmed" contains "$(tail -n 1 out.csv)" ",disarmed,"
+check "the run ends armed: holding, torque on" contains "$(tail -n 1 out.csv)" ",armed,"
 check "operator actions are in the events column" contains "$(cat out.csv)" "action: armed"
 check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
+
+# The end of a run (--end): by default the robot is left holding its last pose with torque on (a
+# robot wrapped around a pole must not drop because a run ended), and the summary says so and how
+# to release it; --end disarm ends limp, as runs used to.
+summary="$(tail -n 1 "$work/err")"
+check "the summary says the robot is left holding with torque on" contains "$summary" \
+  "left holding: torque on"
+check "the summary says how to release it" contains "$summary" "--end disarm"
+run --headless --gait sidewinding --duration 1 --record limp.csv --fast --end disarm
+check "--end disarm exits 0" test "$status" -eq 0
+check "--end disarm ends disarmed" contains "$(tail -n 1 limp.csv)" ",disarmed,"
+check "--end disarm does not claim to hold" test "$(contains "$err" "left holding"; echo $?)" -ne 0
+check "--end disarm says it ended disarmed" contains "$(tail -n 1 "$work/err")" "ended disarmed"
+run --headless --gait sidewinding --duration 1 --record hold.csv --fast --end hold
+check "--end hold ends armed" contains "$(tail -n 1 hold.csv)" ",armed,"
+check "--end hold records the same run as the default" cmp -s <(head -n 101 hold.csv) \
+  <(head -n 101 limp.csv)
+run --headless --script "$src/tests/data/sidewinding_script.toml" --record script.csv --fast
+check "a script that ends with motion.stop exits 0" test "$status" -eq 0
+check "a script's end leaves the robot holding" contains "$(tail -n 1 script.csv)" ",armed,"
+check "a script's end says it holds" contains "$err" "left holding: torque on"
+for bad in "--end limp" "--end" "--end HOLD,disarm"; do
+  # shellcheck disable=SC2086
+  run --headless --gait sidewinding --duration 0.1 --fast $bad
+  check "'$bad' exits 2" test "$status" -eq 2
+  check "'$bad' names the flag" contains "$err" "--end"
+  check "'$bad' prints usage" contains "$err" "Usage:"
+done
+run --end disarm --gait sidewinding
+check "--end without --headless is refused: the operator ends a console run" test "$status" -eq 2
+check "--end without --headless says why" contains "$err" "--end needs --headless"
 
 # A gait of 58 parameters (ten extra sine components) in the library: every run still works, and
 # its own recording holds every parameter (the recorder used to refuse more than 48, failing every
