@@ -151,14 +151,18 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(0, 252));
   cli.add_option("--script", o.script,
-                 "play timed operator actions from this TOML file (schema = 1, [[step]] tables)");
+                 "play timed operator actions from this TOML file (schema = 1, [[step]] tables); "
+                 "headless, the run ends with the script, per --end; in the console a script's "
+                 "end changes nothing");
   cli.add_option("--keymap", o.keymap, "key bindings of the console (TOML)")->capture_default_str();
   cli.add_flag("--list-actions", o.list_actions,
                "list the operator actions (keymaps, scripts) and exit");
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
   cli.add_option("--describe-gait", o.describe_gait,
                  "print a gait's parameters, ranges and pre-flight check, and exit");
-  cli.add_option("--check", o.check, "validate gait or robot files, print diagnostics, and exit")
+  cli.add_option("--check", o.check,
+                 "validate robot, gait, keymap or script files, print diagnostics, and exit; "
+                 "scripts and keymaps are checked against --gaits, --robot and --gait")
       ->type_name("FILE...");
 
   try {

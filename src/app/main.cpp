@@ -59,16 +59,16 @@ void print_action_list() {
     fmt::print("{:<{}}  {}\n", a.usage, width, a.description);
 }
 
-/// Loads --script and checks what the loader cannot: gait names and parameter paths.
+/// Loads --script and checks what the loader cannot: gait names, parameter paths and servo ids.
 std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
-                                                     const GaitLibrary& gaits) {
+                                                     const RunTarget& target) {
   Loaded<Script> script = load_script_file(path);
   Diagnostics problems = script.diagnostics;
   std::vector<TimedCommand> steps;
   if (script.value) {
-    // Every gait, parameter and value the script names must exist in this library and be in
+    // Every gait, parameter, value and servo the script names must exist in this run and be in
     // range, reported at its line:col, before anything moves.
-    const Diagnostics against = check_script_against(*script.value, gaits, path);
+    const Diagnostics against = check_script_against(*script.value, target, path);
     problems.insert(problems.end(), against.begin(), against.end());
     for (const Script::Step& step : script.value->steps) steps.push_back({step.at_s, step.command});
   }
@@ -79,6 +79,12 @@ std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
   return steps;
 }
 constexpr const char* kDemoGait = "sidewinding";
+
+void print_unknown_gait(const std::string& name, const GaitLibrary& gaits) {
+  fmt::print(stderr, "snake-console: error: no gait named '{}'; known gaits:", name);
+  for (const std::string& n : gaits.names()) fmt::print(stderr, " {}", n);
+  fmt::print(stderr, "\n");
+}
 
 /// Applies one `--set AXIS.KEY=VALUE`; prints why and returns false when it cannot.
 bool apply_set(GaitSpec& gait, const std::string& assignment) {
@@ -140,9 +146,16 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
 
 int run(const app::Options& o) {
   if (!o.check.empty()) {
-    // Scripts are checked against the gait library they would run with.
+    // Scripts and keymaps are checked against the run they would drive: the gait folder, the
+    // robot and the first gait this command line gives.
     const Loaded<GaitLibrary> library = load_gait_dir(app::locate(o.gaits));
-    return app::check_files(o.check, library.value ? &*library.value : nullptr);
+    const Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
+    if (o.gait && library.value && library.value->find(*o.gait) == nullptr) {
+      print_unknown_gait(*o.gait, *library.value);
+      return kUsageError;
+    }
+    return app::check_files(o.check, {library.value ? &*library.value : nullptr,
+                                      robot.value ? &*robot.value : nullptr, o.gait.value_or("")});
   }
   if (o.list_actions) {
     print_action_list();
@@ -168,9 +181,7 @@ int run(const app::Options& o) {
   const std::string gait_name = o.describe_gait.value_or(o.gait.value_or(kDemoGait));
   const GaitSpec* found = gaits.value->find(gait_name);
   if (found == nullptr) {
-    fmt::print(stderr, "snake-console: error: no gait named '{}'; known gaits:", gait_name);
-    for (const std::string& n : gaits.value->names()) fmt::print(stderr, " {}", n);
-    fmt::print(stderr, "\n");
+    print_unknown_gait(gait_name, *gaits.value);
     return kUsageError;
   }
   // --set edits the selected gait where the loop will find it.
@@ -185,7 +196,8 @@ int run(const app::Options& o) {
   }
   std::vector<TimedCommand> script;
   if (o.script) {
-    auto loaded = load_script(app::locate(*o.script), *gaits.value);
+    auto loaded =
+        load_script(app::locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")});
     if (!loaded) return kUsageError;
     script = std::move(*loaded);
   }

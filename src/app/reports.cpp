@@ -56,16 +56,27 @@ void print_gait_description(GaitSpec gait, const RobotModel& robot) {
   fmt::print("  result: {}\n", report.ok() ? "ok" : "check the warnings above");
 }
 
-int check_files(const std::vector<std::string>& paths, const GaitLibrary* gaits) {
+int check_files(const std::vector<std::string>& paths, const RunTarget& target) {
   int status = 0;
+  bool unchecked = false;
   for (const std::string& path : paths) {
-    const FileCheck result = check_file(path, gaits);
+    const FileCheck result = check_file(path, target);
+    if (result.kind == FileKind::Script || result.kind == FileKind::Keymap) {
+      unchecked = unchecked || target.gaits == nullptr || target.robot == nullptr;
+    }
     if (result.diagnostics.empty()) {
       fmt::print("{}: ok ({})\n", path, file_kind_name(result.kind));
     } else {
       print_diagnostics(result.diagnostics);
       status = 2;
     }
+  }
+  if (unchecked) {
+    // Say so rather than call a script fine that names gaits or servos nothing could check.
+    fmt::print(stderr,
+               "snake-console: note: {} did not load, so scripts and keymaps were not checked "
+               "against it (--check it to see why)\n",
+               target.gaits == nullptr ? "the gait folder (--gaits)" : "the robot (--robot)");
   }
   return status;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "snake/config/gait_loader.hpp"
+#include "snake/config/script_loader.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake::app {
@@ -15,8 +16,9 @@ void print_gait_list(const GaitLibrary& library);
 /// `--describe-gait`: description, parameters with ranges, and the pre-flight check on `robot`.
 void print_gait_description(GaitSpec gait, const RobotModel& robot);
 
-/// `--check FILE...`: diagnostics for each file; returns 0 when all are clean, else 2.
-int check_files(const std::vector<std::string>& paths, const GaitLibrary* gaits = nullptr);
+/// `--check FILE...`: diagnostics for each file, scripts and keymaps checked against `target`
+/// (the run they would drive); returns 0 when all are clean, else 2.
+int check_files(const std::vector<std::string>& paths, const RunTarget& target);
 
 /// Prints diagnostics to stderr, one per line.
 void print_diagnostics(const Diagnostics& diags);

@@ -1,7 +1,13 @@
-// --check: tells a file's kind from its content and validates it with its loader.
+// --check: tells a file's kind from its content, validates it with its loader and, for scripts
+// and keymaps, against the run they would drive.
 
 #include "snake/config/file_check.hpp"
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "run_checks.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
@@ -9,6 +15,73 @@
 #include "toml_reader.hpp"
 
 namespace snake {
+namespace {
+
+/// A keymap's bindings against the run: a key acts on whatever gait is selected when it is
+/// pressed, so gait.select must name a gait of the library, a parameter must be one that some
+/// gait has and a gait.set value must lie within the widest range a gait gives it; a servo id
+/// must be the robot's (a servo action without one acts on the console's selected servo).
+/// `doc` is the keymap's TOML, whose [[bind]] tables the bindings follow one to one.
+Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
+                                 const RunTarget& target, const std::string& path) {
+  Diagnostics out;
+  const toml::array* binds = doc["bind"].as_array();
+  if (binds == nullptr || binds->size() != keymap.bindings.size()) return out;
+
+  std::vector<config::ParamFact> widest;
+  std::vector<std::string> paths;
+  if (target.gaits != nullptr) {
+    for (const GaitSpec& g : target.gaits->gaits) {
+      for (const config::ParamFact& p : config::param_facts(g)) {
+        auto it = std::find_if(widest.begin(), widest.end(),
+                               [&](const config::ParamFact& k) { return k.path == p.path; });
+        if (it == widest.end()) {
+          widest.push_back(p);
+          paths.push_back(p.path);
+        } else {
+          it->range.min = std::min(it->range.min, p.range.min);
+          it->range.max = std::max(it->range.max, p.range.max);
+        }
+      }
+    }
+  }
+
+  for (std::size_t i = 0; i < keymap.bindings.size(); ++i) {
+    const Command& c = keymap.bindings[i].command;
+    const toml::table* t = (*binds)[i].as_table();
+    if (t == nullptr) continue;
+    // At the arguments, as the loader reports them (at the action when there are none).
+    const toml::node* at = t->get("args") != nullptr ? t->get("args") : t->get("action");
+    const config::Position pos = at != nullptr ? config::position_of(*at) : config::Position{};
+    auto problem = [&](std::string message) {
+      out.push_back({path, pos.line, pos.column, std::move(message)});
+    };
+    if (auto servo = config::servo_problem(c, target.robot, false)) problem(*servo);
+    if (target.gaits == nullptr) continue;
+    const std::string text(c.text_view());
+    if (c.action == ActionId::GaitSelect && target.gaits->find(text) == nullptr) {
+      problem("no gait named '" + text + "' in the gait folder" +
+              config::suggestion(text, target.gaits->names()));
+    }
+    if (c.action != ActionId::GaitSet && c.action != ActionId::GaitIncrease &&
+        c.action != ActionId::GaitDecrease) {
+      continue;
+    }
+    const auto known = std::find_if(widest.begin(), widest.end(),
+                                    [&](const config::ParamFact& k) { return k.path == text; });
+    if (known == widest.end()) {
+      problem("no gait has a parameter '" + text + "'" + config::suggestion(text, paths));
+    } else if (c.action == ActionId::GaitSet &&
+               !(c.value >= known->range.min && c.value <= known->range.max)) {
+      problem("'gait.set " + text + "' value " + config::format_number(c.value) + " is outside [" +
+              config::format_number(known->range.min) + ", " +
+              config::format_number(known->range.max) + "], the widest range a gait gives it");
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 const char* file_kind_name(FileKind kind) {
   switch (kind) {
@@ -26,7 +99,7 @@ const char* file_kind_name(FileKind kind) {
   return "unknown";
 }
 
-FileCheck check_file(const std::string& path, const GaitLibrary* gaits) {
+FileCheck check_file(const std::string& path, const RunTarget& target) {
   FileCheck out;
   auto text = config::read_text_file(path, out.diagnostics);
   if (!text) return out;
@@ -42,12 +115,18 @@ FileCheck check_file(const std::string& path, const GaitLibrary* gaits) {
     out.kind = FileKind::Script;
     const Loaded<Script> script = load_script_text(*text, path);
     out.diagnostics = script.diagnostics;
-    if (script.value && gaits != nullptr) {
-      out.diagnostics = check_script_against(*script.value, *gaits, path);
+    if (script.value) {
+      const Diagnostics against = check_script_against(*script.value, target, path);
+      out.diagnostics.insert(out.diagnostics.end(), against.begin(), against.end());
     }
   } else if (doc->contains("bind")) {
     out.kind = FileKind::Keymap;
-    out.diagnostics = load_keymap_text(*text, path).diagnostics;
+    const Loaded<Keymap> keymap = load_keymap_text(*text, path);
+    out.diagnostics = keymap.diagnostics;
+    if (keymap.value) {
+      const Diagnostics against = check_keymap_against(*keymap.value, *doc, target, path);
+      out.diagnostics.insert(out.diagnostics.end(), against.begin(), against.end());
+    }
   } else {
     out.diagnostics.push_back({path, 1, 1,
                                "cannot tell what kind of file this is: a robot profile has "

@@ -1,12 +1,15 @@
-// Scripts: loads timed operator actions strictly, and checks them against a gait library.
+// Scripts: loads timed operator actions strictly, and checks them against the run they drive.
 
 #include "snake/config/script_loader.hpp"
 
 #include <algorithm>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "command_reader.hpp"
+#include "run_checks.hpp"
 #include "snake/core/did_you_mean.hpp"
 #include "snake/gait/gait_params.hpp"
 #include "toml_reader.hpp"
@@ -15,6 +18,8 @@ namespace snake {
 namespace {
 
 using config::TableReader;
+
+constexpr std::string_view kGaitSave = "gait.save";
 
 // Far beyond any run, so that only NaN and infinities fail the number check; negative times get
 // their own message.
@@ -56,6 +61,21 @@ class ScriptReader {
     }
     step.at_s = at.value_or(0.0);
 
+    // An action only the console can do is refused by name, before it is read: gait.save has
+    // a message of its own even where this build's action table lacks it.
+    const toml::node* action = t.get("action");
+    const std::optional<std::string> name =
+        action != nullptr ? action->value_exact<std::string>() : std::nullopt;
+    if (name && console_only_action(*name)) {
+      r.error_at(*action, "'" + *name + "' is the console's own action: a script cannot use it (" +
+                              (*name == kGaitSave ? "save a tuned gait from the console"
+                                                  : "it changes only what the screen shows") +
+                              ")");
+      r.allow("action");
+      r.allow("args");
+      r.finish();
+      return;
+    }
     const std::optional<config::CommandRead> command = config::read_command(r);
     r.finish();
     if (!command) return;
@@ -77,59 +97,178 @@ double Script::end_s() const {
   return steps.empty() ? 0.0 : steps.back().at_s;
 }
 
-Diagnostics check_script_against(const Script& script, const GaitLibrary& gaits,
-                                 const std::string& path) {
-  // Every parameter path of the library with the widest range any gait gives it.
-  struct Known {
-    std::string path;
-    double min;
-    double max;
-  };
-  std::vector<Known> params;
-  for (GaitSpec gait : gaits.gaits) {
-    for (const ParamRef& p : gait_params(gait)) {
-      auto it = std::find_if(params.begin(), params.end(),
-                             [&](const Known& k) { return k.path == p.path; });
-      if (it == params.end()) {
-        params.push_back({p.path, p.range.min, p.range.max});
-      } else {
-        it->min = std::min(it->min, p.range.min);
-        it->max = std::max(it->max, p.range.max);
-      }
-    }
-  }
-  std::vector<std::string> param_paths;
-  for (const Known& k : params) param_paths.push_back(k.path);
-  const std::vector<std::string> gait_names = gaits.names();
+bool console_only_action(std::string_view action) {
+  if (action == kGaitSave) return true;
+  const std::optional<ActionId> id = find_action(action);
+  return id && is_ui_action(*id);
+}
 
+namespace config {
+
+std::vector<ParamFact> param_facts(const GaitSpec& gait) {
+  // gait_params() hands out pointers into the spec it is given, so it gets a copy.
+  GaitSpec copy = gait;
+  std::vector<ParamFact> out;
+  for (const ParamRef& p : gait_params(copy)) out.push_back({p.path, p.range});
+  return out;
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::optional<std::string> s = did_you_mean(word, candidates);
+  return s ? " (did you mean '" + *s + "'?)" : std::string();
+}
+
+namespace {
+
+/// "1-16", "1-4, 7, 9-10": a robot's ids, ascending, runs joined.
+std::string id_ranges(const RobotModel& robot) {
+  std::vector<int> ids;
+  for (const ModuleSpec& m : robot.modules) ids.push_back(m.servo_id);
+  std::sort(ids.begin(), ids.end());
+  std::string out;
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += std::to_string(ids[i]);
+    if (j > i) out.append(1, '-').append(std::to_string(ids[j]));
+    i = j + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> servo_problem(const Command& command, const RobotModel* robot,
+                                         bool need_id) {
+  const ActionInfo& info = action_info(command.action);
+  if (!info.name.starts_with("servo.")) return std::nullopt;
+  const std::string name(info.name);
+  if (command.servo_id < 0) {
+    if (!need_id) return std::nullopt;
+    return "'" + name + "' needs a servo ID in a script (only the console has a selected servo)";
+  }
+  if (robot == nullptr) return std::nullopt;
+  for (const ModuleSpec& m : robot->modules) {
+    if (m.servo_id == command.servo_id) return std::nullopt;
+  }
+  const std::string id = std::to_string(command.servo_id);
+  return "'" + name + " " + id + "': robot '" + robot->name + "' has no servo with id " + id +
+         " (its ids: " + id_ranges(*robot) + ")";
+}
+
+}  // namespace config
+
+namespace {
+
+/// The gait in effect while a script's steps are checked, and how it came to be.
+struct GaitInEffect {
+  std::optional<std::size_t> index;  ///< none: unknown (a gait.select that named no gait)
+  std::string how;                   ///< "selected at line 7", "selected by --gait"
+};
+
+/// The gait a run starts with. ControlCore picks the same: 'sidewinding' when the library has
+/// it, else the first.
+GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted, Diagnostics& out,
+                        const std::string& path) {
+  const auto index_of = [&](std::string_view name) -> std::optional<std::size_t> {
+    const GaitSpec* g = gaits.find(name);
+    if (g == nullptr) return std::nullopt;
+    return static_cast<std::size_t>(g - gaits.gaits.data());
+  };
+  if (!wanted.empty()) {
+    const std::optional<std::size_t> i = index_of(wanted);
+    if (!i) {
+      out.push_back({path, 0, 0,
+                     "the run's first gait '" + wanted + "' (--gait) is not in the gait folder" +
+                         config::suggestion(wanted, gaits.names())});
+    }
+    return {i, "selected by --gait"};
+  }
+  if (gaits.gaits.empty()) return {std::nullopt, ""};
+  return {index_of("sidewinding").value_or(0), "the run's first gait"};
+}
+
+}  // namespace
+
+Diagnostics check_script_against(const Script& script, const RunTarget& target,
+                                 const std::string& path) {
   Diagnostics out;
+  auto problem = [&](const Script::Step& step, std::string message) {
+    out.push_back({path, step.line, step.column, std::move(message)});
+  };
+  std::vector<std::vector<config::ParamFact>> params;
+  GaitInEffect gait;
+  if (target.gaits != nullptr) {
+    for (const GaitSpec& g : target.gaits->gaits) params.push_back(config::param_facts(g));
+    gait = first_gait(*target.gaits, target.first_gait, out, path);
+  }
+
   for (const Script::Step& step : script.steps) {
     const Command& c = step.command;
+    if (auto servo = config::servo_problem(c, target.robot, true)) problem(step, *servo);
+    if (target.gaits == nullptr) continue;
+    const GaitLibrary& gaits = *target.gaits;
     const std::string text(c.text_view());
-    auto problem = [&](std::string message, const std::vector<std::string>& candidates) {
-      if (auto s = did_you_mean(text, candidates)) message += " (did you mean '" + *s + "'?)";
-      out.push_back({path, step.line, step.column, std::move(message)});
-    };
-    if (c.action == ActionId::GaitSelect && gaits.find(text) == nullptr) {
-      problem("no gait named '" + text + "'", gait_names);
+    const std::string line = std::to_string(step.line);
+    switch (c.action) {
+      case ActionId::GaitSelect:
+        if (const GaitSpec* g = gaits.find(text)) {
+          gait = {static_cast<std::size_t>(g - gaits.gaits.data()), "selected at line " + line};
+        } else {
+          problem(step, "no gait named '" + text + "'" + config::suggestion(text, gaits.names()));
+          gait = {};
+        }
+        continue;
+      case ActionId::GaitNext:
+      case ActionId::GaitPrev:
+        if (gait.index) {
+          const std::size_t n = gaits.gaits.size();
+          const bool next = c.action == ActionId::GaitNext;
+          gait = {
+              next ? (*gait.index + 1) % n : (*gait.index + n - 1) % n,
+              std::string("reached by ") + (next ? "gait.next" : "gait.prev") + " at line " + line};
+        }
+        continue;
+      case ActionId::GaitSet:
+      case ActionId::GaitIncrease:
+      case ActionId::GaitDecrease:
+        break;
+      default:
+        continue;
     }
-    if (c.action != ActionId::GaitSet && c.action != ActionId::GaitIncrease &&
-        c.action != ActionId::GaitDecrease) {
-      continue;
-    }
-    const auto known =
-        std::find_if(params.begin(), params.end(), [&](const Known& k) { return k.path == text; });
-    if (known == params.end()) {
-      problem("no gait has a parameter '" + text + "'", param_paths);
+    if (!gait.index) continue;
+    const GaitSpec& spec = gaits.gaits[*gait.index];
+    const std::vector<config::ParamFact>& own = params[*gait.index];
+    const std::string gait_text = "gait '" + spec.name + "' (" + gait.how + ")";
+    const auto known = std::find_if(own.begin(), own.end(),
+                                    [&](const config::ParamFact& p) { return p.path == text; });
+    if (known == own.end()) {
+      std::string message = gait_text + " has no parameter '" + text + "'";
+      // Another gait that has it is the likelier mistake than a typo: the script forgot to
+      // select it.
+      std::optional<std::string> owner;
+      for (std::size_t g = 0; g < params.size() && !owner; ++g) {
+        for (const config::ParamFact& p : params[g]) {
+          if (p.path == text) owner = gaits.gaits[g].name;
+        }
+      }
+      if (owner) {
+        message += " (gait '" + *owner + "' has it: select it first)";
+      } else {
+        std::vector<std::string> paths;
+        for (const config::ParamFact& p : own) paths.push_back(p.path);
+        message += config::suggestion(text, paths);
+      }
+      problem(step, std::move(message));
       continue;
     }
     // NaN fails both comparisons, so it is refused here too (the loader refuses it first).
-    if (c.action == ActionId::GaitSet && !(c.value >= known->min && c.value <= known->max)) {
-      out.push_back({path, step.line, step.column,
-                     "'gait.set " + text + "' value " + config::format_number(c.value) +
-                         " is outside [" + config::format_number(known->min) + ", " +
-                         config::format_number(known->max) +
-                         "], the widest range a gait gives it"});
+    if (c.action == ActionId::GaitSet &&
+        !(c.value >= known->range.min && c.value <= known->range.max)) {
+      problem(step, "'gait.set " + text + "' value " + config::format_number(c.value) +
+                        " is outside [" + config::format_number(known->range.min) + ", " +
+                        config::format_number(known->range.max) + "], the range of " + gait_text);
     }
   }
   return out;

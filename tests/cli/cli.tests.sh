@@ -96,6 +96,74 @@ check "--check with a bad file exits 2" test "$status" -eq 2
 check "--check reports the good files" contains "$out" "sidewinding.toml: ok (gait)"
 check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot tell"
 
+# --check validates a script against the run it would drive: gait names in the gait folder, the
+# parameter paths and ranges of the gait in effect at each step (following gait.select in order,
+# from --gait or the default gait), the servo ids of the robot. The run refuses the same script.
+cat > checked.toml <<'SCRIPT'
+schema = 1
+[[step]]
+at_s = 0
+action = "gait.select"
+args = ["rolling"]
+[[step]]
+at_s = 1
+action = "gait.set"
+args = ["lateral.amplitude_deg", 35]
+[[step]]
+at_s = 2
+action = "servo.reboot"
+args = [40]
+[[step]]
+at_s = 3
+action = "gait.select"
+args = ["sidewinder"]
+SCRIPT
+run --check checked.toml
+check "--check of a script with a value out of its gait's range exits 2" test "$status" -eq 2
+check "--check names the gait in effect and its range" contains "$err" \
+  "checked.toml:9:8: error: 'gait.set lateral.amplitude_deg' value 35 is outside [0, 30], the range of gait 'rolling'"
+check "--check refuses a servo id the robot does not have" contains "$err" \
+  "checked.toml:13:8: error: 'servo.reboot 40': robot 'snake16' has no servo with id 40"
+check "--check refuses an unknown gait with a suggestion" contains "$err" \
+  "checked.toml:17:8: error: no gait named 'sidewinder' (did you mean 'sidewinding'?)"
+check "--check does not call a bad script ok" test "$(contains "$out" "checked.toml: ok"; echo $?)" -ne 0
+run --headless --fast --script checked.toml
+check "the run refuses the script --check refuses" test "$status" -eq 2
+check "the run says why, as --check does" contains "$err" "checked.toml:9:8: error:"
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "gait.set"\nargs = ["lateral.amplitude_deg", 45]\n' > wide.toml
+run --check wide.toml
+check "--check of a script from the default gait (sidewinding) is ok" contains "$out" "wide.toml: ok (script)"
+run --check wide.toml --gait rolling
+check "--check follows --gait" test "$status" -eq 2
+check "--check says the gait came from --gait" contains "$err" "the range of gait 'rolling' (selected by --gait)"
+run --check wide.toml --gait rollin
+check "--check with an unknown --gait exits 2" test "$status" -eq 2
+check "--check with an unknown --gait says so" contains "$err" "no gait named 'rollin'"
+run --check "$src/tests/data/sidewinding_script.toml"
+check "--check of the example script is ok" contains "$out" "sidewinding_script.toml: ok (script)"
+# Actions only the console can do have no place in a script.
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "ui.help"\n' > ui.toml
+run --check ui.toml
+check "--check of a script with a ui action exits 2" test "$status" -eq 2
+check "--check says only the console can do it" contains "$err" \
+  "ui.toml:4:10: error: 'ui.help' is the console's own action: a script cannot use it"
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "gait.save"\n' > save.toml
+run --check save.toml
+check "--check of a script with gait.save exits 2" test "$status" -eq 2
+check "--check says gait.save is the console's" contains "$err" \
+  "save.toml:4:10: error: 'gait.save' is the console's own action"
+# --check of a keymap validates its gait.select names and gait.set paths against the gait folder.
+sed 's/action = "gait.next"/action = "gait.select"\nargs = ["rolling"]/' "$src/keymaps/default.toml" > select_ok.toml
+run --check select_ok.toml
+check "--check of a keymap selecting a real gait is ok" contains "$out" "select_ok.toml: ok (keymap)"
+sed 's/action = "gait.next"/action = "gait.select"\nargs = ["roling"]/' "$src/keymaps/default.toml" > select_bad.toml
+run --check select_bad.toml
+check "--check of a keymap selecting a missing gait exits 2" test "$status" -eq 2
+check "--check of a keymap names the missing gait at its args" contains "$err" \
+  "select_bad.toml:$(grep -n '"roling"' select_bad.toml | cut -d: -f1):8: error: no gait named 'roling'"
+run --check "$src"/keymaps/*.toml
+check "--check of the shipped keymaps is ok" test "$status" -eq 0
+
 # Only regular files of at most 1 MiB are read: a device, a FIFO or a folder is refused at once
 # (reading /dev/zero used to end in std::bad_alloc, a FIFO blocked for ever).
 mkfifo "$work/pipe.toml"

@@ -10,10 +10,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "diagnostic_text.hpp"
 #include "snake/config/file_check.hpp"
 #include "snake/config/gait_loader.hpp"
+#include "snake/config/robot_loader.hpp"
 
 using namespace snake;
 using namespace snake::testing;
@@ -210,11 +213,38 @@ const GaitLibrary& shipped_gaits() {
   return *lib.value;
 }
 
-Errors checked_against_gaits(const std::string& text) {
+/// The shipped robot: 16 servos, ids 1 to 16.
+const RobotModel& shipped_robot() {
+  static const Loaded<RobotModel> robot =
+      load_robot_file(std::string(SNAKE_SOURCE_DIR) + "/robots/snake16.toml");
+  REQUIRE(robot.ok());
+  return *robot.value;
+}
+
+/// The run a script drives by default: the shipped gaits and robot, from the default gait.
+RunTarget shipped_run(std::string first_gait = "") {
+  return {&shipped_gaits(), &shipped_robot(), std::move(first_gait)};
+}
+
+Errors checked_against(const std::string& text, const RunTarget& target) {
   const Loaded<Script> s = load_script_text(text, "s.toml");
   for (const Diagnostic& d : s.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
   REQUIRE(s.ok());
-  return messages(check_script_against(*s.value, shipped_gaits(), "s.toml"));
+  return messages(check_script_against(*s.value, target, "s.toml"));
+}
+
+Errors checked_against_gaits(const std::string& text) {
+  return checked_against(text, shipped_run());
+}
+
+/// A script of one step per entry: {action, args as TOML}, all at 0 s. Step i's args are on line
+/// 5 + 4 * i (the action on line 4 + 4 * i).
+std::string steps(const std::vector<std::pair<std::string, std::string>>& list) {
+  std::string text = "schema = 1\n";
+  for (const auto& [action, args] : list) {
+    text += "[[step]]\nat_s = 0\naction = \"" + action + "\"\nargs = [" + args + "]\n";
+  }
+  return text;
 }
 
 }  // namespace
@@ -226,35 +256,136 @@ TEST_CASE("A script's gaits, parameters and values are checked against the gait 
         Errors{"s.toml:7:8: error: no gait named 'sidewinder' (did you mean 'sidewinding'?)"});
   CHECK(checked_against_gaits(
             edit(kScript, "\"lateral.amplitude_deg\"", "\"lateral.amplitud_deg\"")) ==
-        Errors{"s.toml:16:8: error: no gait has a parameter 'lateral.amplitud_deg' (did you mean "
-               "'lateral.amplitude_deg'?)"});
-  // Finite but far outside any gait's range: refused, not silently clamped.
+        Errors{"s.toml:16:8: error: gait 'sidewinding' (selected at line 7) has no parameter "
+               "'lateral.amplitud_deg' (did you mean 'lateral.amplitude_deg'?)"});
+  // Finite but far outside the range: refused, not silently clamped.
   CHECK(checked_against_gaits(edit(kScript, "35.5", "1e308")) ==
         Errors{"s.toml:16:8: error: 'gait.set lateral.amplitude_deg' value 1e+308 is outside "
-               "[0, 90], the widest range a gait gives it"});
+               "[0, 60], the range of gait 'sidewinding' (selected at line 7)"});
   CHECK(checked_against_gaits(edit(kScript, "35.5", "-0.5")).size() == 1);
-  // In the range of one gait that has it is enough: the run clamps to the gait selected then.
-  CHECK(checked_against_gaits(edit(kScript, "35.5", "90")).empty());
+}
+
+TEST_CASE("gait.set values are checked against the range of the gait in effect at that step",
+          "[config]") {
+  // 35 is within sidewinding's [0, 60] and another gait's [0, 90], but rolling's range is
+  // [0, 30]: the run would clamp it, so --check refuses it.
+  CHECK(checked_against_gaits(edit(kScript, "[\"sidewinding\"]", "[\"rolling\"]")) ==
+        Errors{"s.toml:16:8: error: 'gait.set lateral.amplitude_deg' value 35.5 is outside "
+               "[0, 30], the range of gait 'rolling' (selected at line 7)"});
+  CHECK(checked_against_gaits(edit(kScript, "35.5", "90")) ==
+        Errors{"s.toml:16:8: error: 'gait.set lateral.amplitude_deg' value 90 is outside "
+               "[0, 60], the range of gait 'sidewinding' (selected at line 7)"});
+}
+
+TEST_CASE(
+    "Parameter paths are those of the gait in effect, following gait.select, gait.next and "
+    "gait.prev in order",
+    "[config]") {
+  // Without a gait.select the run starts with its default gait, sidewinding.
+  CHECK(checked_against_gaits(steps({{"gait.set", "\"corner_bend.angle_deg\", 10"}})) ==
+        Errors{"s.toml:5:8: error: gait 'sidewinding' (the run's first gait) has no parameter "
+               "'corner_bend.angle_deg' (gait 'corner_bend' has it: select it first)"});
+  CHECK(checked_against_gaits(steps({{"gait.select", "\"corner_bend\""},
+                                     {"gait.set", "\"corner_bend.angle_deg\", 10"}}))
+            .empty());
+  // The library in name order: corner_bend, double_linear_progression, ..., sidewinding,
+  // slithering; next and prev wrap around as the control loop's do.
+  CHECK(checked_against_gaits(steps({{"gait.select", "\"corner_bend\""},
+                                     {"gait.next", ""},
+                                     {"gait.increase", "\"corner_bend.angle_deg\""}})) ==
+        Errors{"s.toml:13:8: error: gait 'double_linear_progression' (reached by gait.next at "
+               "line 9) has no parameter 'corner_bend.angle_deg' (gait 'corner_bend' has it: "
+               "select it first)"});
+  CHECK(checked_against_gaits(steps({{"gait.select", "\"slithering\""},
+                                     {"gait.next", ""},
+                                     {"gait.decrease", "\"corner_bend.angle_deg\""}}))
+            .empty());
+  CHECK(checked_against_gaits(steps({{"gait.select", "\"corner_bend\""},
+                                     {"gait.prev", ""},
+                                     {"gait.set", "\"lateral.amplitude_scale_head\", -1"}})) ==
+        Errors{"s.toml:13:8: error: 'gait.set lateral.amplitude_scale_head' value -1 is outside "
+               "[0, 1], the range of gait 'slithering' (reached by gait.prev at line 9)"});
+}
+
+TEST_CASE("A script starts from the run's --gait", "[config]") {
+  const std::string text = steps({{"gait.set", "\"lateral.amplitude_deg\", 45"}});
+  CHECK(checked_against(text, shipped_run()).empty());
+  CHECK(checked_against(text, shipped_run("rolling")) ==
+        Errors{"s.toml:5:8: error: 'gait.set lateral.amplitude_deg' value 45 is outside [0, 30], "
+               "the range of gait 'rolling' (selected by --gait)"});
+}
+
+TEST_CASE("After a gait.select of an unknown gait, only that step is an error", "[config]") {
+  CHECK(checked_against_gaits(steps({{"gait.select", "\"rollin\""},
+                                     {"gait.set", "\"corner_bend.angle_deg\", 10"},
+                                     {"gait.next", ""},
+                                     {"gait.set", "\"corner_bend.angle_deg\", 10"}})) ==
+        Errors{"s.toml:5:8: error: no gait named 'rollin' (did you mean 'rolling'?)"});
 }
 
 TEST_CASE("gait.increase and gait.decrease name existing parameters", "[config]") {
   const std::string text =
       "schema = 1\n[[step]]\nat_s = 0\naction = \"gait.increase\"\nargs = [\"lateral.offset\"]\n";
   CHECK(checked_against_gaits(text) ==
-        Errors{"s.toml:5:8: error: no gait has a parameter 'lateral.offset' (did you mean "
-               "'lateral.offset_deg'?)"});
+        Errors{"s.toml:5:8: error: gait 'sidewinding' (the run's first gait) has no parameter "
+               "'lateral.offset' (did you mean 'lateral.offset_deg'?)"});
 }
 
-TEST_CASE("check_file (--check) of a script with the gait library checks gaits and parameters",
+TEST_CASE("A script's servo ids are those of the robot", "[config]") {
+  CHECK(checked_against_gaits(steps({{"servo.reboot", "16"}})).empty());
+  CHECK(checked_against_gaits(steps({{"servo.reboot", "17"}, {"servo.reboot", "0"}})) ==
+        Errors{"s.toml:5:8: error: 'servo.reboot 17': robot 'snake16' has no servo with id 17 "
+               "(its ids: 1-16)",
+               "s.toml:9:8: error: 'servo.reboot 0': robot 'snake16' has no servo with id 0 (its "
+               "ids: 1-16)"});
+  // Without a robot to check against, any id the protocol allows passes.
+  CHECK(checked_against(steps({{"servo.reboot", "17"}}), {&shipped_gaits(), nullptr, ""}).empty());
+}
+
+TEST_CASE("A servo action in a script names its servo: a script has no selected servo",
           "[config]") {
+  // The console's servo cursor acts on the selected servo; a step without an ID could only be
+  // built in code (the loader asks for one), and the check still refuses it.
+  Script script;
+  Script::Step step;
+  step.command.action = ActionId::ServoReboot;
+  step.command.servo_id = -1;
+  step.line = 3;
+  step.column = 8;
+  script.steps.push_back(step);
+  CHECK(messages(check_script_against(script, shipped_run(), "s.toml")) ==
+        Errors{"s.toml:3:8: error: 'servo.reboot' needs a servo ID in a script (only the console "
+               "has a selected servo)"});
+}
+
+TEST_CASE("Actions only the console can do are errors in a script, at the action", "[config]") {
+  CHECK(script_errors(edit(kScript, "\"motion.start\"", "\"ui.help\"")) ==
+        Errors{"s.toml:11:10: error: 'ui.help' is the console's own action: a script cannot use "
+               "it (it changes only what the screen shows)"});
+  CHECK(script_errors(steps({{"ui.param_next", ""}, {"ui.gait_picker", ""}})).size() == 2);
+  CHECK(script_errors(steps({{"gait.save", ""}})) ==
+        Errors{"s.toml:4:10: error: 'gait.save' is the console's own action: a script cannot use "
+               "it (save a tuned gait from the console)"});
+  // A misspelt ui action is still an unknown one.
+  CHECK(script_errors(steps({{"ui.hlep", ""}})) ==
+        Errors{"s.toml:4:10: error: unknown action 'ui.hlep' (did you mean 'ui.help'?)"});
+}
+
+TEST_CASE("check_file (--check) of a script checks it against the run it would drive", "[config]") {
   TempScript file(edit(kScript, "35.5", "500"));
   const FileCheck alone = check_file(file.path);
   CHECK(alone.kind == FileKind::Script);
   CHECK(alone.diagnostics.empty());
-  const FileCheck with_gaits = check_file(file.path, &shipped_gaits());
+  const FileCheck with_gaits = check_file(file.path, shipped_run());
   CHECK(with_gaits.kind == FileKind::Script);
   CHECK(messages(with_gaits.diagnostics) ==
         Errors{file.path +
-               ":16:8: error: 'gait.set lateral.amplitude_deg' value 500 is outside [0, 90], the "
-               "widest range a gait gives it"});
+               ":16:8: error: 'gait.set lateral.amplitude_deg' value 500 is outside [0, 60], the "
+               "range of gait 'sidewinding' (selected at line 7)"});
+
+  TempScript servo(steps({{"servo.reboot", "40"}}));
+  CHECK(messages(check_file(servo.path, shipped_run()).diagnostics) ==
+        Errors{servo.path +
+               ":5:8: error: 'servo.reboot 40': robot 'snake16' has no servo with id 40 (its "
+               "ids: 1-16)"});
 }

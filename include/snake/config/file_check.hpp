@@ -4,6 +4,7 @@
 #include <string>
 
 #include "snake/config/gait_loader.hpp"
+#include "snake/config/script_loader.hpp"
 #include "snake/core/diagnostic.hpp"
 
 namespace snake {
@@ -23,8 +24,11 @@ struct FileCheck {
 
 /// Validates any of the console's files, telling its kind from its content (a robot profile has
 /// [[module]] tables, a gait [vertical]/[lateral] tables, a script [[step]] tables, a keymap
-/// [[bind]] tables). With `gaits`, a script is also checked against that library
-/// (check_script_against: gait names, parameter paths, gait.set values).
-FileCheck check_file(const std::string& path, const GaitLibrary* gaits = nullptr);
+/// [[bind]] tables). A script is also checked against the run `target` describes
+/// (check_script_against: gait names, the parameter paths and ranges of the gait in effect at
+/// each step, servo ids); a keymap's bindings too (gait.select names, parameter paths some gait
+/// has, gait.set values within the widest range a gait gives them, servo ids). What `target`
+/// leaves null is not checked.
+FileCheck check_file(const std::string& path, const RunTarget& target = {});
 
 }  // namespace snake
