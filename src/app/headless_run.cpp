@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "session.hpp"
 #include "snake/control/loop_runner.hpp"
@@ -31,6 +32,7 @@ struct ControlThreadResult {
   bool interrupted = false;
   /// Left armed with torque on at the end (--end hold): what turning the Bus Watchdog off gave.
   std::optional<BusResult> holding;
+  std::vector<std::size_t> without_torque;  ///< modules left holding whose torque is off
 };
 
 /// The end of a run that was not interrupted: ramp the gait to rest, then hold or disarm.
@@ -45,8 +47,13 @@ void end_run(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, RunEnd end,
     runner.step();
   }
   // A latched stop stays as the stop policy left it (hold or limp), and a robot the script
-  // disarmed stays disarmed.
-  if (loop.state() != MotionState::Armed) return;
+  // disarmed stays disarmed. A ramp that has not settled within 5 s (still Stopping) ends as
+  // asked all the same: torque on where the goals are, or off.
+  const MotionState state = loop.state();
+  if (state == MotionState::Fault || state == MotionState::EStop ||
+      state == MotionState::Disarmed) {
+    return;
+  }
   if (end == RunEnd::Disarm) {
     loop.submit(CommandSource::Script, simple_command(ActionId::MotionDisarm));
     runner.step();
@@ -56,6 +63,9 @@ void end_run(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, RunEnd end,
   // Watchdog, set while armed, would stop them once the bus goes quiet; off, they hold until
   // someone disarms them (or power goes).
   result.holding = bus.set_bus_watchdog(0.0);
+  for (std::size_t m = 0; m < bus.feedback().size(); ++m) {
+    if (!bus.feedback()[m].torque_enabled) result.without_torque.push_back(m);
+  }
 }
 
 ControlThreadResult drive(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, double end_s,
@@ -82,14 +92,20 @@ ControlThreadResult drive(ControlLoop& loop, LoopRunner& runner, ServoBus& bus, 
 }
 
 /// What the summary line says about a robot left holding.
-std::string holding_text(const std::optional<BusResult>& holding) {
-  if (!holding) return "";
+std::string holding_text(const ControlThreadResult& result, const RobotModel& robot) {
+  if (!result.holding) return "";
   std::string text =
       "; left holding: torque on, the last pose, until disarmed (motion.disarm in the console; "
       "the next run's start-up also turns torque off; --end disarm ends runs limp)";
-  if (!holding->ok()) {
-    text += "; the Bus Watchdog could not be turned off (" + holding->message +
-            "): the servos stop when it trips, torque on";
+  if (!result.holding->ok()) {
+    text += "; the Bus Watchdog could not be turned off (" + result.holding->message +
+            "): the servos stop where they are when it trips";
+  }
+  if (!result.without_torque.empty()) {
+    text += "; TORQUE OFF at servo id";
+    for (std::size_t m : result.without_torque) {
+      text.append(1, ' ').append(std::to_string(robot.modules[m].servo_id));
+    }
   }
   return text;
 }
@@ -166,7 +182,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
              result.interrupted ? " after a signal" : "",
              overruns ? fmt::format("; {} late ticks (overruns)", overruns) : "",
              config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "",
-             lost ? fmt::format("; {} TICKS LOST", lost) : "", holding_text(result.holding));
+             lost ? fmt::format("; {} TICKS LOST", lost) : "", holding_text(result, robot));
   if (recorder->failed()) {
     fmt::print(stderr, "snake-console: error: the recording failed: {}\n", recorder->error());
     return 1;
