@@ -66,7 +66,8 @@ Errors checked(const std::string& binding) {
 
 }  // namespace
 
-TEST_CASE("--check of a keymap: gait.select names a gait of the gait folder", "[config]") {
+TEST_CASE("check_file (--check) of a keymap: gait.select names a gait of the gait folder",
+          "[config]") {
   CHECK(checked("action = \"gait.select\"\nargs = [\"rolling\"]").empty());
   CHECK(checked("action = \"gait.select\"\nargs = [\"roling\"]") ==
         Errors{"k.toml:12:8: error: no gait named 'roling' in the gait folder (did you mean "
@@ -76,8 +77,8 @@ TEST_CASE("--check of a keymap: gait.select names a gait of the gait folder", "[
 }
 
 TEST_CASE(
-    "--check of a keymap: gait.set and gait.increase name a parameter some gait has, with "
-    "a value in its range",
+    "check_file (--check) of a keymap: gait.set and gait.increase name a parameter some gait "
+    "has, with a value in its range",
     "[config]") {
   // A key acts on whatever gait is selected when it is pressed: a parameter of any gait will do.
   CHECK(checked("action = \"gait.set\"\nargs = [\"corner_bend.angle_deg\", 10]").empty());
@@ -89,15 +90,16 @@ TEST_CASE(
                "the widest range a gait gives it"});
 }
 
-TEST_CASE("--check of a keymap: servo ids are the robot's", "[config]") {
+TEST_CASE("check_file (--check) of a keymap: servo ids are the robot's", "[config]") {
   CHECK(checked("action = \"servo.reboot\"\nargs = [3]").empty());
   CHECK(checked("action = \"servo.reboot\"\nargs = [30]") ==
         Errors{"k.toml:12:8: error: 'servo.reboot 30': robot 'snake16' has no servo with id 30 "
                "(its ids: 1-16)"});
 }
 
-TEST_CASE("--check of the shipped keymaps against the shipped gaits and robot is clean",
-          "[config]") {
+TEST_CASE(
+    "check_file (--check) of the shipped keymaps against the shipped gaits and robot is clean",
+    "[config]") {
   for (const char* name : {"default", "vim"}) {
     const FileCheck check =
         check_file(kRoot + "/keymaps/" + name + ".toml", {&shipped_gaits(), &shipped_robot(), ""});
