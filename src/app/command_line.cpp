@@ -103,6 +103,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--duration", o.duration_s,
                  "seconds to run headless (default 10; a script runs to its last step)")
       ->check(finite_in(0.0, kMaxDurationS, true));
+  std::string end_text = "hold";
+  CLI::Option* end =
+      cli.add_option("--end", end_text,
+                     "how a headless or scripted run leaves the robot: hold (the gait ramped to "
+                     "rest, torque on, holding the last pose) or disarm (torque off, limp). A run "
+                     "stopped by a signal or latched in a fault keeps the stop policy's result. "
+                     "In the console a script's end changes nothing: the operator stays in charge")
+          ->check(CLI::IsMember({"hold", "disarm"}).description(""))
+          ->type_name("hold|disarm")
+          ->capture_default_str();
   cli.add_option("--rate", o.rate_hz, "control rate in Hz (1..1000)")
       ->check(finite_in(1.0, 1000.0))
       ->capture_default_str();
@@ -141,14 +151,18 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(0, 252));
   cli.add_option("--script", o.script,
-                 "play timed operator actions from this TOML file (schema = 1, [[step]] tables)");
+                 "play timed operator actions from this TOML file (schema = 1, [[step]] tables); "
+                 "headless, the run ends with the script, per --end; in the console a script's "
+                 "end changes nothing");
   cli.add_option("--keymap", o.keymap, "key bindings of the console (TOML)")->capture_default_str();
   cli.add_flag("--list-actions", o.list_actions,
                "list the operator actions (keymaps, scripts) and exit");
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
   cli.add_option("--describe-gait", o.describe_gait,
                  "print a gait's parameters, ranges and pre-flight check, and exit");
-  cli.add_option("--check", o.check, "validate gait or robot files, print diagnostics, and exit")
+  cli.add_option("--check", o.check,
+                 "validate robot, gait, keymap or script files, print diagnostics, and exit; "
+                 "scripts and keymaps are checked against --gaits, --robot and --gait")
       ->type_name("FILE...");
 
   try {
@@ -168,6 +182,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   }
   if (o.fast && !o.headless) {
     std::cerr << "snake-console: error: --fast needs --headless (the console keeps real time)\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
+  if (end->count() != 0 && !o.headless) {
+    std::cerr << "snake-console: error: --end needs --headless (in the console the operator "
+                 "ends the run; a script's end changes nothing)\n\n"
               << cli.help();
     return {std::nullopt, 2};
   }

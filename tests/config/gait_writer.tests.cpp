@@ -386,7 +386,7 @@ TEST_CASE("save_tuned_gait writes NAME-tuned.toml beside the original", "[gait_w
   CHECK_THAT(text, Catch::Contains("\n# tuned from sidewinding.toml on 20"));
   CHECK(other_files(folder.dir.path, {}).size() == 12);  // 11 shipped + 1, no temporary file
   // What --check runs on it.
-  const FileCheck check = check_file(saved.path, &*lib.value);
+  const FileCheck check = check_file(saved.path, RunTarget{&*lib.value, nullptr, {}});
   CHECK(check.kind == FileKind::Gait);
   CHECK(check.diagnostics.empty());
   // The gait file keeps the original's permissions, not the temporary file's 0600.
