@@ -81,7 +81,7 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
                     const std::atomic<bool>& keep_going) {
   ControlLoop loop(robot, std::move(gaits), bus, config.loop);
   const std::unique_ptr<Recorder> recorder =
-      attach_recorder(loop, robot.module_count(), config.record);
+      attach_recorder(loop, robot.module_count(), config.record, config.metadata);
   if (!recorder) return 1;
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.

@@ -8,6 +8,7 @@
 
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
+#include "snake/control/recording_metadata.hpp"
 #include "snake/input/keymap.hpp"
 
 namespace snake::app {
@@ -16,6 +17,7 @@ struct ConsoleRunConfig {
   LoopConfig loop;  ///< rate and watchdog limits
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;
+  RecordingMetadata metadata;       ///< for the recordings' sidecar JSON
   std::optional<std::string> gait;  ///< preselected
   std::vector<TimedCommand> script;
   std::vector<std::string> warnings;  ///< start-up findings for the log

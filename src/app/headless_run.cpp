@@ -72,7 +72,7 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   loop.enable_event_queue();
 
   const std::unique_ptr<Recorder> recorder =
-      attach_recorder(loop, robot.module_count(), config.record);
+      attach_recorder(loop, robot.module_count(), config.record, config.metadata);
   if (!recorder) return 1;
 
   // Simulated servos follow the ticks' own (virtual) clock, so a dry run gives the same result

@@ -8,6 +8,7 @@
 
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
+#include "snake/control/recording_metadata.hpp"
 #include "snake/gait/gait_spec.hpp"
 #include "snake/model/robot_model.hpp"
 
@@ -20,6 +21,7 @@ struct HeadlessRunConfig {
   bool fast = false;  ///< skip the real-time sleeps (dry run only)
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path
+  RecordingMetadata metadata;         ///< for the recordings' sidecar JSON
   /// The gait to select first; with no script, it is armed and started at once.
   std::optional<std::string> gait;
   std::vector<TimedCommand> script;

@@ -16,6 +16,7 @@
 #include "headless_run.hpp"
 #include "options.hpp"
 #include "reports.hpp"
+#include "session.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/keymap_loader.hpp"
@@ -138,7 +139,7 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
   return std::make_unique<SimBus>(robot, options);
 }
 
-int run(const app::Options& o) {
+int run(const app::Options& o, const std::vector<std::string>& argv) {
   if (!o.check.empty()) {
     // Scripts are checked against the gait library they would run with.
     const Loaded<GaitLibrary> library = load_gait_dir(app::locate(o.gaits));
@@ -225,6 +226,7 @@ int run(const app::Options& o) {
   // With a script, --gait only preselects; without one, the run plays that gait.
   config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
   if (config.gait->empty()) config.gait.reset();
+  config.metadata = app::run_metadata(argv, *robot.value, config.gait);
   install_signal_handlers();
   if (o.headless) {
     config.duration_s = o.duration_s;
@@ -239,6 +241,7 @@ int run(const app::Options& o) {
   console.gait = o.gait;
   console.script = script;
   console.warnings = notes;
+  console.metadata = app::run_metadata(argv, *robot.value, o.gait);
   return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
                               g_keep_going);
 }
@@ -249,7 +252,7 @@ int main(int argc, char** argv) {
   const app::ParsedCommandLine parsed = app::parse_command_line(argc, argv);
   if (!parsed.options) return parsed.exit_status;
   try {
-    return run(*parsed.options);
+    return run(*parsed.options, std::vector<std::string>(argv, argv + argc));
   } catch (const std::exception& e) {
     fmt::print(stderr, "snake-console: fatal: {}\n", e.what());
     return EXIT_FAILURE;

@@ -2,11 +2,70 @@
 #include "session.hpp"
 
 #include <fmt/core.h>
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
 
 namespace snake::app {
 
+namespace {
+
+std::string absolute_path(const std::string& path) {
+  if (path.empty()) return path;
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(path, ec);
+  return ec ? path : p.lexically_normal().string();
+}
+
+/// Creates `folder` and its missing parents, each 0700 as the XDG spec asks of state folders.
+/// Empty on success, else why not.
+std::string make_folder(const std::filesystem::path& folder) {
+  std::filesystem::path prefix;
+  for (const std::filesystem::path& part : folder) {
+    prefix /= part;
+    if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST) return std::strerror(errno);
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) return "not a folder";
+  return {};
+}
+
+}  // namespace
+
+std::string flight_folder(const std::optional<std::string>& record, const char* xdg_state_home,
+                          const char* home) {
+  if (record) {
+    const std::filesystem::path parent = std::filesystem::path(*record).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+  }
+  if (xdg_state_home != nullptr && xdg_state_home[0] == '/') {
+    return (std::filesystem::path(xdg_state_home) / "snake-console").string();
+  }
+  if (home != nullptr && home[0] == '/') {
+    return (std::filesystem::path(home) / ".local" / "state" / "snake-console").string();
+  }
+  return {};
+}
+
+RecordingMetadata run_metadata(const std::vector<std::string>& argv, const RobotModel& robot,
+                               const std::optional<std::string>& selected_gait) {
+  RecordingMetadata m;
+  m.command_line = argv;
+  m.robot_name = robot.name;
+  m.robot_file = absolute_path(robot.source_path);
+  m.selected_gait = selected_gait.value_or("");
+  m.version = SNAKE_VERSION;
+  return m;
+}
+
 std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,
-                                          const std::optional<std::string>& path) {
+                                          const std::optional<std::string>& path,
+                                          RecordingMetadata metadata) {
   RecorderConfig rc;
   rc.path = path.value_or("");
   rc.modules = modules;
@@ -14,6 +73,32 @@ std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules
     rc.gait_names.push_back(loop.gaits()[g].name);
     rc.source_kinds.emplace_back(loop.core().source(g).kind());
     rc.param_names.push_back(loop.param_paths(g));
+    metadata.gait_files.push_back(absolute_path(loop.gaits()[g].source_path));
+  }
+  if (metadata.version.empty()) metadata.version = SNAKE_VERSION;
+  metadata.started_utc = iso8601_utc(std::chrono::system_clock::now());
+  rc.metadata = std::move(metadata);
+  // A recording to a device or a FIFO (/dev/null) has no folder of its own to share.
+  std::error_code ec;
+  const bool special =
+      path && std::filesystem::exists(*path, ec) && !std::filesystem::is_regular_file(*path, ec);
+  const std::optional<std::string> beside = special ? std::nullopt : path;
+  rc.flight_dir = flight_folder(beside, std::getenv("XDG_STATE_HOME"), std::getenv("HOME"));
+  if (rc.flight_dir.empty()) {
+    fmt::print(stderr,
+               "snake-console: error: no folder for flight records: set XDG_STATE_HOME or HOME, "
+               "or record with --record FILE (flight records then go beside it)\n");
+    return nullptr;
+  }
+  if (!beside) {
+    // Created now, not at the first fault: a folder that cannot be made is found before a run.
+    const std::string why = make_folder(rc.flight_dir);
+    if (!why.empty()) {
+      fmt::print(stderr,
+                 "snake-console: error: cannot create the flight recorder folder '{}': {}\n",
+                 rc.flight_dir, why);
+      return nullptr;
+    }
   }
   std::string error;
   std::unique_ptr<Recorder> recorder = Recorder::open(rc, error);

@@ -206,10 +206,16 @@ void ControlLoop::publish(double now_s, double late_s) {
   telemetry_.snapshot().copy_into(snapshots_.back());
   snapshots_.publish();
   if (recorder_ != nullptr) {
+    const MotionState recorded_before = record_.state;
     telemetry_.fill_record(record_, late_s);
     if (!recorder_->record(record_) && recorder_->dropped() == 1) {
       core_.note(EventKind::Fault, "recorder cannot keep up: ticks are being lost", now_s);
       drain_events();
+    }
+    // A fault latching is an incident worth its last ticks; the operator's stop and a quit are
+    // not. Asked after this tick's record, so the dump holds the tick of the fault.
+    if (record_.state == MotionState::Fault && recorded_before != MotionState::Fault) {
+      recorder_->request_flight_dump(core_.reason());
     }
   }
 }

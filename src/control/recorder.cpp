@@ -5,6 +5,7 @@
 #include "snake/control/recorder.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,20 +26,15 @@ namespace snake {
 
 namespace {
 
-constexpr std::array<std::string_view, 10> kBaseParams = {
-    "vertical.offset_deg",         "vertical.amplitude_deg",
-    "vertical.spatial_freq_deg",   "vertical.temporal_freq_deg_s",
-    "vertical.phase_deg",          "lateral.offset_deg",
-    "lateral.amplitude_deg",       "lateral.spatial_freq_deg",
-    "lateral.temporal_freq_deg_s", "lateral.phase_deg"};
-
-constexpr std::array<std::string_view, 8> kModuleGroups = {
-    "desired_deg_",   "goal_deg_", "present_deg_", "current_ma_",
+/// In the order format_row() writes them.
+constexpr std::array<std::string_view, 9> kModuleGroups = {
+    "desired_deg_",   "goal_deg_", "present_deg_", "current_ma_", "voltage_v_",
     "temperature_c_", "error_",    "stale_",       "clamp_"};
 
 constexpr int kAngleDecimals = 4;
 constexpr int kParamDecimals = 4;
 constexpr int kCurrentDecimals = 1;
+constexpr int kVoltageDecimals = 1;  // the servos report 0.1 V steps
 constexpr int kTemperatureDecimals = 1;
 constexpr int kTimeDecimals = 6;
 constexpr int kLateMsDecimals = 3;  // microseconds, like the 6 decimals of the times in seconds
@@ -131,8 +127,8 @@ void append_bytes(std::string& out, const std::vector<std::uint8_t>& v) {
 bool sized_for(const TickRecord& r, std::size_t n, std::size_t params) {
   return r.params.size() == params && r.param_count <= params && r.desired_deg.size() == n &&
          r.goal_deg.size() == n && r.present_deg.size() == n && r.current_ma.size() == n &&
-         r.temperature_c.size() == n && r.error_bits.size() == n && r.stale.size() == n &&
-         r.clamp_bits.size() == n;
+         r.voltage_v.size() == n && r.temperature_c.size() == n && r.error_bits.size() == n &&
+         r.stale.size() == n && r.clamp_bits.size() == n;
 }
 
 std::string errno_text() {
@@ -166,15 +162,26 @@ std::size_t RecorderConfig::max_params() const {
   return n;
 }
 
+std::vector<std::string> Recorder::param_columns(const RecorderConfig& config) {
+  std::vector<std::string> columns;
+  for (const std::vector<std::string>& names : config.param_names) {
+    for (const std::string& name : names) {
+      if (std::find(columns.begin(), columns.end(), name) == columns.end()) {
+        columns.push_back(name);
+      }
+    }
+  }
+  return columns;
+}
+
 std::string Recorder::csv_header(const RecorderConfig& config) {
   std::string h =
       "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
       "overruns";
-  for (const std::string_view name : kBaseParams) {
+  for (const std::string& name : param_columns(config)) {
     h += ',';
-    h += name;
+    append_field(h, name);
   }
-  h += ",extra_params";
   for (const std::string_view group : kModuleGroups) {
     for (std::size_t n = 0; n < config.modules; ++n) {
       h += ',';
@@ -196,10 +203,17 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
     error = "recorder: capacity_ticks must be at least 1";
     return nullptr;
   }
-  const bool beside_csv = config.flight_dir.empty();
-  if (beside_csv) {
-    const std::filesystem::path parent = std::filesystem::path(config.path).parent_path();
-    config.flight_dir = parent.empty() ? std::string(".") : parent.string();
+  // Without a recording there is no folder the operator chose: the caller must name one.
+  if (config.flight_dir.empty() && config.path.empty()) {
+    error = "recorder: no folder for flight recorder files";
+    return nullptr;
+  }
+  const std::filesystem::path parent = std::filesystem::path(config.path).parent_path();
+  const std::string csv_folder = parent.empty() ? std::string(".") : parent.string();
+  if (config.flight_dir.empty()) config.flight_dir = csv_folder;
+  const bool beside_csv = !config.path.empty() && config.flight_dir == csv_folder;
+  if (config.metadata.started_utc.empty()) {
+    config.metadata.started_utc = iso8601_utc(std::chrono::system_clock::now());
   }
   // Found out now rather than at the moment of a fault, when the dump is needed.
   std::error_code ec;
@@ -235,6 +249,17 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
       return nullptr;
     }
     recorder->csv_bytes_ = line.size();
+    // Metadata only beside a file: /dev/null or a FIFO has no folder of its own to hold it.
+    struct stat info {};
+    if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode)) {
+      const std::string sidecar = sidecar_path(c.path);
+      const std::string json = metadata_json(
+          c.metadata, std::filesystem::path(c.path).filename().string(), c.gait_names, c.modules);
+      if (!write_text_file(sidecar, json)) {
+        error = "cannot write recording metadata '" + sidecar + "': " + errno_text();
+        return nullptr;
+      }
+    }
   }
   recorder->last_flush_ns_ = steady_ns();
   if (c.start_writer) recorder->writer_ = std::thread([r = recorder.get()] { r->writer_main(); });
@@ -243,27 +268,25 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
 
 Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
   header_ = csv_header(config_);
+  const std::vector<std::string> columns = param_columns(config_);
   columns_.resize(config_.param_names.size());
   for (std::size_t g = 0; g < columns_.size(); ++g) {
     const std::vector<std::string>& names = config_.param_names[g];
-    GaitColumns& cols = columns_[g];
-    std::vector<bool> is_base(names.size(), false);
-    for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
-      const auto it = std::find(names.begin(), names.end(), kBaseParams[b]);
-      cols.base[b] = it == names.end() ? -1 : static_cast<int>(it - names.begin());
-      if (it != names.end()) is_base[static_cast<std::size_t>(it - names.begin())] = true;
-    }
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (!is_base[i]) cols.extra.push_back(i);
+    columns_[g].assign(columns.size(), -1);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      // The first of a repeated name wins, as the gait's own lookup by path would find it.
+      const auto it = std::find(names.begin(), names.end(), columns[c]);
+      if (it != names.end()) columns_[g][c] = static_cast<int>(it - names.begin());
     }
   }
+  param_column_count_ = columns.size();
   max_params_ = config_.max_params();
   slots_.resize(config_.capacity_ticks);
   for (TickRecord& slot : slots_) slot.resize(config_.modules, max_params_);
   history_.resize(config_.flight_ticks);
   history_ticks_.resize(config_.flight_ticks);
   // A row is about 10 characters per number; reserving spares the writer regrowing strings.
-  const std::size_t row_guess = 256 + config_.modules * 80 + max_params_ * 40;
+  const std::size_t row_guess = 256 + config_.modules * 90 + param_column_count_ * 12;
   for (std::string& row : history_) row.reserve(row_guess);
   scratch_row_.reserve(row_guess);
   buffer_.reserve(kWriteChunk + row_guess);
@@ -302,7 +325,10 @@ void Recorder::request_flight_dump(std::string_view reason) {
   if (closed_.load(std::memory_order_relaxed)) return;
   ControlEvent request;
   request.set_text(reason);
-  // A full queue means dumps are already pending; the next one written holds these ticks too.
+  // Not a tick number: the ring position after the newest record, where the dump ends.
+  request.tick = head_.load(std::memory_order_relaxed);
+  // A full queue means eight dumps are already pending (a fault latches once until cleared, so
+  // this takes a storm of clears); the newest pending one holds most of these ticks.
   (void)flight_requests_.push(request);
 }
 
@@ -334,13 +360,16 @@ void Recorder::writer_main() {
 }
 
 bool Recorder::service(bool final) {
-  bool busy = drain_ticks() > 0;
+  bool busy = false;
   while (const std::optional<ControlEvent> request = flight_requests_.pop()) {
-    // Ticks recorded before the request was served belong in the dump.
-    drain_ticks();
-    write_flight_file(request->text_view());
+    // Every tick recorded before the request belongs in the dump, and none after it: the file
+    // ends at the tick of the fault however late the writer serves it.
+    const auto position = static_cast<std::size_t>(request->tick);
+    drain_ticks(position);
+    write_flight_file(request->text_view(), position);
     busy = true;
   }
+  busy = drain_ticks() > 0 || busy;
   // Rows go out in chunks (drain_ticks writes a full one at once), and at least every 100 ms.
   const std::int64_t now = steady_ns();
   if (final || now - last_flush_ns_ >= kFlushIntervalNs) {
@@ -356,12 +385,15 @@ bool Recorder::service(bool final) {
   return busy;
 }
 
-std::size_t Recorder::drain_ticks() {
-  const std::size_t head = head_.load(std::memory_order_acquire);
+std::size_t Recorder::drain_ticks(std::size_t limit) {
+  const std::size_t newest = head_.load(std::memory_order_acquire);
+  const std::size_t tail_now = tail_.load(std::memory_order_relaxed);
+  // `limit` may be behind the tail already: rows taken before the request was seen.
+  const std::size_t head = std::min(newest, std::max(limit, tail_now));
   // The producer queues a tick's events before the tick, so every event up to the newest tick
   // below is visible now.
   drain_events();
-  std::size_t tail = tail_.load(std::memory_order_relaxed);
+  std::size_t tail = tail_now;
   std::size_t taken = 0;
   for (; tail != head; ++taken) {
     const TickRecord& record = slots_[tail % slots_.size()];
@@ -418,45 +450,23 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   append_uint(out, r.overruns);
 
   const std::size_t count = std::min(r.param_count, r.params.size());
-  const GaitColumns* cols = r.gait < columns_.size() ? &columns_[r.gait] : nullptr;
-  for (std::size_t b = 0; b < kBaseParams.size(); ++b) {
-    out += ',';
-    if (cols != nullptr && cols->base[b] >= 0 && static_cast<std::size_t>(cols->base[b]) < count) {
-      append_fixed(out, r.params[static_cast<std::size_t>(cols->base[b])], kParamDecimals);
+  if (r.gait < columns_.size()) {
+    for (const int index : columns_[r.gait]) {
+      out += ',';
+      if (index >= 0 && static_cast<std::size_t>(index) < count) {
+        append_fixed(out, r.params[static_cast<std::size_t>(index)], kParamDecimals);
+      }
     }
+  } else {
+    // A gait index the recorder was not told about: its values have no named columns.
+    out.append(param_column_count_, ',');
   }
-  out += ",\"";
-  bool first = true;
-  auto add_param = [&](auto&& append_name, std::size_t i) {
-    if (!first) out += ';';
-    first = false;
-    append_name();
-    out += '=';
-    append_fixed(out, r.params[i], kParamDecimals);
-  };
-  std::size_t named = 0;
-  if (cols != nullptr) {
-    const std::vector<std::string>& names = config_.param_names[r.gait];
-    named = std::min(names.size(), count);
-    for (const std::size_t i : cols->extra) {
-      if (i < count) add_param([&] { append_escaped(out, names[i]); }, i);
-    }
-  }
-  // Values without a name are still data: keep them under their index.
-  for (std::size_t i = named; i < count; ++i) {
-    add_param(
-        [&] {
-          out += "param";
-          append_uint(out, i);
-        },
-        i);
-  }
-  out += '"';
 
   append_doubles(out, r.desired_deg, kAngleDecimals);
   append_doubles(out, r.goal_deg, kAngleDecimals);
   append_doubles(out, r.present_deg, kAngleDecimals);
   append_doubles(out, r.current_ma, kCurrentDecimals);
+  append_doubles(out, r.voltage_v, kVoltageDecimals);
   append_doubles(out, r.temperature_c, kTemperatureDecimals);
   append_bytes(out, r.error_bits);
   append_bytes(out, r.stale);
@@ -482,10 +492,14 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   out += '\n';
 }
 
-void Recorder::write_flight_file(std::string_view reason) {
+void Recorder::write_flight_file(std::string_view reason, std::size_t position) {
   const std::size_t cap = history_.size();
-  const std::uint64_t last_tick =
-      history_size_ == 0 ? 0 : history_ticks_[(history_next_ + cap - 1) % cap];
+  // Rows taken after the request (the writer drained before it saw it) stay out of the file.
+  const std::size_t tail = tail_.load(std::memory_order_relaxed);
+  const std::size_t newer = tail > position ? tail - position : 0;
+  const std::size_t rows = history_size_ > newer ? history_size_ - newer : 0;
+  const std::size_t first = (history_next_ + cap - history_size_) % std::max<std::size_t>(cap, 1);
+  const std::uint64_t last_tick = rows == 0 ? 0 : history_ticks_[(first + rows - 1) % cap];
   std::string name = "flight-";
   append_int(name, static_cast<std::int64_t>(std::time(nullptr)));
   name += "-tick";
@@ -509,17 +523,26 @@ void Recorder::write_flight_file(std::string_view reason) {
     fail("cannot create flight recorder file '" + path + "': " + errno_text());
     return;
   }
-  std::string text = "# flight recorder: ";
-  // A comment, not a field: written as given, kept on its one line.
-  for (const char c : reason) text += c == '\n' || c == '\r' ? ' ' : c;
+  std::string text = header_;
   text += '\n';
-  text += header_;
-  text += '\n';
-  for (std::size_t i = 0; i < history_size_; ++i)
-    text += history_[(history_next_ + cap - history_size_ + i) % cap];
+  for (std::size_t i = 0; i < rows; ++i) text += history_[(first + i) % cap];
   const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
   if (std::fclose(file) != 0 || !written) {
     fail("cannot write flight recorder file '" + path + "': " + errno_text());
+    return;
+  }
+  FlightInfo flight;
+  flight.reason = std::string(reason);
+  flight.written_utc = iso8601_utc(std::chrono::system_clock::now());
+  flight.ticks = rows;
+  flight.first_tick = rows == 0 ? 0 : history_ticks_[first];
+  flight.last_tick = last_tick;
+  const std::string sidecar = sidecar_path(path);
+  const std::string json =
+      metadata_json(config_.metadata, std::filesystem::path(path).filename().string(),
+                    config_.gait_names, config_.modules, &flight);
+  if (!write_text_file(sidecar, json)) {
+    fail("cannot write flight recorder metadata '" + sidecar + "': " + errno_text());
     return;
   }
   {
@@ -527,6 +550,16 @@ void Recorder::write_flight_file(std::string_view reason) {
     last_flight_path_ = path;
   }
   flight_dumps_.fetch_add(1, std::memory_order_release);
+}
+
+bool Recorder::write_text_file(const std::string& path, std::string_view text) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (file == nullptr) return false;
+  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  const int saved = errno;
+  if (std::fclose(file) != 0) return false;
+  if (!written) errno = saved;
+  return written;
 }
 
 void Recorder::write_buffer() {

@@ -131,6 +131,7 @@ void Telemetry::fill_record(TickRecord& r, double late_s) const {
     r.goal_deg[n] = s.goal_deg[n];
     r.present_deg[n] = f.position_deg;
     r.current_ma[n] = f.current_ma;
+    r.voltage_v[n] = f.voltage_v;
     r.temperature_c[n] = f.temperature_c;
     r.error_bits[n] = f.hardware_error;
     r.stale[n] = f.stale ? 1 : 0;

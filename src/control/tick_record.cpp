@@ -42,7 +42,7 @@ const char* event_kind_name(EventKind kind) {
 }
 
 void TickRecord::resize(std::size_t modules, std::size_t param_slots) {
-  for (auto* v : {&desired_deg, &goal_deg, &present_deg, &current_ma, &temperature_c}) {
+  for (auto* v : {&desired_deg, &goal_deg, &present_deg, &current_ma, &voltage_v, &temperature_c}) {
     v->assign(modules, 0.0);
   }
   for (auto* v : {&error_bits, &stale, &clamp_bits}) v->assign(modules, 0);

@@ -6,6 +6,8 @@ bin="$1"
 src="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+# Flight records of runs without --record go to the state folder: keep it in the temporary one.
+export XDG_STATE_HOME="$work/state"
 # Run from an unrelated folder: shipped files must be found through the source tree.
 cd "$work"
 
@@ -151,12 +153,11 @@ run --gaits "$work/gaits58" --headless --gait sidewinding --duration 0.2 --recor
 check "a 58-parameter gait in the library does not stop another gait's run" test "$status" -eq 0
 run --gaits "$work/gaits58" --headless --gait ten_components --duration 0.5 --record ten.csv --fast
 check "a 58-parameter gait runs and records" test "$status" -eq 0
-extra="$(sed -n 20p ten.csv)"
 for c in 1 5 10; do
-  check "component $c is recorded" contains "$extra" "lateral.component$c.amplitude_deg="
+  check "component $c is recorded" test -n "$(column "lateral.component$c.amplitude_deg" ten.csv | sed -n 19p)"
 done
-check "component 10's last parameter is recorded" contains "$extra" \
-  "lateral.component10.phase_deg=10.0000"
+check "component 10's last parameter is recorded" \
+  test "$(column lateral.component10.phase_deg ten.csv | sed -n 19p)" = "10.0000"
 
 # A silent servo: with one missing the run refuses to move at all.
 run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5

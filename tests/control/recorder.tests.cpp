@@ -25,6 +25,11 @@ using namespace snake::test;
 
 namespace {
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::string> lines;
@@ -116,12 +121,9 @@ TEST_CASE("The header names every column in order for two modules", "[control]")
   REQUIRE(lines.size() == 2);
   CHECK(lines[0] ==
         "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
-        "overruns,"
-        "vertical.offset_deg,vertical.amplitude_deg,vertical.spatial_freq_deg,"
-        "vertical.temporal_freq_deg_s,vertical.phase_deg,lateral.offset_deg,"
-        "lateral.amplitude_deg,lateral.spatial_freq_deg,lateral.temporal_freq_deg_s,"
-        "lateral.phase_deg,extra_params,desired_deg_0,desired_deg_1,goal_deg_0,goal_deg_1,"
-        "present_deg_0,present_deg_1,current_ma_0,current_ma_1,temperature_c_0,temperature_c_1,"
+        "overruns,lateral.amplitude_deg,vertical.offset_deg,head.lateral.phase_deg,"
+        "desired_deg_0,desired_deg_1,goal_deg_0,goal_deg_1,present_deg_0,present_deg_1,"
+        "current_ma_0,current_ma_1,voltage_v_0,voltage_v_1,temperature_c_0,temperature_c_1,"
         "error_0,error_1,stale_0,stale_1,clamp_0,clamp_1,events");
   CHECK(lines[1].rfind("0.000000,0,running,lateral_undulation,", 0) == 0);
 }
@@ -182,6 +184,7 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
     r.goal_deg[n] = -20.5432 * k;
     r.present_deg[n] = 33.3333 * k;
     r.current_ma[n] = 101.25 * k;
+    r.voltage_v[n] = 11.9 + 0.1 * k;
     r.temperature_c[n] = 40.0 + k;
   }
   r.stale[1] = 1;
@@ -210,12 +213,14 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
   CHECK(row.at("on_side") == "1");
   CHECK_THAT(std::stod(row.at("late_ms")), WithinAbs(1.5, 1e-9));
   CHECK(row.at("overruns") == "3");
-  CHECK(row.at("vertical.offset_deg").empty());
+  CHECK(row.count("vertical.offset_deg") == 0);
   CHECK(row.at("vertical.amplitude_deg") == "12.5000");
   CHECK(row.at("lateral.amplitude_deg") == "30.2500");
   CHECK(row.at("lateral.phase_deg") == "-90.0000");
-  CHECK(row.at("lateral.offset_deg").empty());
-  CHECK(row.at("extra_params") == "rear.lateral.phase_deg=45.1250;corner_bend.angle_deg=7.0000");
+  CHECK(row.count("lateral.offset_deg") == 0);  // no gait has it: no column
+  CHECK(row.at("rear.lateral.phase_deg") == "45.1250");
+  CHECK(row.at("corner_bend.angle_deg") == "7.0000");
+  CHECK(row.count("extra_params") == 0);
   for (std::size_t n = 0; n < 3; ++n) {
     const std::string i = std::to_string(n);
     const double k = static_cast<double>(n + 1);
@@ -224,6 +229,7 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
     // A stale reading keeps its last value: never a zero that looks like a real angle.
     CHECK_THAT(std::stod(row.at("present_deg_" + i)), WithinAbs(33.3333 * k, 5.1e-5));
     CHECK_THAT(std::stod(row.at("current_ma_" + i)), WithinAbs(101.25 * k, 0.051));
+    CHECK_THAT(std::stod(row.at("voltage_v_" + i)), WithinAbs(11.9 + 0.1 * k, 0.051));
     CHECK_THAT(std::stod(row.at("temperature_c_" + i)), WithinAbs(40.0 + k, 0.051));
   }
   CHECK(row.at("stale_0") == "0");
@@ -233,9 +239,13 @@ TEST_CASE("Values and stale flags read back from the CSV", "[control]") {
   CHECK(row.at("clamp_0") == "3");
   CHECK(row.at("events").empty());
 
+  // Another gait's row: its own parameter's column, the other gait's columns empty (a value
+  // beyond the gait's named ones has no column).
   CHECK(rows[1].at("gait") == "linear");
   CHECK(rows[1].at("lateral.amplitude_deg") == "1.0000");
-  CHECK(rows[1].at("extra_params") == "param1=2.0000");
+  CHECK(rows[1].at("vertical.amplitude_deg").empty());
+  CHECK(rows[1].at("rear.lateral.phase_deg").empty());
+  CHECK(rows[1].at("corner_bend.angle_deg").empty());
 }
 
 TEST_CASE("Events land on the row of their tick with quotes escaped", "[control]") {
@@ -287,11 +297,18 @@ TEST_CASE("A flight dump holds the last 200 ticks and the reason", "[control]") 
   CHECK(name.find_first_not_of("0123456789", 7) ==
         name.size() - std::string("-tick499.csv").size());
 
+  // No comment line: the header comes first, as csv.DictReader and pandas expect; the reason is
+  // in the sidecar.
   const std::vector<std::string> lines = read_lines(path);
-  REQUIRE(lines.size() == 202);
-  CHECK(lines[0] == "# flight recorder: servo 6 \"overheating\"");
-  CHECK(lines[1] == Recorder::csv_header(config));
-  const auto rows = read_rows(path, 1);
+  REQUIRE(lines.size() == 201);
+  CHECK(lines[0] == Recorder::csv_header(config));
+  const std::string sidecar = read_text(path + ".json");
+  CHECK(sidecar.find("\"kind\": \"flight\"") != std::string::npos);
+  CHECK(sidecar.find("\"reason\": \"servo 6 \\\"overheating\\\"\"") != std::string::npos);
+  CHECK(sidecar.find("\"file\": \"" + name + "\"") != std::string::npos);
+  CHECK(sidecar.find("\"first_tick\": 300,") != std::string::npos);
+  CHECK(sidecar.find("\"last_tick\": 499") != std::string::npos);
+  const auto rows = read_rows(path);
   REQUIRE(rows.size() == 200);
   CHECK(rows.front().at("tick") == "300");
   CHECK(rows.back().at("tick") == "499");
@@ -313,11 +330,17 @@ TEST_CASE("Flight files go beside the CSV and never overwrite each other", "[con
   std::vector<std::string> flights;
   for (const auto& entry : fs::directory_iterator(dir.path)) {
     const std::string name = entry.path().filename().string();
-    if (name.starts_with("flight-")) flights.push_back(entry.path().string());
+    if (name.starts_with("flight-") && name.ends_with(".csv")) {
+      flights.push_back(entry.path().string());
+    }
   }
   REQUIRE(flights.size() == 2);
-  for (const std::string& f : flights) CHECK(read_lines(f).size() == 12);
+  for (const std::string& f : flights) {
+    CHECK(read_lines(f).size() == 11);
+    CHECK(fs::exists(f + ".json"));
+  }
   CHECK(read_lines(csv).size() == 11);
+  CHECK(fs::exists(csv + ".json"));
 }
 
 TEST_CASE("A full ring refuses records and counts them", "[control]") {
@@ -459,20 +482,21 @@ TEST_CASE("A gait of 58 parameters records every one, beside a gait of 3", "[con
   const auto rows = read_rows(path);
   REQUIRE(rows.size() == 2);
   CHECK(rows[0].at("lateral.amplitude_deg") == "30.0000");
-  CHECK(rows[1].at("vertical.offset_deg") == "0.5000");
-  CHECK(rows[1].at("lateral.phase_deg") == "13.5000");
-  std::string extra;
+  CHECK(rows[0].at("vertical.offset_deg") == "-5.0000");
+  CHECK(rows[0].at("head.lateral.phase_deg") == "45.0000");
+  CHECK(rows[0].at("lateral.component10.phase_deg").empty());
+  // One column per parameter path: the first gait's three, then the big gait's others in order.
   for (std::size_t i = 0; i < 58; ++i) {
-    const bool base = (i % 9) < 5 && i < 18;
-    if (base) continue;
-    if (!extra.empty()) extra += ';';
     char value[32];
     std::snprintf(value, sizeof value, "%.4f", static_cast<double>(i) + 0.5);
-    extra += names[i] + "=" + value;
+    CHECK(rows[1].at(names[i]) == value);
   }
-  CHECK(rows[1].at("extra_params") == extra);
-  CHECK(rows[1].at("extra_params").find("lateral.component10.phase_deg=57.5000") !=
-        std::string::npos);
+  CHECK(rows[1].at("head.lateral.phase_deg").empty());
+  const std::string header = read_lines(path).front();
+  CHECK(header.find(",lateral.amplitude_deg,vertical.offset_deg,head.lateral.phase_deg,"
+                    "vertical.amplitude_deg,vertical.spatial_freq_deg,") != std::string::npos);
+  CHECK(header.find(",lateral.component10.phase_deg,desired_deg_0,") != std::string::npos);
+  CHECK(header.find("extra_params") == std::string::npos);
 }
 
 TEST_CASE("A recording that cannot be written sets failed(), ends at a whole row, never blocks",
@@ -539,4 +563,133 @@ TEST_CASE("A recording on a device that is full fails at open, naming it", "[con
   std::string error;
   CHECK(Recorder::open(config_for("/dev/full", 2), error) == nullptr);
   CHECK(error == "cannot write recording '/dev/full': No space left on device");
+}
+
+TEST_CASE("Each parameter path is one column, the union of all gaits' in first-seen order",
+          "[control]") {
+  RecorderConfig config = config_for("", 1);
+  config.gait_names = {"a", "b", "c"};
+  config.param_names = {{"lateral.amplitude_deg", "lateral.phase_deg"},
+                        {"vertical.offset_deg", "lateral.amplitude_deg"},
+                        {"lateral.phase_deg", "corner_bend.angle_deg", "vertical.offset_deg"}};
+  const std::string header = Recorder::csv_header(config);
+  CHECK(header.find(",overruns,lateral.amplitude_deg,lateral.phase_deg,vertical.offset_deg,"
+                    "corner_bend.angle_deg,desired_deg_0,") != std::string::npos);
+
+  TempDir dir;
+  config.path = dir.file("run.csv");
+  auto recorder = open_or_fail(config);
+  TickRecord r = tick_record(1, 0, 3);
+  r.gait = 2;
+  r.params = {1.0, 2.0, 3.0};
+  REQUIRE(recorder->record(r));
+  r.tick = 1;
+  r.gait = 1;
+  r.param_count = 2;
+  r.params = {4.0, 5.0, 0.0};
+  REQUIRE(recorder->record(r));
+  recorder->close();
+  const auto rows = read_rows(config.path);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("lateral.phase_deg") == "1.0000");
+  CHECK(rows[0].at("corner_bend.angle_deg") == "2.0000");
+  CHECK(rows[0].at("vertical.offset_deg") == "3.0000");
+  CHECK(rows[0].at("lateral.amplitude_deg").empty());
+  CHECK(rows[1].at("vertical.offset_deg") == "4.0000");
+  CHECK(rows[1].at("lateral.amplitude_deg") == "5.0000");
+  CHECK(rows[1].at("lateral.phase_deg").empty());
+  CHECK(rows[1].at("corner_bend.angle_deg").empty());
+}
+
+TEST_CASE("JSON strings escape quotes, backslashes, control characters and invalid UTF-8",
+          "[control]") {
+  const auto quoted = [](std::string_view s) {
+    std::string out;
+    append_json_string(out, s);
+    return out;
+  };
+  CHECK(quoted("plain") == "\"plain\"");
+  CHECK(quoted("a \"b\" c\\d") == "\"a \\\"b\\\" c\\\\d\"");
+  CHECK(quoted("line\nfeed\ttab\rcr\b\f") == "\"line\\nfeed\\ttab\\rcr\\b\\f\"");
+  CHECK(quoted(std::string_view("\x01\x1f\x7f", 3)) == "\"\\u0001\\u001f\\u007f\"");
+  CHECK(quoted(std::string_view("nul\0in", 6)) == "\"nul\\u0000in\"");
+  // Valid UTF-8 passes as it is; a byte of another encoding becomes U+FFFD, never raw.
+  CHECK(quoted("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x8d") ==
+        "\"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x8d\"");
+  CHECK(quoted("bad\xff") == "\"bad\\ufffd\"");
+  CHECK(quoted("latin1 caf\xe9!") == "\"latin1 caf\\ufffd!\"");
+  CHECK(quoted("cut \xe2\x82") == "\"cut \\ufffd\\ufffd\"");
+  CHECK(quoted("overlong \xc0\xaf") == "\"overlong \\ufffd\\ufffd\"");
+  CHECK(quoted("surrogate \xed\xa0\x80") == "\"surrogate \\ufffd\\ufffd\\ufffd\"");
+  CHECK(iso8601_utc(std::chrono::system_clock::time_point(
+            std::chrono::milliseconds(1'700'000'000'123))) == "2023-11-14T22:13:20.123Z");
+}
+
+TEST_CASE("The recording's sidecar JSON names the run", "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for(dir.file("run.csv"), 2);
+  config.metadata.robot_name = "snake16";
+  config.metadata.robot_file = "/robots/snake16.toml";
+  config.metadata.gait_files = {"/gaits/lateral \"undulation\".toml"};
+  config.metadata.selected_gait = "lateral_undulation";
+  config.metadata.version = "0.9.1";
+  config.metadata.command_line = {"snake-console", "--record", "run.csv"};
+  auto recorder = open_or_fail(config);
+  // There at once, before any row: a run that dies still has its metadata.
+  const std::string json = read_text(config.path + ".json");
+  recorder->close();
+  CHECK(json.starts_with("{\n"));
+  CHECK(json.ends_with("}\n"));
+  CHECK(json.find("\"kind\": \"recording\",") != std::string::npos);
+  CHECK(json.find("\"file\": \"run.csv\",") != std::string::npos);
+  CHECK(json.find("\"version\": \"0.9.1\",") != std::string::npos);
+  CHECK(json.find("\"command_line\": [\"snake-console\", \"--record\", \"run.csv\"],") !=
+        std::string::npos);
+  CHECK(json.find("\"robot\": {\"name\": \"snake16\", \"file\": \"/robots/snake16.toml\"},") !=
+        std::string::npos);
+  CHECK(json.find("\"modules\": 2,") != std::string::npos);
+  CHECK(json.find("\"selected_gait\": \"lateral_undulation\",") != std::string::npos);
+  CHECK(json.find("{\"name\": \"lateral_undulation\", \"file\": \"/gaits/lateral "
+                  "\\\"undulation\\\".toml\"}") != std::string::npos);
+  CHECK(json.find("\"flight\"") == std::string::npos);
+  // Filled in by open() when the caller did not say when the run started.
+  const std::size_t at = json.find("\"started_utc\": \"");
+  REQUIRE(at != std::string::npos);
+  const std::string started = json.substr(at + 16, 24);
+  CHECK(started.size() == 24);
+  CHECK(started[10] == 'T');
+  CHECK(started.ends_with("Z"));
+  // The CSV itself starts with its header.
+  CHECK(read_lines(config.path).front().starts_with("t_s,tick,"));
+}
+
+TEST_CASE("open refuses a flight recorder without a folder, and a device gets no sidecar",
+          "[control]") {
+  std::string error;
+  CHECK(Recorder::open(config_for("", 2), error) == nullptr);
+  CHECK(error == "recorder: no folder for flight recorder files");
+  auto recorder = open_or_fail(config_for("/dev/null", 2));
+  recorder->close();
+  CHECK_FALSE(fs::exists("/dev/null.json"));
+}
+
+TEST_CASE("A flight dump ends at the tick of its request, however late the writer serves it",
+          "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for(dir.file("run.csv"), 1);
+  config.start_writer = false;  // the writer only runs at close(), long after the request
+  auto recorder = open_or_fail(config);
+  for (std::uint64_t t = 0; t < 10; ++t) REQUIRE(recorder->record(tick_record(1, t)));
+  recorder->request_flight_dump("fault at tick 9");
+  for (std::uint64_t t = 10; t < 15; ++t) REQUIRE(recorder->record(tick_record(1, t)));
+  recorder->close();
+  REQUIRE(recorder->flight_dumps() == 1);
+  const std::string flight = recorder->last_flight_path();
+  CHECK(flight.ends_with("-tick9.csv"));
+  const auto rows = read_rows(flight);
+  REQUIRE(rows.size() == 10);
+  CHECK(rows.front().at("tick") == "0");
+  CHECK(rows.back().at("tick") == "9");
+  CHECK(read_rows(config.path).size() == 15);
+  CHECK(read_text(flight + ".json").find("\"ticks\": 10,") != std::string::npos);
 }

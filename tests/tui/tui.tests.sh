@@ -6,6 +6,8 @@
 set -u
 bin="$1"
 work="$(mktemp -d)"
+# Flight records of runs without --record go to the state folder: keep it in the temporary one.
+export XDG_STATE_HOME="$work/state"
 # Each session gets its own tmux server: a server that is shutting down refuses new sessions.
 sessions=0
 socket="snake-tui-test-$$-0"

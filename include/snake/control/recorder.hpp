@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "snake/control/recording_metadata.hpp"
 #include "snake/control/tick_record.hpp"
 #include "snake/core/spsc_queue.hpp"
 
@@ -28,12 +29,17 @@ struct RecorderConfig {
   std::vector<std::string> gait_names;
   std::vector<std::string> source_kinds;
   /// Per gait, the names (paths) of TickRecord::params in order, e.g. "lateral.amplitude_deg".
-  /// Any number: every record's params are sized for the longest list (max_params()).
+  /// Any number: every record's params are sized for the longest list (max_params()). Each
+  /// distinct path is one CSV column; a value beyond its gait's names has none.
   std::vector<std::vector<std::string>> param_names;
   /// How many of the most recent ticks a flight-recorder file holds.
   std::size_t flight_ticks = 200;
-  /// Where flight-recorder files go; empty = the CSV's directory, or "." without a CSV.
+  /// Where flight-recorder files go (an existing folder); empty = the CSV's folder (the one its
+  /// path names, "." for a bare file name). Without a CSV it must be given: open() fails
+  /// otherwise, rather than writing into whatever the current folder is.
   std::string flight_dir;
+  /// For the sidecar `<file>.json` beside the CSV and beside each flight file.
+  RecordingMetadata metadata;
   /// Ticks the hand-off ring holds before record() refuses: 8192 is about 80 s at 100 Hz, far
   /// more than the writer ever lags (milliseconds) unless the disk stalls. Each slot is
   /// preallocated at open(): about 1.3 kB for 16 modules plus 8 bytes per parameter of the
@@ -50,25 +56,31 @@ struct RecorderConfig {
 
 /// The session recorder: a CSV row per control tick (readable by pandas and PlotJuggler) and a
 /// flight recorder that keeps the last RecorderConfig::flight_ticks ticks in memory and writes
-/// them to their own file on request (a fault, an incident).
+/// them to their own file on request (the control loop asks when a fault latches).
 ///
 /// The control thread hands records over through bounded lock-free rings (record(),
 /// record_event(), request_flight_dump() never block, lock or allocate); a writer thread formats
 /// and writes them, flushing at least every 100 ms so `tail -f` sees progress. Nothing is lost
 /// silently: every refused record is counted in dropped().
 ///
-/// CSV columns, one header line, one row per accepted tick:
-///   t_s,tick,state,gait,gait_time_s,speed,direction,on_side,late_ms,overruns,
-///   vertical.offset_deg, vertical.amplitude_deg, vertical.spatial_freq_deg,
-///   vertical.temporal_freq_deg_s, vertical.phase_deg, the same five for lateral (empty when the
-///   gait has no such parameter), extra_params ("path=value;..." with the gait's other
-///   parameters), then per module: desired_deg_N, goal_deg_N, present_deg_N, current_ma_N,
+/// CSV (the recording and every flight file alike): the header is the first line (no comment
+/// lines: csv.DictReader and pandas' defaults read it as it is), then one row per accepted tick:
+///   t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,
+///   overruns, then one column per parameter path (e.g. lateral.amplitude_deg,
+///   rear.lateral.phase_deg): the union of all gaits' paths in first-seen order (gait by gait,
+///   each gait's in its own order); a row fills its gait's and leaves the others empty. Then per
+///   module: desired_deg_N, goal_deg_N, present_deg_N, current_ma_N, voltage_v_N,
 ///   temperature_c_N, error_N, stale_N, clamp_N (each group for N = 0..modules-1), and events
 ///   ("kind: text | kind: text", the events of that tick).
 /// state is motion_state_name(), gait the gait's name. Angles and parameters have 4 decimals,
-/// current and temperature 1, times in seconds 6 (late_ms 3); NaN is an empty field. A stale
-/// reading keeps its last value with stale_N = 1. Quoted fields double their quotes; line breaks
-/// in texts become spaces, so every row is one line.
+/// current, voltage and temperature 1, times in seconds 6 (late_ms 3); NaN is an empty field. A
+/// stale reading keeps its last value with stale_N = 1. Quoted fields double their quotes; line
+/// breaks in texts become spaces, so every row is one line.
+///
+/// Metadata (robot, gait files, version, start time, command line; for a flight file also its
+/// reason) is in a sidecar JSON, `<file>.json` (see metadata_json()): the recording's is written
+/// by open() when the CSV is a regular file (not a device or a FIFO), a flight file's right
+/// after it.
 class Recorder {
  public:
   /// Events the event ring holds before record_event() refuses.
@@ -76,8 +88,9 @@ class Recorder {
   /// Flight dump requests that may wait for the writer; more are merged into those pending.
   static constexpr std::size_t kFlightRequestCapacity = 8;
 
-  /// Creates the CSV (if any), writes its header and starts the writer thread. Null with a
-  /// message in `error` when the configuration is inconsistent or a file or folder is unusable.
+  /// Creates the CSV (if any), writes its header and its sidecar JSON, and starts the writer
+  /// thread. Null with a message in `error` when the configuration is inconsistent or a file or
+  /// folder is unusable.
   static std::unique_ptr<Recorder> open(RecorderConfig config, std::string& error);
 
   /// close().
@@ -96,10 +109,9 @@ class Recorder {
   bool record_event(const ControlEvent& event);
 
   /// Control thread only; never blocks. Asks the writer to write the last flight_ticks ticks
-  /// recorded so far (up to the newest at the time it serves the request) to
-  /// `<flight_dir>/flight-<unix time>-tick<N>.csv`: the CSV's columns, preceded by the line
-  /// `# flight recorder: <reason>` (line breaks become spaces; at most
-  /// ControlEvent::kTextCapacity - 1 bytes are kept).
+  /// recorded before this call (none recorded after it, however late the writer serves it) to
+  /// `<flight_dir>/flight-<unix time>-tick<N>.csv` (the CSV's header and rows) and its sidecar
+  /// `<that>.json` with `reason` (at most ControlEvent::kTextCapacity - 1 bytes are kept).
   void request_flight_dump(std::string_view reason);
 
   /// Drains everything still queued, writes it, flushes, closes the files and joins the writer.
@@ -132,12 +144,9 @@ class Recorder {
   static std::string csv_header(const RecorderConfig& config);
 
  private:
-  /// Per gait: where each base parameter sits in TickRecord::params (-1 = absent), and the
-  /// indices of the others.
-  struct GaitColumns {
-    std::array<int, 10> base{};
-    std::vector<std::size_t> extra;
-  };
+  /// The parameter columns: every distinct path of RecorderConfig::param_names, first seen
+  /// first.
+  static std::vector<std::string> param_columns(const RecorderConfig& config);
 
   explicit Recorder(RecorderConfig config);
 
@@ -145,18 +154,25 @@ class Recorder {
   /// Writer side: takes every queued tick, serves flight requests, writes the buffer. `final`
   /// also accounts for events that never got a row. True when anything was done.
   bool service(bool final);
-  std::size_t drain_ticks();
+  /// Takes the queued ticks up to ring position `limit` (all of them by default).
+  std::size_t drain_ticks(std::size_t limit = SIZE_MAX);
   void drain_events();
   void format_row(const TickRecord& record, std::string& out);
-  void write_flight_file(std::string_view reason);
+  /// The flight file of the rows up to ring position `position` (those before the request).
+  void write_flight_file(std::string_view reason, std::size_t position);
+  /// Writes `text` to `path` (created or replaced); false with errno set when it cannot.
+  static bool write_text_file(const std::string& path, std::string_view text);
   void write_buffer();
   void close_csv();
   void fail(std::string message);
 
   RecorderConfig config_;
   std::string header_;
-  std::vector<GaitColumns> columns_;
+  /// Per gait, per parameter column: the index in TickRecord::params of that path, -1 when
+  /// the gait has no such parameter.
+  std::vector<std::vector<int>> columns_;
   std::size_t max_params_ = 0;
+  std::size_t param_column_count_ = 0;
   int csv_fd_ = -1;              ///< the CSV; writer thread only once open() returned
   std::uint64_t csv_bytes_ = 0;  ///< bytes of whole rows (and the header) in the CSV
 

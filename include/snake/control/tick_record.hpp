@@ -60,6 +60,7 @@ struct TickRecord {
   std::vector<double> goal_deg;     ///< what was sent, after the limiter
   std::vector<double> present_deg;  ///< last reading (see stale)
   std::vector<double> current_ma;
+  std::vector<double> voltage_v;  ///< input voltage at the servo (ServoFeedback::voltage_v)
   std::vector<double> temperature_c;
   std::vector<std::uint8_t> error_bits;  ///< Hardware Error Status
   std::vector<std::uint8_t> stale;       ///< 1 when the reading is old
