@@ -2,12 +2,9 @@
 #include "session.hpp"
 
 #include <fmt/core.h>
-#include <sys/stat.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <system_error>
 
@@ -20,19 +17,6 @@ std::string absolute_path(const std::string& path) {
   std::error_code ec;
   const std::filesystem::path p = std::filesystem::absolute(path, ec);
   return ec ? path : p.lexically_normal().string();
-}
-
-/// Creates `folder` and its missing parents, each 0700 as the XDG spec asks of state folders.
-/// Empty on success, else why not.
-std::string make_folder(const std::filesystem::path& folder) {
-  std::filesystem::path prefix;
-  for (const std::filesystem::path& part : folder) {
-    prefix /= part;
-    if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST) return std::strerror(errno);
-  }
-  std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec)) return "not a folder";
-  return {};
 }
 
 }  // namespace
@@ -90,16 +74,8 @@ std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules
                "or record with --record FILE (flight records then go beside it)\n");
     return nullptr;
   }
-  if (!beside) {
-    // Created now, not at the first fault: a folder that cannot be made is found before a run.
-    const std::string why = make_folder(rc.flight_dir);
-    if (!why.empty()) {
-      fmt::print(stderr,
-                 "snake-console: error: cannot create the flight recorder folder '{}': {}\n",
-                 rc.flight_dir, why);
-      return nullptr;
-    }
-  }
+  // The state folder is made at the first flight record: a run without a fault leaves none.
+  rc.create_flight_dir = !beside;
   std::string error;
   std::unique_ptr<Recorder> recorder = Recorder::open(rc, error);
   if (!recorder) {

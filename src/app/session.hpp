@@ -30,7 +30,8 @@ RecordingMetadata run_metadata(const std::vector<std::string>& argv, const Robot
 
 /// Opens the recorder of a run (the CSV at `path` if given, and always the flight recorder, its
 /// files in flight_folder() of the environment: beside `path` unless that is a device or a FIFO,
-/// else the state folder, created with its parents, mode 0700, when missing) and attaches it to
+/// else the state folder, created with its parents, mode 0700, at the first flight record; its
+/// nearest existing parent must be writable now) and attaches it to
 /// `loop`. `metadata` gets the gait files and the start time. Null, with the reason printed,
 /// when it cannot.
 std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,

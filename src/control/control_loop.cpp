@@ -2,6 +2,8 @@
 #include "snake/control/control_loop.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 
 #include "snake/control/gait_motion.hpp"
 #include "snake/control/recorder.hpp"
@@ -216,6 +218,11 @@ void ControlLoop::publish(double now_s, double late_s) {
     // not. Asked after this tick's record, so the dump holds the tick of the fault.
     if (record_.state == MotionState::Fault && recorded_before != MotionState::Fault) {
       recorder_->request_flight_dump(core_.reason());
+      std::array<char, ControlEvent::kTextCapacity> text{};  // the operator must find it
+      std::snprintf(text.data(), text.size(),
+                    "flight record of this fault: %s/flight-*-tick%llu.csv",
+                    recorder_->flight_dir().c_str(), static_cast<unsigned long long>(record_.tick));
+      note(EventKind::Info, text.data(), now_s);
     }
   }
 }

@@ -135,6 +135,41 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
+/// Why `folder` (missing) could not be created, empty when it could: its nearest existing
+/// ancestor must be a folder this process may write in. Nothing is created.
+std::string why_uncreatable(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::path ancestor = std::filesystem::absolute(folder, ec).parent_path();
+  while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) {
+    if (ancestor == ancestor.parent_path()) break;
+    ancestor = ancestor.parent_path();
+  }
+  std::string why = "'";
+  why += ancestor.string();
+  if (!std::filesystem::is_directory(ancestor, ec)) {
+    why += "' is not a folder";
+  } else if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
+    why += "': ";
+    why += errno_text();
+  } else {
+    why.clear();
+  }
+  return why;
+}
+
+/// Creates `folder` and its missing parents, each 0700 as the XDG spec asks of state folders.
+/// Empty on success, else why not.
+std::string make_folder(const std::filesystem::path& folder) {
+  std::filesystem::path prefix;
+  for (const std::filesystem::path& part : folder) {
+    prefix /= part;
+    if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST) return errno_text();
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) return "not a folder";
+  return {};
+}
+
 /// Writes all of `data` unless the file refuses; returns how much was written (errno says why
 /// when short).
 std::size_t write_all(int fd, std::string_view data) {
@@ -217,7 +252,13 @@ std::unique_ptr<Recorder> Recorder::open(RecorderConfig config, std::string& err
   }
   // Found out now rather than at the moment of a fault, when the dump is needed.
   std::error_code ec;
-  if (!std::filesystem::is_directory(config.flight_dir, ec)) {
+  if (config.create_flight_dir && !std::filesystem::is_directory(config.flight_dir, ec)) {
+    const std::string why = why_uncreatable(config.flight_dir);
+    if (!why.empty()) {
+      error = "cannot create the flight recorder folder '" + config.flight_dir + "': " + why;
+      return nullptr;
+    }
+  } else if (!std::filesystem::is_directory(config.flight_dir, ec)) {
     error = beside_csv && !config.path.empty()
                 ? "cannot create recording '" + config.path + "': folder '" + config.flight_dir +
                       "' does not exist"
@@ -505,6 +546,13 @@ void Recorder::write_flight_file(std::string_view reason, std::size_t position) 
   name += "-tick";
   append_uint(name, last_tick);
   const std::filesystem::path dir(config_.flight_dir);
+  if (config_.create_flight_dir) {
+    const std::string why = make_folder(dir);
+    if (!why.empty()) {
+      fail("cannot create the flight recorder folder '" + config_.flight_dir + "': " + why);
+      return;
+    }
+  }
   std::string path;
   std::FILE* file = nullptr;
   // Two dumps in the same second of the same tick must not overwrite each other.

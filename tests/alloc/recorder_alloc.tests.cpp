@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "../control/loop_rig.hpp"
 #include "../control/recorder_fixtures.hpp"
 #include "counting_allocator.hpp"
 
@@ -51,4 +52,48 @@ TEST_CASE("Copying a TickRecord into one of the same size does not allocate", "[
   CHECK(to.params.size() == 58);
   CHECK(to.params[2] == 45.0);
   CHECK(to.tick == 7);
+}
+
+namespace {
+
+/// Allocations in the ticks up to and including the one a fault latches in (a servo overheats),
+/// on simulated servos, with or without a recorder attached.
+std::uint64_t fault_tick_allocations(bool with_recorder, std::uint64_t& dumps) {
+  TempDir dir;
+  LoopRig rig(small_robot(8), {sine_gait("sidewinding", 25.0)});
+  RecorderConfig config = config_for("", 8);
+  config.flight_dir = dir.path.string();
+  config.gait_names = {"sidewinding"};
+  config.param_names = {rig.loop.param_paths(0)};
+  auto recorder = open_or_fail(config);
+  if (with_recorder) rig.loop.set_recorder(recorder.get());
+  rig.arm_and_start();
+  rig.tick(50);
+  rig.bus.chain().servo(6)->set_temperature_c(85.0);  // over the firmware's limit
+  std::uint64_t allocations = 0;
+  for (int i = 0; i < 5 && rig.loop.state() != MotionState::Fault; ++i) {
+    rig.t += LoopRig::kPeriod;
+    testing::CountAllocations counting;
+    rig.loop.tick(rig.t, LoopRig::kPeriod);
+    allocations += counting.count();
+  }
+  REQUIRE(rig.loop.state() == MotionState::Fault);
+  recorder->close();
+  dumps = recorder->flight_dumps();
+  return allocations;
+}
+
+}  // namespace
+
+TEST_CASE("The flight-dump request and its log line add no allocation to the fault's tick",
+          "[alloc][recorder]") {
+  // SimBus's simulated servos allocate as they like (they stand in for hardware), so the tick is
+  // compared with the same tick of the same run without a recorder.
+  std::uint64_t dumps_with = 0;
+  std::uint64_t dumps_without = 0;
+  const std::uint64_t with = fault_tick_allocations(true, dumps_with);
+  const std::uint64_t without = fault_tick_allocations(false, dumps_without);
+  CHECK(dumps_with == 1);
+  CHECK(dumps_without == 0);
+  CHECK(with == without);
 }

@@ -63,7 +63,7 @@ run --headless --fast --script "$work/quit.toml"
 check "a quit while armed exits 0" test "$status" -eq 0
 check "a quit while armed writes no flight record" test "$(flights_in "$state")" -eq 0
 check "a quit while armed writes nothing in the current folder" cwd_empty
-check "the state folder is private (0700)" test "$(stat -c %a "$state")" = 700
+check "runs without a fault leave no state folder behind" test ! -e "$XDG_STATE_HOME"
 
 # A fault: one flight record in the state folder, header first, metadata beside it.
 run "${fault[@]}"
@@ -71,6 +71,8 @@ check "a fault ends latched (exit 3)" test "$status" -eq 3
 check "a fault writes one flight record into \$XDG_STATE_HOME/snake-console" \
   test "$(flights_in "$state")" -eq 1
 check "a fault writes nothing in the current folder" cwd_empty
+check "the state folder is private (0700)" test "$(stat -c %a "$state")" = 700
+check "the run says where the flight record is" contains "$err" "flight record of this fault: $state/flight-*-tick"
 flight="$(find "$state" -name 'flight-*.csv' | head -n 1)"
 check "the flight record's first line is the CSV header" \
   test "$(head -c 9 "${flight:-/dev/null}")" = "t_s,tick,"
@@ -112,12 +114,17 @@ env -u HOME -u XDG_STATE_HOME "$bin" --headless --fast --duration 0.1 >"$work/ou
 status=$?
 check "with neither HOME nor XDG_STATE_HOME a run without --record exits 1" test "$status" -eq 1
 check "... and says why" contains "$(cat "$work/err")" "no folder for flight records"
+# A state folder that can never be made is found at start, before anything moves.
+touch "$work/plain"
+XDG_STATE_HOME="$work/plain" run --headless --fast --duration 0.1
+check "an impossible state folder exits 1" test "$status" -eq 1
+check "an impossible state folder is named" contains "$err" "'$work/plain/snake-console'"
 mkdir -p "$work/ro"
 chmod 500 "$work/ro"
 if [ ! -w "$work/ro" ]; then  # root writes anywhere: the check means nothing then
   XDG_STATE_HOME="$work/ro" run --headless --fast --duration 0.1
-  check "an unusable state folder exits 1" test "$status" -eq 1
-  check "an unusable state folder is named" contains "$err" "$work/ro/snake-console"
+  check "an unwritable state folder exits 1" test "$status" -eq 1
+  check "an unwritable state folder is named" contains "$err" "$work/ro/snake-console"
 fi
 chmod 700 "$work/ro"
 

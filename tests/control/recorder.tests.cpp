@@ -693,3 +693,36 @@ TEST_CASE("A flight dump ends at the tick of its request, however late the write
   CHECK(read_rows(config.path).size() == 15);
   CHECK(read_text(flight + ".json").find("\"ticks\": 10,") != std::string::npos);
 }
+
+TEST_CASE("A state folder is created (0700, with parents) at the first dump, never before",
+          "[control]") {
+  TempDir dir;
+  RecorderConfig config = config_for("", 1);
+  config.flight_dir = dir.file("state/snake-console");
+  config.create_flight_dir = true;
+  {
+    auto recorder = open_or_fail(config);
+    for (std::uint64_t t = 0; t < 5; ++t) REQUIRE(recorder->record(tick_record(1, t)));
+    recorder->close();
+    // A run that never faults leaves nothing behind.
+    CHECK_FALSE(fs::exists(dir.file("state")));
+  }
+  auto recorder = open_or_fail(config);
+  REQUIRE(recorder->record(tick_record(1, 0)));
+  recorder->request_flight_dump("overload");
+  recorder->close();
+  CHECK(recorder->error().empty());
+  REQUIRE(recorder->flight_dumps() == 1);
+  CHECK(fs::path(recorder->last_flight_path()).parent_path() == config.flight_dir);
+  for (const char* folder : {"state", "state/snake-console"}) {
+    CHECK((fs::status(dir.file(folder)).permissions() & fs::perms::all) == fs::perms::owner_all);
+  }
+
+  // Under a file: it can never be made, and open() says so before anything runs.
+  std::ofstream(dir.file("plain")) << "x";
+  config.flight_dir = dir.file("plain/snake-console");
+  std::string error;
+  CHECK(Recorder::open(config, error) == nullptr);
+  CHECK(error == "cannot create the flight recorder folder '" + config.flight_dir + "': '" +
+                     dir.file("plain") + "' is not a folder");
+}

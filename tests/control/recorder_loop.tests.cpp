@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,17 @@ std::vector<std::string> files_in(const fs::path& dir) {
 }
 
 struct Rig : LoopRig {
-  Rig() : LoopRig(small_robot(8), {sine_gait("sidewinding", 25.0), sine_gait("rolling", 15.0)}) {}
+  Rig() : LoopRig(small_robot(8), {sine_gait("sidewinding", 25.0), sine_gait("rolling", 15.0)}) {
+    loop.enable_event_queue();
+  }
+  /// The texts of the log lines so far that say where a flight record goes.
+  std::vector<std::string> flight_notes() {
+    std::vector<std::string> notes;
+    while (const std::optional<ControlEvent> e = loop.pop_event()) {
+      if (e->text_view().starts_with("flight record")) notes.emplace_back(e->text_view());
+    }
+    return notes;
+  }
 };
 
 }  // namespace
@@ -92,6 +103,7 @@ TEST_CASE("The operator's stop and a quit while armed write no flight record any
     REQUIRE(rig.loop.quit_requested());
   }
   recorder->close();
+  CHECK(rig.flight_notes().empty());
   CHECK(recorder->flight_dumps() == 0);
   CHECK(files_in(state.path).empty());
   CHECK(cwd.files().empty());
@@ -116,6 +128,12 @@ TEST_CASE("A fault latching writes one flight record whose first line is the CSV
 
   REQUIRE(recorder->flight_dumps() == 1);
   const fs::path flight = recorder->last_flight_path();
+  // The log says where to look: the folder and the file's tick.
+  const std::vector<std::string> notes = rig.flight_notes();
+  REQUIRE(notes.size() == 1);
+  CHECK(notes[0] == "flight record of this fault: " + state.path.string() + "/flight-*-tick" +
+                        std::to_string(fault_tick) + ".csv");
+  CHECK(flight.filename().string().ends_with("-tick" + std::to_string(fault_tick) + ".csv"));
   CHECK(flight.parent_path() == state.path);
   std::ifstream in(flight);
   std::string first;

@@ -38,6 +38,9 @@ struct RecorderConfig {
   /// path names, "." for a bare file name). Without a CSV it must be given: open() fails
   /// otherwise, rather than writing into whatever the current folder is.
   std::string flight_dir;
+  /// True: flight_dir may be missing; the first dump creates it (mode 0700, with parents), so a
+  /// run that never faults leaves no folder behind. open() still checks it could be created.
+  bool create_flight_dir = false;
   /// For the sidecar `<file>.json` beside the CSV and beside each flight file.
   RecordingMetadata metadata;
   /// Ticks the hand-off ring holds before record() refuses: 8192 is about 80 s at 100 Hz, far
@@ -128,6 +131,8 @@ class Recorder {
   std::uint64_t events_dropped() const { return events_dropped_.load(std::memory_order_acquire); }
   /// Flight-recorder files written so far. Any thread.
   std::uint64_t flight_dumps() const { return flight_dumps_.load(std::memory_order_acquire); }
+  /// The folder flight-recorder files go to (fixed at open(); any thread).
+  const std::string& flight_dir() const { return config_.flight_dir; }
   /// Path of the newest flight-recorder file, empty before the first. Any thread but the
   /// control thread (takes a mutex the writer holds briefly).
   std::string last_flight_path() const;
