@@ -45,8 +45,8 @@ struct RecorderConfig {
   RecordingMetadata metadata;
   /// Ticks the hand-off ring holds before record() refuses: 8192 is about 80 s at 100 Hz, far
   /// more than the writer ever lags (milliseconds) unless the disk stalls. Each slot is
-  /// preallocated at open(): about 1.3 kB for 16 modules plus 8 bytes per parameter of the
-  /// largest gait, so ~11 MB by default.
+  /// preallocated at open(): about 1.4 kB for 16 modules plus 8 bytes per parameter of the
+  /// largest gait, so ~12 MB by default.
   std::size_t capacity_ticks = 8192;
   /// The length of the longest param_names list: every TickRecord given to record() must be
   /// resize(modules, max_params()).
