@@ -37,6 +37,7 @@ snake_add_tests(app LIBS snake_config snake_control snake_sim snake_bus snake_ga
 target_sources(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app/headless_run.cpp
                                  ${SNAKE_SOURCE_DIR}/src/app/session.cpp)
 target_include_directories(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app)
+target_compile_definitions(app_tests PRIVATE SNAKE_VERSION="${PROJECT_VERSION}")
 # The real serial path against snake-servo-sim on a pseudo-terminal.
 snake_add_tests(emulator LIBS snake_serial snake_config)
 add_dependencies(emulator_tests snake-servo-sim)

@@ -9,6 +9,7 @@
 #include "options.hpp"
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
+#include "snake/control/recording_metadata.hpp"
 #include "snake/gait/gait_spec.hpp"
 #include "snake/model/robot_model.hpp"
 
@@ -21,6 +22,7 @@ struct HeadlessRunConfig {
   bool fast = false;  ///< skip the real-time sleeps (dry run only)
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path
+  RecordingMetadata metadata;         ///< for the recordings' sidecar JSON
   /// The gait to select first; with no script, it is armed and started at once.
   std::optional<std::string> gait;
   std::vector<TimedCommand> script;

@@ -2,6 +2,8 @@
 #include "snake/control/control_loop.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 
 #include "snake/control/gait_motion.hpp"
 #include "snake/control/recorder.hpp"
@@ -206,10 +208,21 @@ void ControlLoop::publish(double now_s, double late_s) {
   telemetry_.snapshot().copy_into(snapshots_.back());
   snapshots_.publish();
   if (recorder_ != nullptr) {
+    const MotionState recorded_before = record_.state;
     telemetry_.fill_record(record_, late_s);
     if (!recorder_->record(record_) && recorder_->dropped() == 1) {
       core_.note(EventKind::Fault, "recorder cannot keep up: ticks are being lost", now_s);
       drain_events();
+    }
+    // A fault latching is an incident worth its last ticks; the operator's stop and a quit are
+    // not. Asked after this tick's record, so the dump holds the tick of the fault.
+    if (record_.state == MotionState::Fault && recorded_before != MotionState::Fault) {
+      recorder_->request_flight_dump(core_.reason());
+      std::array<char, ControlEvent::kTextCapacity> text{};  // the operator must find it
+      std::snprintf(text.data(), text.size(),
+                    "flight record of this fault: %s/flight-*-tick%llu.csv",
+                    recorder_->flight_dir().c_str(), static_cast<unsigned long long>(record_.tick));
+      note(EventKind::Info, text.data(), now_s);
     }
   }
 }
