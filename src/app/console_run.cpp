@@ -21,24 +21,31 @@ std::string footer(const Keymap& keymap) {
     std::optional<ActionId> pair;
     const char* label;
   };
+  // Most needed first: the footer is cut at the terminal's width.
   static const Entry kEntries[] = {
       {ActionId::UiHelp, {}, "help"},
       {ActionId::MotionEstop, {}, "STOP"},
       {ActionId::MotionArm, {}, "arm"},
       {ActionId::MotionStart, {}, "start"},
       {ActionId::MotionStop, {}, "stop"},
+      {ActionId::UiLog, {}, "log"},
       {ActionId::UiGaitPicker, {}, "gait"},
       {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
       {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
+      {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
+      {ActionId::UiServoDetail, {}, "detail"},
+      {ActionId::MotionClearFault, {}, "clear"},
+      {ActionId::UiMark, {}, "mark"},
       {ActionId::GaitReverse, {}, "reverse"},
       {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
-      {ActionId::MotionClearFault, {}, "clear"},
-      {ActionId::RecordMark, {}, "mark"},
       {ActionId::AppQuit, {}, "quit"},
   };
   std::string out;
   for (const Entry& e : kEntries) {
     std::string chord = keymap.chord_for(e.action);
+    // A keymap without the typed mark may still drop a fixed one.
+    if (chord.empty() && e.action == ActionId::UiMark)
+      chord = keymap.chord_for(ActionId::RecordMark);
     if (chord.empty()) continue;
     if (e.pair) {
       const std::string other = keymap.chord_for(*e.pair);

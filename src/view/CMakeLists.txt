@@ -12,6 +12,8 @@ add_library(snake_view
   shape_view.cpp
   log_book.cpp
   log_pane.cpp
+  log_view.cpp
+  servo_detail.cpp
   overlays.cpp)
 target_link_libraries(snake_view PUBLIC snake_control snake_model snake_gait snake_bus
                                  PRIVATE snake_kinematics snake_warnings)

@@ -15,8 +15,6 @@ constexpr int kPanelsMin = 7;  ///< box, four parameters, the hint
 constexpr int kLogMin = 2;
 constexpr int kLogComfortable = 3;
 constexpr int kTableMin = 4;
-constexpr int kGaitPanelMin = 44;  ///< fits a parameter path, its value and its target
-constexpr int kGaitPanelMax = 64;  ///< wider shows nothing more: the shape gets the rest
 
 void draw_too_small(TextCanvas& canvas) {
   const int w = canvas.width(), h = canvas.height();
@@ -57,20 +55,8 @@ Rect centred(int w, int h, int screen_w, int screen_h) {
 }
 
 Rect help_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
-  int chord_w = 0, action_w = 0, desc_w = 0;
-  for (const KeyHelp& k : info.keys) {
-    chord_w = std::max(chord_w, std::min(12, text_width(k.chord)));
-    action_w = std::max(action_w, text_width(k.action));
-    desc_w = std::max(desc_w, text_width(k.description) + (k.hold ? 7 : 0));
-  }
-  const int one_w = 4 + chord_w + 1 + action_w + 1 + desc_w;
-  const int n = static_cast<int>(info.keys.size());
-  const int max_w = screen_w - 4, max_h = screen_h - 2;
-  if (one_w <= max_w && n + 3 <= max_h) {
-    return centred(std::max(one_w, 40), std::max(n + 3, 5), screen_w, screen_h);
-  }
-  return centred(std::min(max_w, 2 * one_w + 3), std::min(max_h, (n + 1) / 2 + 3), screen_w,
-                 screen_h);
+  const view::HelpBox box = view::help_box(info, screen_w, screen_h);
+  return centred(box.w, box.h, screen_w, screen_h);
 }
 
 Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
@@ -97,9 +83,22 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
 
   draw_status_bar(canvas, 0, 0, w, info, snapshot);
   int y = 2;
-  if (view::wants_banner(snapshot, ui)) view::draw_banner(canvas, 0, y++, w, info, snapshot, ui);
+  const auto banner = static_cast<int>(view::banner_lines(info, snapshot, ui, w).size());
+  if (banner > 0) view::draw_banner(canvas, 0, y, w, info, snapshot, ui);
+  y += banner;
   const int footer_y = h - 1;
-  const int avail = footer_y - y;
+  const int below_banner = y;
+  int avail = footer_y - y;
+
+  // The start-up findings take their rows first: they are what the operator must read before
+  // arming, and the log pane would scroll them away.
+  std::vector<std::size_t> findings;
+  if (!ui.findings_acknowledged) findings = startup_findings(log_book);
+  const int findings_rows =
+      findings.empty() ? 0
+                       : view::findings_rows(log_book, findings, w - 1,
+                                             std::max(0, avail - kPanelsMin - kLogMin - kTableMin));
+  avail -= findings_rows;
 
   int panels = kPanelsMin, log = kLogMin;
   int table = std::max(1, avail - panels - log);
@@ -118,22 +117,37 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   grow(log, static_cast<int>(LoopSnapshot::kEvents));
   grow(table, table + extra);
 
-  const int gait_w = std::clamp(w * 45 / 100, kGaitPanelMin, kGaitPanelMax);
+  const int gait_w = view::gait_panel_width(info, snapshot, w);
   draw_gait_panel(canvas, 0, y, gait_w, panels, info, snapshot, ui);
   draw_shape_view(canvas, gait_w, y, w - gait_w, panels, info, snapshot);
   y += panels;
   draw_servo_table(canvas, 0, y, w, table, info, snapshot, history, ui);
   y += table;
+  if (findings_rows > 0) {
+    view::draw_findings(canvas, 1, y, w - 1, findings_rows, info, log_book, findings);
+    y += findings_rows;
+  }
   draw_log(canvas, 1, y, w - 1, log, log_book);
-  canvas.put(1, footer_y, fit_footer(info.footer, w - 2), Role::Normal);
+  if (ui.prompt_active || !ui.notice.empty()) {
+    view::draw_status_line(canvas, 0, footer_y, w, info, snapshot, ui);
+  } else {
+    canvas.put(1, footer_y, fit_footer(info.footer, w - 2), Role::Normal);
+  }
 
   if (ui.overlay == Overlay::Help) {
     const Rect r = help_rect(info, w, h);
-    draw_help(canvas, r.x, r.y, r.w, r.h, info);
+    draw_help(canvas, r.x, r.y, r.w, r.h, info, ui);
   } else if (ui.overlay == Overlay::GaitPicker) {
     const Rect r = picker_rect(info, w, h);
     draw_gait_picker(canvas, r.x, r.y, r.w, r.h, info, snapshot, ui);
+  } else if (ui.overlay == Overlay::Log) {
+    // Under the status bar and the banner, over everything else but the status line.
+    draw_log_view(canvas, 0, below_banner, w, footer_y - below_banner, info, log_book, ui);
+  } else if (ui.overlay == Overlay::ServoDetail) {
+    draw_servo_detail(canvas, 0, below_banner, w, footer_y - below_banner, info, snapshot, history,
+                      log_book, ui);
   }
+  if (info.ascii) view::to_ascii(canvas);
   return canvas;
 }
 

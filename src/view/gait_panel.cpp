@@ -41,7 +41,52 @@ std::string fit_path(const std::string& path, int width, bool abbreviate,
   return view::truncate(s, width, ellipsis);
 }
 
+/// The panel's columns over every parameter of the selected gait, not just the visible ones, so
+/// scrolling never shifts them.
+struct Columns {
+  std::vector<std::string> values, targets;
+  int vw = 4, path_need = 0, rw = 0, arrow_w = 0;
+  int fixed_w() const { return 2 + 1 + vw + arrow_w + vw; }  ///< cursor, gap, value → target
+  /// The inner width that shows every path in full with its range.
+  int full_w() const { return fixed_w() + path_need + 2 + rw; }
+};
+
+Columns columns_of(const ConsoleInfo& info, const LoopSnapshot& snapshot, const view::Glyphs& g) {
+  Columns c;
+  c.arrow_w = text_width(g.arrow) + 2;  // " → "
+  const std::size_t gi = snapshot.gait;
+  if (gi >= info.param_paths.size()) return c;
+  const auto& paths = info.param_paths[gi];
+  static const std::vector<ParamRange> kNoRanges;
+  const auto& ranges = gi < info.param_ranges.size() ? info.param_ranges[gi] : kNoRanges;
+  const std::size_t count = std::min({snapshot.param_count, paths.size(),
+                                      snapshot.param_value.size(), snapshot.param_target.size()});
+  c.values.resize(count);
+  c.targets.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const ParamRange r = i < ranges.size() ? ranges[i] : ParamRange{};
+    const int d = decimals_for(r.step);
+    c.values[i] = view::fixed(snapshot.param_value[i], d);
+    c.targets[i] = view::fixed(snapshot.param_target[i], d);
+    c.vw = std::max({c.vw, text_width(c.values[i]), text_width(c.targets[i])});
+    c.path_need = std::max(c.path_need, text_width(paths[i]));
+    c.rw = std::max(c.rw, text_width(range_text(r)));
+  }
+  return c;
+}
+
+constexpr int kGaitPanelMin = 44;   ///< fits a parameter path, its value and its target
+constexpr int kGaitPanelWide = 64;  ///< what it had before it sized itself to its paths
+constexpr int kShapeMin = 36;       ///< the shape view keeps at least this much
+
 }  // namespace
+
+int view::gait_panel_width(const ConsoleInfo& info, const LoopSnapshot& snapshot, int screen_w) {
+  const int usual = std::clamp(screen_w * 45 / 100, kGaitPanelMin, kGaitPanelWide);
+  const int need = columns_of(info, snapshot, view::glyphs(info.ascii)).full_w() + 2;
+  const int most = std::max(kGaitPanelMin, std::min(screen_w - kShapeMin, screen_w * 55 / 100));
+  return std::clamp(std::max(usual, need), kGaitPanelMin, std::max(usual, most));
+}
 
 void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const UiState& ui) {
@@ -68,23 +113,14 @@ void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const Conso
   }
 
   auto range_of = [&](std::size_t i) { return i < ranges.size() ? ranges[i] : ParamRange{}; };
-  // Column widths over every parameter, not just the visible ones, so scrolling never shifts them.
-  std::vector<std::string> values(count), targets(count);
+  const Columns cols = columns_of(info, snapshot, g);
+  const std::vector<std::string>& values = cols.values;
+  const std::vector<std::string>& targets = cols.targets;
+  const int vw = cols.vw, path_need = cols.path_need, rw = cols.rw, arrow_w = cols.arrow_w;
   std::vector<bool> ramping(count);
-  int vw = 4, path_need = 0, rw = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const ParamRange r = range_of(i);
-    const int d = decimals_for(r.step);
-    values[i] = view::fixed(snapshot.param_value[i], d);
-    targets[i] = view::fixed(snapshot.param_target[i], d);
-    // A difference too small to show is not a ramp the operator needs to see.
-    ramping[i] = values[i] != targets[i];
-    vw = std::max({vw, text_width(values[i]), text_width(targets[i])});
-    path_need = std::max(path_need, text_width(paths[i]));
-    rw = std::max(rw, text_width(range_text(r)));
-  }
-  const int arrow_w = text_width(g.arrow) + 2;  // " → "
-  const int fixed_w = 2 + 1 + vw + arrow_w + vw;
+  // A difference too small to show is not a ramp the operator needs to see.
+  for (std::size_t i = 0; i < count; ++i) ramping[i] = values[i] != targets[i];
+  const int fixed_w = cols.fixed_w();
   const int iw = inner.width();
   bool show_range = true;
   int path_w = path_need;

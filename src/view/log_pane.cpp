@@ -8,12 +8,11 @@
 #include "view_text.hpp"
 
 namespace snake {
-namespace {
 
-constexpr int kTimeWidth = 8;  ///< "  1234.5s"
-constexpr int kKindWidth = 7;  ///< "warning"
+using view::kLogKindWidth;
+using view::kLogTimeWidth;
 
-Role role_of(EventKind kind) {
+Role view::log_role(EventKind kind) {
   switch (kind) {
     case EventKind::Fault:
       return Role::Fault;
@@ -28,7 +27,12 @@ Role role_of(EventKind kind) {
   return Role::Normal;
 }
 
-}  // namespace
+void view::put_log_head(Area& area, int col, int row, const LogEntry& e) {
+  // Seconds since start, as the recording's t_s column, so a line is easy to find there.
+  area.put(col, row, pad_left(fixed(e.t_s, 1) + "s", kLogTimeWidth), Role::Dim);
+  area.put(col + kLogTimeWidth + 1, row, pad_right(event_kind_name(e.kind), kLogKindWidth),
+           e.kind == EventKind::Info || e.kind == EventKind::Action ? Role::Dim : log_role(e.kind));
+}
 
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log) {
   view::Area area(canvas, x, y, w, h);
@@ -36,23 +40,20 @@ void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log
   if (h <= 0) return;
   const std::size_t valid = log.size();
   // Newest at the bottom; a long message wraps onto further lines instead of being cut.
-  constexpr int kTextColumn = kTimeWidth + kKindWidth + 2;
+  constexpr int kTextColumn = view::kLogTextColumn;
   const int text_w = std::max(1, w - kTextColumn);
   int bottom = h;
   for (std::size_t k = 0; k < valid && bottom > 0; ++k) {
     const LogEntry& e = log.at(valid - 1 - k);
     const std::vector<std::string> lines = view::wrap(e.text, text_w);
     const int top = bottom - static_cast<int>(lines.size());
-    const Role role = role_of(e.kind);
+    const Role role = view::log_role(e.kind);
     for (std::size_t l = 0; l < lines.size(); ++l) {
       const int row = top + static_cast<int>(l);
       if (row >= 0) area.put(kTextColumn, row, lines[l], role);
     }
     if (top >= 0) {
-      // Seconds since start, as the recording's t_s column, so a line is easy to find there.
-      area.put(0, top, view::pad_left(view::fixed(e.t_s, 1) + "s", kTimeWidth), Role::Dim);
-      area.put(kTimeWidth + 1, top, view::pad_right(event_kind_name(e.kind), kKindWidth),
-               e.kind == EventKind::Info || e.kind == EventKind::Action ? Role::Dim : role);
+      view::put_log_head(area, 0, top, e);
     }
     bottom = top;
   }

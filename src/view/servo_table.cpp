@@ -123,10 +123,18 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
   // Which rows: the scroll position is clamped so the last page is full, never blank.
   const auto rows_avail = static_cast<std::size_t>(h - 1);
   const std::size_t max_scroll = n > rows_avail ? n - rows_avail : 0;
-  const std::size_t first = std::min(ui.table_scroll, max_scroll);
-  std::size_t shown = std::min(rows_avail, n - first);
+  std::size_t first = std::min(ui.table_scroll, max_scroll);
+  // The cursor's row is always in view: the scroll follows it.
+  const std::size_t cursor = n > 0 ? std::min(ui.servo_cursor, n - 1) : 0;
+  auto rows_from = [&](std::size_t from) {
+    std::size_t rows = std::min(rows_avail, n - from);
+    if (from + rows < n && rows > 0) --rows;  // the last line says how many more
+    return rows;
+  };
+  if (cursor < first) first = cursor;
+  while (first < max_scroll && cursor >= first + rows_from(first)) ++first;
+  std::size_t shown = rows_from(first);
   const bool more_below = first + shown < n;
-  if (more_below && shown > 0) --shown;  // the last line says how many more
 
   // One scale for every sparkline shown, so rows compare at a glance.
   std::vector<std::vector<double>> sparks(shown);
@@ -233,12 +241,19 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
         {known ? view::fixed(f.temperature_c, 1) : std::string(dashes), temp_role},
         {known ? view::fixed(f.voltage_v, 1) : std::string(dashes), volt_role},
     }};
+    // The cursor's row: highlighted where nothing more urgent colours a cell, and marked.
+    const bool here = m == cursor;
+    auto role_here = [here](Role role) {
+      return here && (role == Role::Normal || role == Role::Dim) ? Role::Highlight : role;
+    };
+    if (here) area.fill(0, row, kNumbersWidth + kFlagsGap + flags_w, 1, U' ', Role::Highlight);
     col = 0;
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const int cw = kColumns[c].width;
-      area.put(col, row, view::pad_left(cells[c].first, cw), cells[c].second, cw);
+      area.put(col, row, view::pad_left(cells[c].first, cw), role_here(cells[c].second), cw);
       col += cw;
     }
+    if (here) area.put(0, row, g.cursor, Role::Highlight);
 
     int fx = flags_x;
     for (const Flag& flag : flags_of(robot, f, clamps)) {

@@ -36,32 +36,81 @@ bool wants_banner(const LoopSnapshot& snapshot, const UiState& ui) {
          (snapshot.state == MotionState::Disarmed && snapshot.arm_block[0] != '\0');
 }
 
-void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
-                 const LoopSnapshot& snapshot, const UiState& ui) {
-  Area area(canvas, x, y, w, 1);
+namespace {
+
+/// The chord bound to `action` with no arguments ("servo.reboot" alone acts on the selected
+/// servo; "servo.reboot 3" on servo 3 only), "" when none.
+std::string_view chord_plain(const ConsoleInfo& info, std::string_view action) {
+  for (const KeyHelp& k : info.keys) {
+    if (k.action == action) return k.chord;
+  }
+  return {};
+}
+
+/// What to press for a servo's hardware error: select it, reboot it, clear the fault.
+std::string fix_hint(const ConsoleInfo& info, const LoopSnapshot& snapshot, const UiState& ui) {
+  const auto m = static_cast<std::size_t>(snapshot.fault_module);
+  const std::string_view reboot = chord_plain(info, "servo.reboot");
+  const std::string_view clear = chord_for(info, "motion.clear_fault");
+  const std::string clear_text =
+      clear.empty() ? std::string("then motion.clear_fault") : cat({"then ", clear, " to clear"});
+  if (reboot.empty()) {
+    const std::string id = info.robot != nullptr && m < info.robot->modules.size()
+                               ? integer(static_cast<long long>(info.robot->modules[m].servo_id))
+                               : integer(m);
+    return cat({"run servo.reboot ", id, " (no key binds servo.reboot), ", clear_text});
+  }
+  if (ui.servo_cursor == m) return cat({"press ", reboot, " to reboot it, ", clear_text});
+  const std::string_view prev = chord_for(info, "ui.servo_prev");
+  const std::string_view next = chord_for(info, "ui.servo_next");
+  const std::string how = prev.empty() || next.empty() ? std::string(" in the table")
+                                                       : cat({" (", prev, "/", next, ")"});
+  return cat(
+      {"select module ", integer(m), how, " and press ", reboot, " to reboot, ", clear_text});
+}
+
+}  // namespace
+
+std::vector<std::string> banner_lines(const ConsoleInfo& info, const LoopSnapshot& snapshot,
+                                      const UiState& ui, int w) {
+  const int room = std::max(1, w - 2);
+  if (!wants_banner(snapshot, ui)) return {};
   const Glyphs& g = glyphs(info.ascii);
-  const int room = w - 2;
   // The most urgent first: a stalled loop makes everything else on screen stale.
   if (ui.loop_silent_s > kStalledAfterS) {
-    area.fill(0, 0, w, 1, U' ', Role::Fault);
     const std::string text = cat({"CONTROL LOOP STALLED: no tick for ",
                                   integer(static_cast<long long>(ui.loop_silent_s * 1e3)),
                                   " ms; the values shown are old"});
-    area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
-    return;
+    return {truncate(text, room, g.ellipsis)};
   }
   if (snapshot.state == MotionState::Fault || snapshot.state == MotionState::EStop) {
-    area.fill(0, 0, w, 1, U' ', Role::Fault);
     const std::string_view reason(snapshot.reason.data());
     const std::string why = reason.empty() ? std::string("no reason given") : std::string(reason);
     const std::string labelled = cat({state_word(snapshot.state), ": ", why});
-    const std::string_view chord = chord_for(info, "motion.clear_fault");
-    const std::string hint = cat({chord.empty() ? "motion.clear_fault" : chord, " clears it"});
-    // The whole reason matters most, then its label (the badge says it too), then the hint.
+    std::string hint;
+    if (snapshot.state == MotionState::Fault && snapshot.fault_module >= 0 &&
+        static_cast<std::size_t>(snapshot.fault_module) < snapshot.feedback.size()) {
+      hint = fix_hint(info, snapshot, ui);
+    } else {
+      const std::string_view chord = chord_for(info, "motion.clear_fault");
+      hint = cat({chord.empty() ? "motion.clear_fault" : chord, " clears it"});
+    }
+    // The whole reason matters most, then what to press, then its label (the badge says it).
+    for (const std::string* text : {&labelled, &why}) {
+      if (text_width(*text) + 2 + text_width(hint) > room) continue;
+      const auto gap = static_cast<std::size_t>(room - text_width(*text) - text_width(hint));
+      return {cat({*text, std::string(gap, ' '), hint})};
+    }
+    std::vector<std::string> lines;
     const std::string& text = text_width(labelled) <= room ? labelled : why;
-    area.put(1, 0, truncate(text, room, g.ellipsis), Role::Fault);
-    if (text_width(text) + 2 + text_width(hint) <= room) area.put_right(0, hint, Role::Fault, 1);
-    return;
+    lines = wrap(text, room);
+    for (std::string& l : wrap(hint, room)) lines.push_back(std::move(l));
+    if (lines.size() > kBannerMaxRows) {
+      // The reason and its hint run on, so that they fit the banner's rows.
+      lines = wrap(cat({why, "; ", hint}), room);
+      lines.resize(std::min(lines.size(), kBannerMaxRows));
+    }
+    return lines;
   }
   std::string text;
   if (snapshot.recording_failed) {
@@ -72,8 +121,23 @@ void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& inf
   } else {
     text = cat({"cannot arm: ", snapshot.arm_block.data()});
   }
-  area.fill(0, 0, w, 1, U' ', Role::Warn);
-  area.put(1, 0, truncate(text, room, g.ellipsis), Role::Warn);
+  std::vector<std::string> lines = wrap(text, room);
+  lines.resize(std::min(lines.size(), kBannerMaxRows));
+  return lines;
+}
+
+void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                 const LoopSnapshot& snapshot, const UiState& ui) {
+  const std::vector<std::string> lines = banner_lines(info, snapshot, ui, w);
+  const bool warn_only = ui.loop_silent_s <= kStalledAfterS &&
+                         snapshot.state != MotionState::Fault &&
+                         snapshot.state != MotionState::EStop;
+  const Role role = warn_only ? Role::Warn : Role::Fault;
+  Area area(canvas, x, y, w, static_cast<int>(lines.size()));
+  area.fill(0, 0, w, static_cast<int>(lines.size()), U' ', role);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    area.put(1, static_cast<int>(i), lines[i], role);
+  }
 }
 
 }  // namespace view
@@ -112,17 +176,36 @@ Piece dropped() {
   return piece(Role::Normal, {{"", ""}});
 }
 
+struct BusText {
+  std::string full, brief;
+  Role role;
+};
+
+/// The bus as the header names it. Whether it is up comes from the snapshot: the text built at
+/// start-up may say "no bus" for a port that appeared later. A real port is plain text; the dry
+/// run stands out, so nobody takes it for the robot.
+BusText bus_text(const ConsoleInfo& info, const LoopSnapshot& s) {
+  if (info.dry_run) return {info.bus, "DRY RUN", Role::Highlight};
+  std::string name = info.port;
+  if (name.empty() && info.bus != "no bus") name = info.bus;
+  std::string brief = name;
+  if (const auto at = name.find(" at "); at != std::string::npos) brief = name.substr(0, at);
+  if (!s.bus.connected) {
+    return {name.empty() ? std::string("NO BUS") : view::cat({"NO BUS: ", name}), "NO BUS",
+            Role::Fault};
+  }
+  // The port asked for is the one in use; the start-up text adds its baud rate when it had it.
+  if (!info.port.empty() && info.bus.rfind(info.port, 0) == 0) name = info.bus;
+  if (name.empty()) name = brief = "bus up";
+  return {name, brief, Role::Normal};
+}
+
 void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
   const view::Glyphs& g = view::glyphs(info.ascii);
   const std::string gait = s.gait < info.gaits.size() && info.gaits[s.gait] != nullptr
                                ? info.gaits[s.gait]->name
                                : std::string("no gait");
-  std::string bus_short = info.bus;
-  if (info.dry_run) {
-    bus_short = "DRY RUN";
-  } else if (const auto at = info.bus.find(" at "); at != std::string::npos) {
-    bus_short = info.bus.substr(0, at);
-  }
+  const BusText bus = bus_text(info, s);
   const std::string phase = integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +
                             std::string(info.ascii ? "" : g.degree);
   std::string rate = s.measured_rate_hz > 0.0
@@ -140,8 +223,7 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
 
   std::vector<Piece> pieces;
   pieces.push_back(piece(Role::Title, {{"", "snake-console"}, {"", ""}}));
-  pieces.push_back(
-      piece(info.dry_run ? Role::Highlight : Role::Normal, {{"", info.bus}, {"", bus_short}}));
+  pieces.push_back(piece(bus.role, {{"", bus.full}, {"", bus.brief}}));
   pieces.push_back(piece(Role::Inverse, {{"", badge_text(s.state)}}));
   pieces.push_back(piece(Role::Title, {{"", gait}}));
   pieces.push_back(piece(
@@ -278,5 +360,42 @@ void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo&
   draw_line1(line1, info, snapshot);
   draw_line2(line2, info, snapshot);
 }
+
+namespace view {
+
+void draw_status_line(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                      const LoopSnapshot& snapshot, const UiState& ui) {
+  const Glyphs& g = glyphs(info.ascii);
+  Area area(canvas, x, y, w, 1);
+  area.fill(0, 0, w, 1);
+  // The state and the stop key stay in sight whatever the line asks.
+  int col = 1;
+  col += area.put(col, 0, badge_text(snapshot.state), Role::Inverse) + 2;
+  const std::string_view stop = chord_for(info, "motion.estop");
+  if (!stop.empty()) col += area.put(col, 0, cat({stop, " STOP"}), Role::Fault) + 2;
+  const int room = w - 1 - col;
+  if (room <= 0) return;
+  if (ui.prompt_active) {
+    const int label_w = area.put(col, 0, ui.prompt_label, Role::Title, room);
+    // The end of a long text, where the typing is; one cell stays for the cursor.
+    const int text_room = room - label_w - 1;
+    std::string shown = ui.prompt_text;
+    if (text_room > 0 && text_width(shown) > text_room) {
+      std::size_t i = 0;
+      const int skip = text_width(shown) - text_room + text_width(g.ellipsis);
+      for (int n = 0; n < skip && i < shown.size(); ++n) decode_utf8(shown, i);
+      shown = cat({g.ellipsis, std::string_view(shown).substr(i)});
+    }
+    const int text_w =
+        text_room > 0 ? area.put(col + label_w, 0, shown, Role::Normal, text_room) : 0;
+    area.put_char(col + label_w + text_w, 0, U' ', Role::Inverse);
+    return;
+  }
+  // A question from a guard is what the operator must answer now: the whole rest of the row.
+  area.fill(col - 1, 0, w - col + 1, 1, U' ', Role::Warn);
+  area.put(col, 0, truncate(ui.notice, room, g.ellipsis), Role::Warn);
+}
+
+}  // namespace view
 
 }  // namespace snake

@@ -258,7 +258,7 @@ void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<cons
     p.form = it->form;
     if (total() > area.width()) p.form = now;
   }
-  // Left pieces are clipped before the right-aligned ones, which matter more (the rate).
+  // Right-aligned pieces are placed first: they matter more (the rate).
   auto draw = [&](const Piece& p, int col, int limit) {
     const Piece::Form& f = p.forms[p.form];
     int c = col;
@@ -275,12 +275,80 @@ void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<cons
     draw(*it, right, right + it->width());
     right -= gap;
   }
+  // A piece is drawn whole or not at all: a label cut from its value ("ovr") reads as nothing.
   int col = 0;
   for (const Piece& p : pieces) {
     if (p.right || p.width() == 0) continue;
-    if (col >= right) break;
+    if (col + p.width() > right) break;
     draw(p, col, right);
     col += p.width() + gap;
+  }
+}
+
+char32_t ascii_stand_in(char32_t ch) {
+  if (ch < 0x80) return ch;
+  switch (ch) {
+    case U'→':
+    case U'▶':
+    case U'›':
+      return U'>';
+    case U'←':
+    case U'‹':
+      return U'<';
+    case U'↑':
+      return U'^';
+    case U'↓':
+      return U'v';
+    case U'…':
+    case U'≈':
+      return U'~';
+    case U'·':
+    case U'•':
+      return U'.';
+    case U'●':
+    case U'°':
+      return U'o';
+    case U'◉':
+      return U'@';
+    case U'—':
+    case U'–':
+    case U'─':
+    case U'━':
+      return U'-';
+    case U'│':
+    case U'┃':
+      return U'|';
+    case U'┌':
+    case U'┐':
+    case U'└':
+    case U'┘':
+    case U'├':
+    case U'┤':
+    case U'┬':
+    case U'┴':
+    case U'┼':
+      return U'+';
+    case U'█':
+      return U'#';
+    case U'‘':
+    case U'’':
+      return U'\'';
+    case U'“':
+    case U'”':
+      return U'"';
+    default:
+      break;
+  }
+  if (ch >= U'▁' && ch <= U'▇') return U'=';  // the sparkline's lower blocks
+  return U'?';
+}
+
+void to_ascii(TextCanvas& canvas) {
+  for (int y = 0; y < canvas.height(); ++y) {
+    for (int x = 0; x < canvas.width(); ++x) {
+      const TextCanvas::Cell& c = canvas.at(x, y);
+      if (c.ch >= 0x80) canvas.put_char(x, y, ascii_stand_in(c.ch), c.role);
+    }
   }
 }
 

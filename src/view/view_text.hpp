@@ -106,7 +106,7 @@ struct Shrink {
 };
 
 /// Draws `pieces` on `row` of `area`, `gap` cells apart, applying `shrinks` in order until they
-/// fit (left pieces are clipped should they still not).
+/// fit; a left piece that still does not fit is left out whole, with those after it.
 void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<const Shrink> shrinks,
                  int gap);
 
@@ -120,10 +120,49 @@ const char* state_word(MotionState state);
 /// Whether the screen needs a banner line under the status bar (the reason must be readable in
 /// full).
 bool wants_banner(const LoopSnapshot& snapshot, const UiState& ui);
-/// One line across the screen for what the operator must see first: a stalled control loop, a
-/// latched stop or fault with its reason, a failed recording, lost commands, why arming is
-/// refused.
+/// The banner never takes more rows than this (a reason is at most a few lines).
+inline constexpr std::size_t kBannerMaxRows = 3;
+/// The banner's lines at width `w` (none when !wants_banner): what the operator must see first,
+/// in full: a stalled control loop, a latched stop or fault with its reason and the keys that
+/// fix it, a failed recording, lost commands, why arming is refused.
+std::vector<std::string> banner_lines(const ConsoleInfo& info, const LoopSnapshot& snapshot,
+                                      const UiState& ui, int w);
+/// The banner, banner_lines().size() rows from (x, y).
 void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
                  const LoopSnapshot& snapshot, const UiState& ui);
+
+/// The status line (the footer's row) while the console asks or tells something: the state, the
+/// stop key, then ui.notice (prominent) or the prompt with its cursor.
+void draw_status_line(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                      const LoopSnapshot& snapshot, const UiState& ui);
+
+/// The gait panel's width on a `screen_w`-wide screen: enough for the gait's parameter paths in
+/// full where the screen allows, the rest to the shape view.
+int gait_panel_width(const ConsoleInfo& info, const LoopSnapshot& snapshot, int screen_w);
+
+/// Rows the pinned start-up findings want at width `w`, at most 2 + `spare`.
+int findings_rows(const LogBook& log, const std::vector<std::size_t>& findings, int w, int spare);
+/// The pinned start-up findings: a title with the key that acknowledges them, then each one.
+void draw_findings(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                   const LogBook& log, const std::vector<std::size_t>& findings);
+
+/// The role a log line of `kind` is drawn in.
+Role log_role(EventKind kind);
+inline constexpr int kLogTimeWidth = 8;  ///< "  1234.5s"
+inline constexpr int kLogKindWidth = 7;  ///< "warning"
+inline constexpr int kLogTextColumn = kLogTimeWidth + kLogKindWidth + 2;
+/// A log line's time and kind at (col, row); its text goes at col + kLogTextColumn.
+void put_log_head(Area& area, int col, int row, const LogEntry& e);
+
+/// The help box's size on a screen of that size.
+struct HelpBox {
+  int w, h;
+};
+HelpBox help_box(const ConsoleInfo& info, int screen_w, int screen_h);
+
+/// Replaces every non-ASCII cell with an ASCII stand-in (text from outside the view too: log
+/// lines, gait descriptions), so an ASCII terminal never receives a byte it cannot show.
+void to_ascii(TextCanvas& canvas);
+char32_t ascii_stand_in(char32_t ch);
 
 }  // namespace snake::view

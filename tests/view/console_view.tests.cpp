@@ -38,6 +38,7 @@ TextCanvas render_table(const ConsoleInfo& info, const LoopSnapshot& s, const Se
   TextCanvas c(w, rows);
   UiState ui;
   ui.table_scroll = scroll;
+  ui.servo_cursor = scroll;  // the table keeps the cursor in view
   draw_servo_table(c, 0, 0, w, rows, info, s, h, ui);
   check_fits(c);
   return c;
@@ -246,7 +247,7 @@ TEST_CASE("the servo table of a 64-module robot scrolls and says how many rows a
   const TextCanvas c = render_table(rig.info, s, filled_history(s), 110, 12, 20);
   check_golden("table_scrolled_64", c.to_text());
   CHECK_THAT(c.row_text(0), Contains("20 above"));
-  CHECK_THAT(c.row_text(1), Contains("  20  21"));
+  CHECK_THAT(c.row_text(1), Contains(" 20  21"));
   CHECK_THAT(c.row_text(11), Contains("34 more (pgdn scrolls)"));
 }
 
@@ -254,7 +255,7 @@ TEST_CASE("the table scroll is clamped so the last page is full", "[view]") {
   ViewRig rig(64);
   const LoopSnapshot s = sidewinding_snapshot(rig);
   const TextCanvas c = render_table(rig.info, s, ServoHistory(64), 110, 12, 1000);
-  CHECK_THAT(c.row_text(11), Contains("  63  64"));
+  CHECK_THAT(c.row_text(11), Contains(" 63  64"));
   CHECK(row_with(c, "more") == -1);
   CHECK_THAT(c.row_text(0), Contains("53 above"));
 }
@@ -563,7 +564,10 @@ TEST_CASE("each piece draws nothing outside its rectangle", "[view]") {
   check_inside([&](TextCanvas& c) { draw_servo_table(c, x0, y0, w, ht, rig.info, s, h, ui); });
   check_inside([&](TextCanvas& c) { draw_shape_view(c, x0, y0, w, ht, rig.info, s); });
   check_inside([&](TextCanvas& c) { draw_log(c, x0, y0, w, ht, log_of(s)); });
-  check_inside([&](TextCanvas& c) { draw_help(c, x0, y0, w, ht, rig.info); });
+  check_inside([&](TextCanvas& c) { draw_help(c, x0, y0, w, ht, rig.info, ui); });
+  check_inside([&](TextCanvas& c) { draw_log_view(c, x0, y0, w, ht, rig.info, log_of(s), ui); });
+  check_inside(
+      [&](TextCanvas& c) { draw_servo_detail(c, x0, y0, w, ht, rig.info, s, h, log_of(s), ui); });
   check_inside([&](TextCanvas& c) { draw_gait_picker(c, x0, y0, w, ht, rig.info, s, ui); });
   if (ht >= 2) check_inside([&](TextCanvas& c) { draw_status_bar(c, x0, y0, w, rig.info, s); });
 }

@@ -86,7 +86,25 @@ inline std::vector<KeyHelp> view_keys() {
       {"o", "body.swap_axes", "the robot has rolled onto its side", false},
       {"pgup", "ui.scroll_up", "scroll the servo table up", false},
       {"pgdn", "ui.scroll_down", "scroll the servo table down", false},
-      {"m", "record.mark mark", "drop an annotation into the recording", false},
+      {"m", "ui.mark", "type a mark for the recording and the log (enter drops it, esc cancels)",
+       false},
+      {"j", "ui.servo_next", "move the servo cursor down the table", false},
+      {"k", "ui.servo_prev", "move the servo cursor up the table", false},
+      {"i", "ui.servo_detail", "open or close the detail view of the servo under the cursor",
+       false},
+      {"I", "servo.inspect",
+       "read one servo's control table (limits, modes, state) for the "
+       "detail view",
+       false},
+      {"b", "servo.reboot", "reboot one servo (clears its hardware error; re-arm afterwards)",
+       false},
+      {"l", "servo.led", "switch one servo's LED on or off (find it on the robot)", false},
+      {"t", "servo.torque", "switch one servo's torque on or off (only while nothing runs)", false},
+      {"L", "ui.log", "open or close the full-screen log (scrollback of the whole run, filters)",
+       false},
+      {"S", "gait.save",
+       "save the gait in effect as NAME-tuned.toml in its folder (press twice to overwrite)",
+       false},
       {"q", "app.quit", "stop the robot and leave the console", false},
   };
 }
@@ -138,11 +156,22 @@ inline LoopSnapshot sized_snapshot(std::size_t modules, std::size_t params) {
 inline void add_event(LoopSnapshot& s, double t, EventKind kind, std::string_view text) {
   ControlEvent e;
   e.t_s = t;
+  e.tick = static_cast<std::uint64_t>(t * 100.0);  // 100 Hz: only lines at 0 s are start-up's
   e.kind = kind;
   e.set_text(text);
   std::rotate(s.events.begin(), s.events.begin() + 1, s.events.end());
   s.events.back() = e;
   ++s.event_count;
+}
+
+/// One line for a LogBook, as the loop would emit it at `tick`.
+inline ControlEvent log_event(double t, std::uint64_t tick, EventKind kind, std::string_view text) {
+  ControlEvent e;
+  e.t_s = t;
+  e.tick = tick;
+  e.kind = kind;
+  e.set_text(text);
+  return e;
 }
 
 /// The console's log of a snapshot's events (the UI keeps every event; a test's snapshot has

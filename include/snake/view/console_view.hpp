@@ -29,6 +29,10 @@ struct ConsoleInfo {
   std::vector<std::vector<std::string>> param_paths;  ///< per gait, in snapshot order
   std::vector<std::vector<ParamRange>> param_ranges;  ///< per gait, same order
   std::string bus;  ///< "DRY RUN: 16 simulated servos" or "/dev/ttyUSB0 at 1000000 baud"
+  /// The serial port asked for (--port), empty for the dry run: the header names it once the
+  /// link is up even when `bus` was built before it was ("no bus"). Whether the bus is up
+  /// comes from each snapshot, never from `bus`.
+  std::string port;
   bool dry_run = true;
   std::string recording;  ///< the --record path, empty when not recording
   double target_rate_hz = 100.0;
@@ -57,8 +61,14 @@ class ServoHistory {
 /// Which overlay covers the screen.
 enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail };
 
-/// Which lines the full-screen log shows.
+/// Which lines the full-screen log shows. Warnings shows faults too (everything that went
+/// wrong); Faults only faults; Actions the operator's and the script's commands; Marks marks.
 enum class LogFilter : std::uint8_t { All, Faults, Warnings, Actions, Marks };
+
+/// Whether the full-screen log shows a line of `kind` under `filter`.
+bool log_filter_accepts(LogFilter filter, EventKind kind);
+/// "all", "faults", "warnings+faults", "actions", "marks".
+const char* log_filter_name(LogFilter filter);
 
 /// What the operator's cursor keys move: the UI thread owns it.
 struct UiState {
@@ -71,6 +81,7 @@ struct UiState {
   // The full-screen log.
   std::size_t log_scroll = 0;  ///< lines up from the newest (0 = follow the newest)
   LogFilter log_filter = LogFilter::All;
+  std::size_t help_scroll = 0;  ///< lines down from the top of the help (clamped by the view)
   /// The start-up findings (warnings and faults before the first tick) stay pinned above the
   /// log pane until the operator acknowledges them.
   bool findings_acknowledged = false;
@@ -111,8 +122,35 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
 void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
-void draw_help(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info);
+/// The full-screen log (Overlay::Log): ui.log_scroll lines up from the newest under
+/// ui.log_filter, where it is ("lines 120-160 of 912"), and the keys that move it.
+void draw_log_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                   const LogBook& log, const UiState& ui);
+/// The detail view of the servo under ui.servo_cursor (Overlay::ServoDetail).
+void draw_servo_detail(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                       const LoopSnapshot& snapshot, const ServoHistory& history,
+                       const LogBook& log, const UiState& ui);
+/// The keymap help, scrolled ui.help_scroll lines down when it does not fit.
+void draw_help(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+               const UiState& ui);
 void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                       const LoopSnapshot& snapshot, const UiState& ui);
+
+// For the console's keys: how far each scrolling view can go at a terminal size, so a scroll
+// past the end is clamped where it is made (the views clamp too).
+
+/// Lines (wrapped) the full-screen log holds under `filter` on a `screen_width`-wide terminal.
+std::size_t log_view_lines(const LogBook& log, LogFilter filter, int screen_width);
+/// Lines of text the full-screen log shows at once on a `screen_height`-high terminal (a page).
+std::size_t log_view_page(int screen_height);
+/// The largest useful UiState::log_scroll (the oldest line at the top of the page).
+std::size_t log_view_max_scroll(const LogBook& log, LogFilter filter, int screen_width,
+                                int screen_height);
+/// The largest useful UiState::help_scroll (0 when the whole help fits).
+std::size_t help_max_scroll(const ConsoleInfo& info, int screen_width, int screen_height);
+
+/// The start-up findings: warnings and faults logged before the first tick (tick 0), which stay
+/// pinned above the log pane until UiState::findings_acknowledged.
+std::vector<std::size_t> startup_findings(const LogBook& log);
 
 }  // namespace snake
