@@ -227,7 +227,10 @@ void draw_servo_detail(TextCanvas& canvas, int x, int y, int w, int h, const Con
       const std::string how =
           inspect.empty() ? std::string("control table: reading...")
                           : view::cat({"control table not read: press ", inspect, " to read it"});
-      inner.put(right_x, 0, view::truncate(how, right_w, g.ellipsis), Role::Dim);
+      const std::vector<std::string> how_lines = view::wrap(how, right_w);
+      for (std::size_t i = 0; i < how_lines.size() && static_cast<int>(i) < top_rows; ++i) {
+        inner.put(right_x, static_cast<int>(i), how_lines[i], Role::Dim);
+      }
     } else if (!d.ok) {
       const std::string why = view::cat({"control table read failed: ", d.error.data()});
       const std::vector<std::string> w_lines = view::wrap(why, right_w);

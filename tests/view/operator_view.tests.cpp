@@ -463,8 +463,13 @@ TEST_CASE("with ASCII every screen and overlay draws ASCII only", "[view][ascii]
   s.details.values[0] = {"Temperature Limit", 70, "°C"};
   s.details.count = 1;
   add_event(s, 1.0, EventKind::Warning, "module 6 at 66 °C → derating… ●");
-  LogBook log = log_of(s);
-  log.add(log_event(0.0, 0, EventKind::Warning, "servo id 12 · did not answer"));
+  LogBook log;
+  log.add(log_event(0.0, 0, EventKind::Warning, "servo id 12 · did not answer"));  // pinned
+  const LogBook rest = log_of(s);
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    const LogEntry& e = rest.at(i);
+    log.add(log_event(e.t_s, e.tick, e.kind, e.text));
+  }
   const ServoHistory history = filled_history(s);
   for (const Overlay o :
        {Overlay::None, Overlay::Help, Overlay::GaitPicker, Overlay::Log, Overlay::ServoDetail}) {
