@@ -179,25 +179,39 @@ Piece dropped() {
 struct BusText {
   std::string full, brief;
   Role role;
+  std::string tail;  ///< the brief form's end, for a long port name on a narrow screen
 };
+
+constexpr int kBusTail = 24;
+
+/// The last `width` cells of `s` after an ellipsis: a by-id port differs at its end.
+std::string tail_of(const std::string& s, int width, std::string_view ellipsis) {
+  if (text_width(s) <= width) return s;
+  std::size_t i = 0;
+  const int skip = text_width(s) - width + text_width(ellipsis);
+  for (int n = 0; n < skip && i < s.size(); ++n) view::decode_utf8(s, i);
+  return view::cat({ellipsis, std::string_view(s).substr(i)});
+}
 
 /// The bus as the header names it. Whether it is up comes from the snapshot: the text built at
 /// start-up may say "no bus" for a port that appeared later. A real port is plain text; the dry
 /// run stands out, so nobody takes it for the robot.
 BusText bus_text(const ConsoleInfo& info, const LoopSnapshot& s) {
-  if (info.dry_run) return {info.bus, "DRY RUN", Role::Highlight};
+  if (info.dry_run) return {info.bus, "DRY RUN", Role::Highlight, {}};
   std::string name = info.port;
   if (name.empty() && info.bus != "no bus") name = info.bus;
   std::string brief = name;
   if (const auto at = name.find(" at "); at != std::string::npos) brief = name.substr(0, at);
   if (!s.bus.connected) {
-    return {name.empty() ? std::string("NO BUS") : view::cat({"NO BUS: ", name}), "NO BUS",
-            Role::Fault};
+    return {name.empty() ? std::string("NO BUS") : view::cat({"NO BUS: ", name}),
+            "NO BUS",
+            Role::Fault,
+            {}};
   }
   // The port asked for is the one in use; the start-up text adds its baud rate when it had it.
   if (!info.port.empty() && info.bus.rfind(info.port, 0) == 0) name = info.bus;
   if (name.empty()) name = brief = "bus up";
-  return {name, brief, Role::Normal};
+  return {name, brief, Role::Normal, {}};
 }
 
 void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
@@ -205,7 +219,8 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   const std::string gait = s.gait < info.gaits.size() && info.gaits[s.gait] != nullptr
                                ? info.gaits[s.gait]->name
                                : std::string("no gait");
-  const BusText bus = bus_text(info, s);
+  BusText bus = bus_text(info, s);
+  bus.tail = tail_of(bus.brief, kBusTail, g.ellipsis);
   const std::string phase = integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +
                             std::string(info.ascii ? "" : g.degree);
   std::string rate = s.measured_rate_hz > 0.0
@@ -223,7 +238,7 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
 
   std::vector<Piece> pieces;
   pieces.push_back(piece(Role::Title, {{"", "snake-console"}, {"", ""}}));
-  pieces.push_back(piece(bus.role, {{"", bus.full}, {"", bus.brief}}));
+  pieces.push_back(piece(bus.role, {{"", bus.full}, {"", bus.brief}, {"", bus.tail}}));
   pieces.push_back(piece(Role::Inverse, {{"", badge_text(s.state)}}));
   pieces.push_back(piece(Role::Title, {{"", gait}}));
   pieces.push_back(piece(
@@ -236,9 +251,10 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   rate_piece.right = true;
   pieces.push_back(rate_piece);
 
-  // Least useful first: the run time, the long bus text, the program's own name, labels.
-  static constexpr std::array<Shrink, 7> kShrinks{
-      {{8, 1}, {1, 1}, {7, 1}, {0, 1}, {5, 1}, {5, 2}, {9, 1}}};
+  // Least useful first: the run time, the long bus text, the program's own name, labels, and
+  // last a long port name's start (a by-id path differs at its end).
+  static constexpr std::array<Shrink, 8> kShrinks{
+      {{8, 1}, {1, 1}, {7, 1}, {0, 1}, {5, 1}, {5, 2}, {9, 1}, {1, 2}}};
   view::draw_pieces(area, 0, pieces, kShrinks, 2);
 }
 

@@ -279,7 +279,7 @@ void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<cons
   int col = 0;
   for (const Piece& p : pieces) {
     if (p.right || p.width() == 0) continue;
-    if (col + p.width() > right) break;
+    if (col + p.width() > right) continue;  // a later, smaller piece may still fit
     draw(p, col, right);
     col += p.width() + gap;
   }

@@ -106,7 +106,7 @@ struct Shrink {
 };
 
 /// Draws `pieces` on `row` of `area`, `gap` cells apart, applying `shrinks` in order until they
-/// fit; a left piece that still does not fit is left out whole, with those after it.
+/// fit; a left piece that still does not fit is left out whole.
 void draw_pieces(Area& area, int row, std::vector<Piece>& pieces, std::span<const Shrink> shrinks,
                  int gap);
 

@@ -355,6 +355,14 @@ TEST_CASE("the header follows the bus: a link that comes up later is named, plai
   draw_status_bar(d, 0, 0, 120, rig.info, s);
   CHECK_THAT(d.row_text(0), Contains("NO BUS"));
   CHECK(d.at(col_of_text(d, "NO BUS"), 0).role == Role::Fault);
+  // A long port name gives way to the state badge, never the other way round.
+  rig.info.port = "/dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0";
+  rig.info.bus = rig.info.port + " at 1000000 baud";
+  s.bus.connected = true;
+  TextCanvas narrow(80, 2);
+  draw_status_bar(narrow, 0, 0, 80, rig.info, s);
+  INFO(narrow.row_text(0));
+  CHECK_THAT(narrow.row_text(0), Contains("DISARMED") && Contains("port0"));
   // The dry run's badge stands out.
   ViewRig dry;
   TextCanvas e(120, 2);
