@@ -71,6 +71,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
   }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();
+  info.port = config.port;
   info.recording = config.record.value_or("");
   info.target_rate_hz = config.loop.rate_hz;
   for (const Binding& b : keymap.bindings) {

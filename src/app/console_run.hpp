@@ -21,6 +21,7 @@ struct ConsoleRunConfig {
   std::optional<std::string> gait;  ///< preselected
   std::vector<TimedCommand> script;
   std::vector<std::string> warnings;  ///< start-up findings for the log
+  std::string port;                   ///< --port, empty for the dry run (the header names it)
 };
 
 /// The interactive console: the start-up self-test, then the control loop on its thread and the

@@ -254,6 +254,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   console.gait = o.gait;
   console.script = script;
   console.warnings = notes;
+  console.port = o.port.value_or("");
   console.metadata = app::run_metadata(argv, *robot.value, o.gait);
   return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
                               g_keep_going);
