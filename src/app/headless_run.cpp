@@ -183,6 +183,12 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
              overruns ? fmt::format("; {} late ticks (overruns)", overruns) : "",
              config.record ? fmt::format("; {} ticks recorded to {}", written, *config.record) : "",
              lost ? fmt::format("; {} TICKS LOST", lost) : "", holding_text(result, robot));
+  if (recorder->flight_dumps() != 0) {
+    // Where the last seconds before the fault went: the file an operator sends with a report.
+    fmt::print(stderr, "snake-console: {} flight record{} of faults; the last: {}\n",
+               recorder->flight_dumps(), recorder->flight_dumps() == 1 ? "" : "s",
+               recorder->last_flight_path());
+  }
   if (recorder->failed()) {
     fmt::print(stderr, "snake-console: error: the recording failed: {}\n", recorder->error());
     return 1;

@@ -74,6 +74,7 @@ check "a fault writes nothing in the current folder" cwd_empty
 check "the state folder is private (0700)" test "$(stat -c %a "$state")" = 700
 check "the run says where the flight record is" contains "$err" "flight record of this fault: $state/flight-*-tick"
 flight="$(find "$state" -name 'flight-*.csv' | head -n 1)"
+check "the summary names the flight record's file" contains "$err" "1 flight record of faults; the last: $flight"
 check "the flight record's first line is the CSV header" \
   test "$(head -c 9 "${flight:-/dev/null}")" = "t_s,tick,"
 check "no line of the flight record is a comment" test "$(grep -c '^#' "${flight:-/dev/null}")" -eq 0
