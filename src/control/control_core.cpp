@@ -100,8 +100,11 @@ void ControlCore::latch(MotionState state, const char* why) {
     requests_.watchdog_s = 0.0;
     limp_ = true;
   }
-  events_.add(EventKind::Fault, "%s: %s (%s; motion.clear_fault to recover)",
-              state == MotionState::EStop ? "STOP" : "FAULT", why,
+  // EStop is only ever the operator's stop (the stop key, the stop flag of a signal or the UI,
+  // a quit): an action, not a fault; Fault is what went wrong.
+  const bool stop = state == MotionState::EStop;
+  events_.add(stop ? EventKind::Action : EventKind::Fault,
+              "%s: %s (%s; motion.clear_fault to recover)", stop ? "STOP" : "FAULT", why,
               limp_ ? "torque off" : (had_torque ? "holding" : "nothing was moving"));
 }
 

@@ -20,7 +20,7 @@ const char* motion_state_name(MotionState state) {
     case MotionState::Fault:
       return "fault";
     case MotionState::EStop:
-      return "estop";
+      return "stop";  // the word the screen shows (STOP), so files and screen agree
   }
   return "unknown";
 }

@@ -208,7 +208,7 @@ for sig in INT TERM HUP; do
   check "SIG$sig: it says why it ended" contains "$summary" "after a signal"
   check "SIG$sig: it ran for a while" test "$executed" -gt 50
   check "SIG$sig: recorded ticks equal executed ticks" test "$rows" -eq "$executed"
-  check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",estop,"
+  check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",stop,"
 done
 
 # One exit rule: a run that ends latched by its own stop (here a script's stop key) exits 3; the
@@ -231,7 +231,7 @@ args = ["after the stop"]
 SCRIPT
 run --headless --script estop_script.toml --fast
 check "a script's stop key ends the run latched: exit 3" test "$status" -eq 3
-check "a run ended latched says so" contains "$err" "ended estop (stop key)"
+check "a run ended latched says so" contains "$err" "ended stop (stop key)"
 
 # --set changes what is sent.
 run --headless --gait sidewinding --duration 0.5 --record base.csv --fast

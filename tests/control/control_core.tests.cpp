@@ -222,3 +222,61 @@ TEST_CASE("A failed arming (torque refused) goes back to disarmed", "[control][c
   CHECK(rig.core.state() == MotionState::Disarmed);
   CHECK(rig.logged("cannot arm: id 4 did not acknowledge"));
 }
+
+TEST_CASE("The stop state has one name on screen and in files: STOP / stop", "[control][core]") {
+  // The status bar shows the upper case of these; the CSV and the headless summary the words.
+  CHECK(std::string(motion_state_name(MotionState::EStop)) == "stop");
+  CHECK(std::string(motion_state_name(MotionState::Fault)) == "fault");
+  CHECK(std::string(motion_state_name(MotionState::Stopping)) == "stopping");
+  CHECK(std::string(motion_state_name(MotionState::Disarmed)) == "disarmed");
+}
+
+TEST_CASE("An operator's stop is logged as an action, a fault as a fault", "[control][core]") {
+  auto kind_of = [](const ControlCore& core, std::string_view text) {
+    for (const ControlEvent& e : core.events().events()) {
+      if (e.text_view().find(text) != std::string_view::npos) return e.kind;
+    }
+    FAIL("no event with '" << text << "'");
+    return EventKind::Info;
+  };
+  SECTION("the stop key") {
+    CoreRig rig;
+    rig.tick({command(ActionId::MotionArm)});
+    rig.core.events().clear();
+    rig.tick({command(ActionId::MotionEstop)});
+    REQUIRE(rig.core.state() == MotionState::EStop);
+    CHECK(kind_of(rig.core, "STOP: stop key") == EventKind::Action);
+  }
+  SECTION("the stop flag (a signal, the UI's stop)") {
+    CoreRig rig;
+    rig.tick({command(ActionId::MotionArm)});
+    rig.core.events().clear();
+    rig.t += CoreRig::kPeriod;
+    TickInput in;
+    in.now_s = rig.t;
+    in.period_s = CoreRig::kPeriod;
+    in.feedback = rig.feedback;
+    in.scan = &rig.scan;
+    in.estop = true;
+    rig.core.update(in);
+    REQUIRE(rig.core.state() == MotionState::EStop);
+    CHECK(kind_of(rig.core, "STOP: stop requested") == EventKind::Action);
+  }
+  SECTION("a quit") {
+    CoreRig rig;
+    rig.tick({command(ActionId::MotionArm)});
+    rig.core.events().clear();
+    rig.core.latch_estop(rig.t, "quit");
+    REQUIRE(rig.core.state() == MotionState::EStop);
+    CHECK(kind_of(rig.core, "STOP: quit") == EventKind::Action);
+  }
+  SECTION("a fault stays a fault") {
+    CoreRig rig(std::make_unique<BrokenSource>(5));
+    rig.tick({command(ActionId::MotionArm)});
+    rig.tick({command(ActionId::MotionStart)});
+    rig.core.events().clear();
+    for (int i = 0; i < 20 && rig.core.state() != MotionState::Fault; ++i) rig.tick();
+    REQUIRE(rig.core.state() == MotionState::Fault);
+    CHECK(kind_of(rig.core, "FAULT: the motion source") == EventKind::Fault);
+  }
+}

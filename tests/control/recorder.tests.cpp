@@ -414,7 +414,7 @@ TEST_CASE("Event text is truncated to fit without splitting a character", "[cont
   CHECK(e.text_view() == std::string(kRoom - 1, 'a'));
   e.set_text("short");
   CHECK(e.text_view() == "short");
-  CHECK(std::string(motion_state_name(MotionState::EStop)) == "estop");
+  CHECK(std::string(motion_state_name(MotionState::EStop)) == "stop");
   CHECK(std::string(event_kind_name(EventKind::Mark)) == "mark");
 }
 

@@ -81,7 +81,7 @@ drive() {  # drive W H: the operator's first session at that size
   check "${w}x${h}: the console exits 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
   check "${w}x${h}: the recording exists" test -s "$rec"
   check "${w}x${h}: the recording has the run" grep -q ",running,sidewinding," "$rec"
-  check "${w}x${h}: the recording has the stop" grep -q ",estop," "$rec"
+  check "${w}x${h}: the recording has the stop" grep -q ",stop," "$rec"
   check "${w}x${h}: the recording has the edit" grep -q "lateral.amplitude_deg 29 -> 30" "$rec"
   local ticks rows
   ticks=$(grep -o '[0-9]* ticks;' "$work/stderr" | grep -o '[0-9]*')
@@ -131,7 +131,7 @@ for sig in INT TERM HUP; do
   check "SIG$sig: status 0" test "$(cat "$work/status" 2>/dev/null)" = "0"
   ticks=$(grep -o '[0-9]* ticks;' "$work/stderr" | grep -o '[0-9]*')
   check "SIG$sig: every tick is recorded" test "$(($(wc -l < "$work/sig_$sig.csv") - 1))" -eq "${ticks:-0}"
-  check "SIG$sig: the last tick is the stop" contains "$(tail -n 1 "$work/sig_$sig.csv")" ",estop,"
+  check "SIG$sig: the last tick is the stop" contains "$(tail -n 1 "$work/sig_$sig.csv")" ",stop,"
   check "SIG$sig: the terminal is restored" test "$(screen | grep -c 'DRY RUN')" -eq 0
 done
 

@@ -12,7 +12,8 @@ namespace snake {
 /// plays a gait; Stopping ramps it to rest; Fault and EStop are latched until cleared.
 enum class MotionState : std::uint8_t { Disarmed, Armed, Running, Stopping, Fault, EStop };
 
-/// "disarmed", "armed", "running", "stopping", "fault", "estop".
+/// "disarmed", "armed", "running", "stopping", "fault", "stop": the words the screen shows (in
+/// upper case there), so that a recording and the screen name a state alike.
 const char* motion_state_name(MotionState state);
 
 /// What kind of line a ControlEvent is.
