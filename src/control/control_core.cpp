@@ -68,7 +68,13 @@ bool ControlCore::torque_on() const {
 }
 
 double ControlCore::lease_left_s(double now_s) const {
-  return std::max(0.0, config_.input_lease_s - (now_s - last_input_s_));
+  return std::max(0.0, lease_until_s_ - now_s);
+}
+
+void ControlCore::renew_lease(double now_s, double lease_s) {
+  // A repeat never shortens the lease already granted (the first one covers the auto-repeat
+  // delay; a repeat that comes early must not cut it).
+  lease_until_s_ = std::max(lease_until_s_, now_s + lease_s);
 }
 
 void ControlCore::hold_present(std::span<const ServoFeedback> feedback) {
@@ -268,8 +274,7 @@ void ControlCore::supervise(const TickInput& in) {
   if (v.stop) begin_stop(v.why.data());
 
   // The operator-input lease: motion started by a held key lasts only while it is held.
-  if (state_ == MotionState::Running && lease_required_ &&
-      in.now_s - last_input_s_ > config_.input_lease_s) {
+  if (state_ == MotionState::Running && lease_required_ && in.now_s > lease_until_s_) {
     begin_stop("input lease expired (no operator input)");
   }
 }

@@ -2,6 +2,7 @@
 #include "snake/control/control_loop.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "snake/control/gait_motion.hpp"
 #include "snake/control/recorder.hpp"
@@ -17,6 +18,12 @@ std::vector<std::unique_ptr<MotionSource>> gait_sources(const RobotModel& robot,
   return sources;
 }
 
+const LoopConfig& checked(const LoopConfig& config) {
+  const std::string problem = loop_config_problem(config);
+  if (!problem.empty()) throw std::invalid_argument("loop settings: " + problem);
+  return config;
+}
+
 std::size_t max_param_count(const std::vector<GaitSpec>& gaits) {
   std::size_t n = 0;
   for (GaitSpec g : gaits) n = std::max(n, gait_params(g).size());
@@ -30,7 +37,7 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
     : robot_(robot),
       file_gaits_(std::move(gaits)),
       bus_(bus),
-      config_(config),
+      config_(checked(config)),
       core_(robot, gait_sources(robot, file_gaits_), config_),
       telemetry_(robot.module_count(), max_param_count(file_gaits_)),
       snapshots_(telemetry_.snapshot()) {

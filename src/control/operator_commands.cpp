@@ -76,8 +76,22 @@ void ControlCore::handle_reboot(const Command& c) {
   requests_.reboot = m;
 }
 
+void ControlCore::handle_release(const Command& c, const TickInput& in) {
+  // Only letting go of the key that holds motion ends it (a held steer key released while `w`
+  // is still down does not); a gait started by a toggle does not depend on any key.
+  if (c.action != ActionId::MotionStart || state_ != MotionState::Running || !lease_required_) {
+    return;
+  }
+  lease_until_s_ = in.now_s;
+  begin_stop("motion.start released (key let go)");
+}
+
 void ControlCore::handle(const Command& c, const TickInput& in) {
-  if (c.held) last_input_s_ = in.now_s;
+  if (c.released) {
+    handle_release(c, in);  // a release is not a press: the action itself does not run
+    return;
+  }
+  if (c.held) renew_lease(in.now_s, config_.input_lease_s);
   switch (c.action) {
     case ActionId::MotionArm:
       arm(in);
@@ -99,7 +113,9 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
       }
       if (sources_.empty()) break;
       lease_required_ = c.held;
-      last_input_s_ = in.now_s;
+      // The press that starts held motion gets the first lease, which covers the keyboard's
+      // delay before auto-repeat; the repeats then renew the normal one.
+      lease_until_s_ = in.now_s + std::max(config_.input_first_lease_s, config_.input_lease_s);
       if (state_ == MotionState::Armed) {
         setpoints_.blend_from(limiter_.goal_deg(), transition_s());
       }

@@ -115,6 +115,8 @@ class ControlCore {
   void handle_edit(const Command& command);
   void handle_steer(const Command& command);
   void handle_reboot(const Command& command);
+  void handle_release(const Command& command, const TickInput& in);
+  void renew_lease(double now_s, double lease_s);
   void select_source(std::size_t index);
 
   // control_core.cpp: the state machine.
@@ -156,7 +158,7 @@ class ControlCore {
   Orientation orientation_ = Orientation::Upright;
   double motion_scale_ = 0.0;  ///< 1 while running, ramping to 0 while stopping
   bool lease_required_ = false;
-  double last_input_s_ = -1e9;
+  double lease_until_s_ = -1e9;  ///< held motion stops after this (the input lease)
   double last_write_ok_s_ = 0.0;
   bool limp_ = false;  ///< torque cut while latched (limp stop policy, disarm, bus loss)
   bool quit_requested_ = false;

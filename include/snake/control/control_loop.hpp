@@ -46,6 +46,7 @@ struct TimedCommand {
 /// A tick allocates nothing, takes no lock and does no file I/O.
 class ControlLoop {
  public:
+  /// Throws std::invalid_argument when `config` has a problem (loop_config_problem()).
   ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
               LoopConfig config = {});
   ~ControlLoop();
