@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "snake/model/servo_model.hpp"
+
 namespace snake {
 namespace {
 
@@ -26,6 +28,9 @@ ControlCore::ControlCore(const RobotModel& robot,
       supervisor_(robot, config),
       torque_expected_(robot.module_count(), 0),
       present_(robot.module_count(), 0.0) {
+  if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
+    shutdown_bits_ = model->factory.shutdown;
+  }
   const std::size_t sidewinding = source_index("sidewinding");
   selected_ = sidewinding < sources_.size() ? sidewinding : 0;
 }
@@ -142,6 +147,13 @@ void ControlCore::update_arm_block(const TickInput& in) {
   for (std::size_t n = 0; n < in.feedback.size() && n < robot_.module_count(); ++n) {
     const ServoFeedback& f = in.feedback[n];
     const int id = robot_.modules[n].servo_id;
+    if (in.rebooting && *in.rebooting == n) continue;  // said below: it is rebooting
+    if (f.alert || f.hardware_error != 0) {
+      // Its firmware keeps torque off until a reboot: arming would claim a servo that is limp.
+      describe_servo_error(arm_block_, id, n, f, supervisor_.firmware_temperature_limit_c(),
+                           "still has");
+      return;
+    }
     if (f.implausible) {
       format_to(arm_block_, "servo id %d reports an impossible position: not holding it", id);
       return;
@@ -192,7 +204,16 @@ void ControlCore::disarm() {
 
 void ControlCore::clear_fault(const TickInput& in) {
   if (!latched()) return;
+  if (torque_on() && in.connected && arm_block_[0] != '\0') {
+    // Clearing a latch that holds re-arms every servo; that cannot work yet (a servo still in
+    // hardware error would re-latch the fault at once), and disarming instead would drop a
+    // robot that holds. Stay latched, holding, and say what is still wrong.
+    events_.add(EventKind::Warning, "motion.clear_fault refused, still %s (holding): %s",
+                state_ == MotionState::EStop ? "STOP" : "FAULT", arm_block_.data());
+    return;
+  }
   reason_[0] = '\0';
+  fault_module_ = -1;
   supervisor_.forget_hardware_errors();
   if (limp_ || !in.connected || arm_block_[0] != '\0') {
     // Torque is off (or the servos cannot be trusted): observe until the operator arms.
@@ -270,8 +291,16 @@ void ControlCore::supervise(const TickInput& in) {
   const SupervisorVerdict v = supervisor_.check(
       {in.now_s, in.period_s, in.feedback, torque_on(), latched(), state_ == MotionState::Running},
       events_);
-  if (v.fault) latch(MotionState::Fault, v.why.data());
+  if (v.fault) {
+    latch(MotionState::Fault, v.why.data());
+    fault_module_ = v.hardware_module;
+  }
   if (v.stop) begin_stop(v.why.data());
+  // A hardware error listed in Shutdown has cut that servo's torque in its firmware: say so,
+  // so that every servo has torque as the console says.
+  for (std::size_t n = 0; n < in.feedback.size() && n < torque_expected_.size(); ++n) {
+    if ((in.feedback[n].hardware_error & shutdown_bits_) != 0) torque_expected_[n] = 0;
+  }
 
   // The operator-input lease: motion started by a held key lasts only while it is held.
   if (state_ == MotionState::Running && lease_required_ && in.now_s > lease_until_s_) {
@@ -363,10 +392,17 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     std::fill(torque_expected_.begin(), torque_expected_.end(), on ? 1 : 0);
     return;
   }
+  if (on) {
+    // The loop has taken torque off every servo again (some may have taken it): nothing holds.
+    std::fill(torque_expected_.begin(), torque_expected_.end(), 0);
+    if (latched()) limp_ = true;
+  }
   if (on && state_ == MotionState::Armed) {
-    // Some servos may have taken torque: take it off again and say why.
     state_ = MotionState::Disarmed;
     events_.add(EventKind::Warning, "cannot arm: %s", result.message.c_str());
+  } else if (on && latched()) {
+    events_.add(EventKind::Warning, "torque on failed, now without torque: %s",
+                result.message.c_str());
   } else {
     events_.add(EventKind::Warning, "torque %s failed: %s", on ? "on" : "off",
                 result.message.c_str());

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
+
+#include "snake/bus/protocol.hpp"
+#include "snake/model/servo_model.hpp"
 
 namespace snake {
 namespace {
@@ -27,11 +31,57 @@ void say(SupervisorVerdict& v, const char* format, Args... args) {
 
 }  // namespace
 
+const char* describe_servo_error(std::span<char> out, int id, std::size_t module,
+                                 const ServoFeedback& f, double firmware_limit_c, const char* has) {
+  if (out.empty()) return out.data();
+  // The names of the bits, joined without allocating ("overheating, overload").
+  std::array<char, 96> bits{};
+  std::size_t used = 0;
+  auto append = [&](std::string_view text) {
+    const std::size_t n = std::min(text.size(), bits.size() - 1 - used);
+    std::copy_n(text.data(), n, bits.data() + used);
+    used += n;
+    bits[used] = '\0';
+  };
+  for (const dxl2::HardwareError bit : dxl2::kHardwareErrors) {
+    if (!dxl2::has_hardware_error(f.hardware_error, bit)) continue;
+    if (used != 0) append(", ");
+    append(dxl2::hardware_error_name(bit));
+  }
+  if (used == 0) append(f.hardware_error == 0 ? "alert, not yet decoded" : "unnamed bits");
+  const bool overheating =
+      dxl2::has_hardware_error(f.hardware_error, dxl2::HardwareError::Overheating);
+  const bool limit_known = overheating && firmware_limit_c > 0.0;
+  // The firmware latches overheating again at once, after a reboot too, while Present
+  // Temperature is above its limit: rebooting helps only once the servo has cooled.
+  std::array<char, 64> remedy{};
+  if (limit_known && f.temperature_c > firmware_limit_c) {
+    std::snprintf(remedy.data(), remedy.size(), "let it cool to %.0f C or below, then servo.reboot %d",
+                  firmware_limit_c, id);
+  } else {
+    std::snprintf(remedy.data(), remedy.size(), "reboot it with servo.reboot %d", id);
+  }
+  std::array<char, 64> heat{};
+  if (limit_known) {
+    std::snprintf(heat.data(), heat.size(), ", %.0f C; the firmware's limit is %.0f C",
+                  f.temperature_c, firmware_limit_c);
+  }
+  std::snprintf(out.data(), out.size(),
+                "servo id %d (module %zu)%s%s hardware error 0x%02x (%s%s): %s", id, module,
+                has[0] != '\0' ? " " : "", has, f.hardware_error, bits.data(), heat.data(),
+                remedy.data());
+  return out.data();
+}
+
 Supervisor::Supervisor(const RobotModel& robot, const LoopConfig& config)
     : robot_(robot),
       config_(config),
       current_filtered_(robot.module_count(), 0.0),
-      hardware_reported_(robot.module_count(), 0) {}
+      hardware_reported_(robot.module_count(), 0) {
+  if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
+    firmware_limit_c_ = model->firmware_temperature_limit_c;
+  }
+}
 
 void Supervisor::forget_hardware_errors() {
   std::fill(hardware_reported_.begin(), hardware_reported_.end(), 0);
@@ -50,12 +100,12 @@ SupervisorVerdict Supervisor::check(const SupervisorInput& in, EventBuffer& even
     const int id = robot_.modules[n].servo_id;
     if (in.torque_on && !in.latched && !v.fault) {
       v.fault = true;
-      say(v, "servo id %d (module %zu) hardware error 0x%02x: reboot it with servo.reboot %d", id,
-          n, fb[n].hardware_error, id);
+      v.hardware_module = static_cast<int>(n);
+      describe_servo_error(v.why, id, n, fb[n], firmware_limit_c_);
     } else {
-      events.add(EventKind::Warning,
-                 "servo id %d (module %zu) hardware error 0x%02x: reboot it with servo.reboot %d",
-                 id, n, fb[n].hardware_error, id);
+      std::array<char, ControlEvent::kTextCapacity> what{};
+      events.add(EventKind::Warning, "%s",
+                 describe_servo_error(what, id, n, fb[n], firmware_limit_c_));
     }
   }
 

@@ -200,7 +200,7 @@ TEST_CASE("A servo hardware error stops the gait within a cycle and only a reboo
   CHECK_THAT(std::string(rig.loop.reason()), Contains("servo id 6 (module 5) hardware error"));
   rig.send(command(ActionId::MotionClearFault));
   rig.tick();
-  // Still latched in the servo: the supervisor faults again at once.
+  // Still latched in the servo: the clear is refused (re-arming would fault again at once).
   rig.tick();
   CHECK(rig.loop.state() == MotionState::Fault);
   rig.bus.chain().servo(6)->set_temperature_c(40.0);

@@ -65,7 +65,8 @@ class ControlCore {
   /// One tick's update. The returned requests stay valid until the next update.
   const BusRequests& update(const TickInput& in);
 
-  /// How the requests went (the loop calls these right after carrying each out).
+  /// How the requests went (the loop calls these right after carrying each out). A failed
+  /// torque on is followed by torque off for every servo (the loop's rule: none keeps it).
   void torque_result(bool on, const BusResult& result, double now_s);
   void watchdog_result(double timeout_s, const BusResult& result, double now_s);
   void reboot_started(std::size_t module, bool ok, std::string_view why, double now_s);
@@ -108,6 +109,8 @@ class ControlCore {
   /// turns one off).
   std::span<const std::uint8_t> torque_expected() const { return torque_expected_; }
   bool recording_failed() const { return recording_failed_; }
+  /// The module whose hardware error latched the Fault, -1 for none (cleared with the fault).
+  int fault_module() const { return fault_module_; }
 
  private:
   // operator_commands.cpp: one operator command.
@@ -165,6 +168,10 @@ class ControlCore {
   bool bus_fault_reported_ = false;
   bool recording_failed_ = false;
   bool watchdog_warned_ = false;
+  int fault_module_ = -1;
+  /// Hardware errors that make the firmware cut a servo's torque (Shutdown, address 63; the
+  /// model's factory value, which the console never changes).
+  std::uint8_t shutdown_bits_ = 0x34;
   std::vector<std::uint8_t> torque_expected_;
   std::vector<double> present_;  ///< scratch: present positions as a pose
 };

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,8 +27,18 @@ struct SupervisorInput {
 struct SupervisorVerdict {
   bool fault = false;
   bool stop = false;
+  /// The module whose hardware error is the fault, -1 when the fault is something else.
+  int hardware_module = -1;
   std::array<char, ControlEvent::kTextCapacity> why{};
 };
+
+/// Writes what is wrong with a servo in hardware error and what fixes it, e.g. "servo id 3
+/// (module 2) hardware error 0x04 (overheating, 82 C; the firmware's limit is 80 C): let it cool
+/// below 80 C, then servo.reboot 3". `has` goes between the module and "hardware error" ("",
+/// "still has"); `firmware_limit_c` <= 0 when unknown. Allocates nothing. Returns `out`.
+const char* describe_servo_error(std::span<char> out, int id, std::size_t module,
+                                 const ServoFeedback& feedback, double firmware_limit_c,
+                                 const char* has = "");
 
 /// The watchdogs and protections over the servos' feedback: hardware errors, stale readings,
 /// temperature and current (warn, derate the gait's amplitude as they rise, stop before the
@@ -37,6 +48,10 @@ class Supervisor {
   static constexpr double kMinDerate = 0.5;  ///< amplitude factor just before a thermal stop
 
   Supervisor(const RobotModel& robot, const LoopConfig& config);
+
+  /// The firmware's Temperature Limit of the robot's servo model (its factory value), deg C;
+  /// 0 when the model is unknown.
+  double firmware_temperature_limit_c() const { return firmware_limit_c_; }
 
   SupervisorVerdict check(const SupervisorInput& in, EventBuffer& events);
 
@@ -56,6 +71,7 @@ class Supervisor {
   const LoopConfig& config_;
   std::vector<double> current_filtered_;
   std::vector<std::uint8_t> hardware_reported_;
+  double firmware_limit_c_ = 0.0;
   double derate_ = 1.0;
   bool thermal_warned_ = false;
   bool current_warned_ = false;
