@@ -476,6 +476,11 @@ void DynamixelBus::read_hardware_errors() {
     if (!answered_[n] || !feedback_[n].alert) continue;
     if (read_one(n, xs::kHardwareErrorStatus, data_).ok() && !data_.empty()) {
       feedback_[n].hardware_error = data_[0];
+      // An error listed in Shutdown has made the firmware clear Torque Enable: the flag says
+      // so (the console never changes Shutdown from the model's factory value).
+      const ServoModelInfo* model = servo_model_numbered(info_[n].model_number);
+      const std::uint8_t shutdown = model != nullptr ? model->factory.shutdown : 0x34;
+      if ((data_[0] & shutdown) != 0) feedback_[n].torque_enabled = false;
     }
   }
 }

@@ -81,6 +81,156 @@ std::vector<ServoModelInfo> build() {
 
 }  // namespace
 
+namespace {
+
+using Group = InspectItem::Group;
+using T = ControlTable;
+
+// The detail view's items, as the e-manual names them.
+constexpr std::array kInspectItems{
+    InspectItem{"Model Number", {}, &T::model_number, ItemUnit::Count, false, Group::Identity},
+    InspectItem{
+        "Firmware Version", {}, &T::firmware_version, ItemUnit::Count, false, Group::Identity},
+    InspectItem{"ID", {}, &T::id, ItemUnit::Count, false, Group::Identity},
+    InspectItem{"Baud Rate", {}, &T::baud_rate, ItemUnit::BaudRate, false, Group::Identity},
+    InspectItem{"Return Delay Time",
+                {},
+                &T::return_delay_time,
+                ItemUnit::ReturnDelay,
+                false,
+                Group::Identity},
+    InspectItem{"Drive Mode", {}, &T::drive_mode, ItemUnit::Count, false, Group::Identity},
+    InspectItem{"Operating Mode", {}, &T::operating_mode, ItemUnit::Count, false, Group::Identity},
+    InspectItem{
+        "Temperature Limit", {}, &T::temperature_limit, ItemUnit::Celsius, false, Group::Limits},
+    InspectItem{
+        "Max Voltage Limit", {}, &T::max_voltage_limit, ItemUnit::Volt, false, Group::Limits},
+    InspectItem{
+        "Min Voltage Limit", {}, &T::min_voltage_limit, ItemUnit::Volt, false, Group::Limits},
+    InspectItem{"PWM Limit", {}, &T::pwm_limit, ItemUnit::PwmPercent, false, Group::Limits},
+    InspectItem{
+        "Current Limit", {}, &T::current_limit, ItemUnit::CurrentOrLoad, false, Group::Limits},
+    InspectItem{"Velocity Limit", {}, &T::velocity_limit, ItemUnit::Velocity, false, Group::Limits},
+    InspectItem{
+        "Max Position Limit", {}, &T::max_position_limit, ItemUnit::Position, false, Group::Limits},
+    InspectItem{
+        "Min Position Limit", {}, &T::min_position_limit, ItemUnit::Position, false, Group::Limits},
+    InspectItem{"Torque Enable", {}, &T::torque_enable, ItemUnit::Count, false, Group::State},
+    InspectItem{"LED", {}, &T::led, ItemUnit::Count, false, Group::State},
+    InspectItem{
+        "Status Return Level", {}, &T::status_return_level, ItemUnit::Count, false, Group::State},
+    InspectItem{"Hardware Error Status",
+                {},
+                &T::hardware_error_status,
+                ItemUnit::Count,
+                false,
+                Group::State},
+    InspectItem{"Shutdown", {}, &T::shutdown, ItemUnit::Count, false, Group::State},
+    InspectItem{"Bus Watchdog", {}, &T::bus_watchdog, ItemUnit::BusWatchdog, false, Group::State},
+    InspectItem{"Profile Acceleration",
+                {},
+                &T::profile_acceleration,
+                ItemUnit::Acceleration,
+                false,
+                Group::State},
+    InspectItem{
+        "Profile Velocity", {}, &T::profile_velocity, ItemUnit::Velocity, false, Group::State},
+    InspectItem{"Goal Position", {}, &T::goal_position, ItemUnit::Position, true, Group::State},
+    InspectItem{"Present PWM", {}, &T::present_pwm, ItemUnit::PwmPercent, true, Group::State},
+    InspectItem{"Present Current", "Present Load", &T::present_current, ItemUnit::CurrentOrLoad,
+                true, Group::State},
+    InspectItem{
+        "Present Velocity", {}, &T::present_velocity, ItemUnit::Velocity, true, Group::State},
+    InspectItem{
+        "Present Position", {}, &T::present_position, ItemUnit::Position, true, Group::State},
+    InspectItem{"Present Input Voltage",
+                {},
+                &T::present_input_voltage,
+                ItemUnit::Volt,
+                false,
+                Group::State},
+    InspectItem{
+        "Present Temperature", {}, &T::present_temperature, ItemUnit::Celsius, false, Group::State},
+};
+
+/// Bits per second of Baud Rate values 0..7 (the e-manual's table); other values read as 0.
+constexpr std::array<double, 8> kBaudBps{9600,    57600,   115200,  1000000,
+                                         2000000, 3000000, 4000000, 4500000};
+constexpr std::int64_t kWatchdogTripped = 255;
+
+}  // namespace
+
+std::span<const InspectItem> inspect_items() {
+  return kInspectItems;
+}
+
+double inspect_value(const ServoModelInfo& m, const InspectItem& item, std::int64_t raw) {
+  const ServoUnits& u = m.units;
+  const auto value = static_cast<double>(raw);
+  switch (item.unit) {
+    case ItemUnit::Count:
+      return value;
+    case ItemUnit::BaudRate:
+      return raw >= 0 && raw < static_cast<std::int64_t>(kBaudBps.size())
+                 ? kBaudBps[static_cast<std::size_t>(raw)]
+                 : 0.0;
+    case ItemUnit::ReturnDelay:
+      return value * u.return_delay_s_per_unit * 1e6;
+    case ItemUnit::Celsius:
+      return value * u.temperature_c_per_unit;
+    case ItemUnit::Volt:
+      return value * u.voltage_v_per_unit;
+    case ItemUnit::PwmPercent:
+      return value * u.pwm_percent_per_unit;
+    case ItemUnit::CurrentOrLoad:
+      return m.has_current_sensor ? value * u.current_ma_per_unit : value * u.load_percent_per_unit;
+    case ItemUnit::Velocity:
+      return value * u.deg_s_per_velocity_unit();
+    case ItemUnit::Acceleration:
+      return value * u.deg_s2_per_accel_unit();
+    case ItemUnit::Position:
+      return m.ticks_to_deg(static_cast<std::int32_t>(raw));
+    case ItemUnit::BusWatchdog:
+      return raw == kWatchdogTripped ? -1.0 : value * u.bus_watchdog_s_per_unit * 1e3;
+  }
+  return value;
+}
+
+std::string_view inspect_unit(const ServoModelInfo& m, const InspectItem& item) {
+  switch (item.unit) {
+    case ItemUnit::Count:
+      return "";
+    case ItemUnit::BaudRate:
+      return "bps";
+    case ItemUnit::ReturnDelay:
+      return "us";
+    case ItemUnit::Celsius:
+      return "C";
+    case ItemUnit::Volt:
+      return "V";
+    case ItemUnit::PwmPercent:
+      return "%";
+    case ItemUnit::CurrentOrLoad:
+      return m.has_current_sensor ? "mA" : "%";
+    case ItemUnit::Velocity:
+      return "deg/s";
+    case ItemUnit::Acceleration:
+      return "deg/s^2";
+    case ItemUnit::Position:
+      return "deg";
+    case ItemUnit::BusWatchdog:
+      return "ms";
+  }
+  return "";
+}
+
+std::string_view inspect_name(const ServoModelInfo& m, const InspectItem& item) {
+  if (!m.has_current_sensor && !item.name_without_current_sensor.empty()) {
+    return item.name_without_current_sensor;
+  }
+  return item.name;
+}
+
 const std::vector<ServoModelInfo>& known_servo_models() {
   static const std::vector<ServoModelInfo> models = build();
   return models;

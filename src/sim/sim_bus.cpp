@@ -140,6 +140,16 @@ std::optional<BusResult> SimBus::step_reboot(double now_s) {
   return bus_->step_reboot(now_s);
 }
 
+bool SimBus::start_inspect(std::size_t module, double now_s, std::string& why) {
+  catch_up(now_s);
+  return bus_->start_inspect(module, now_s, why);
+}
+
+std::optional<BusResult> SimBus::step_inspect(double now_s, ServoDetails& details) {
+  catch_up(now_s);
+  return bus_->step_inspect(now_s, details);
+}
+
 bool SimBus::try_reconnect(double now_s) {
   catch_up(now_s);
   return bus_->try_reconnect(now_s);

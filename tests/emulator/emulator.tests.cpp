@@ -490,3 +490,46 @@ TEST_CASE("An emulated servo whose bus goes quiet stops where it is until Bus Wa
   REQUIRE(accepted);
   CHECK(accepted->error == 0);
 }
+
+TEST_CASE("The emulator answers the servo actions: ping, LED, one servo's torque, the table read",
+          "[emulator]") {
+  Emulator sim;
+  Console console(sim.link());
+  REQUIRE(console.bus().open().all_found());
+  REQUIRE(console.bus().configure().ok());
+  console.tick();
+  PingReply ping;
+  const BusResult pinged = console.bus().ping(6, ping);
+  INFO(pinged.message);
+  REQUIRE(pinged.ok());
+  CHECK(ping.model_number == 1020);
+  CHECK(ping.round_trip_s > 0.0);
+  REQUIRE(console.bus().set_led(6, true).ok());
+  CHECK(console.feedback(6).led_on);
+  const BusResult torque = console.bus().set_servo_torque(6, true);
+  INFO(torque.message);
+  REQUIRE(torque.ok());
+  CHECK(console.feedback(6).torque_enabled);
+  CHECK_FALSE(console.feedback(5).torque_enabled);
+  std::string why;
+  REQUIRE(console.bus().start_inspect(6, console.now_s(), why));
+  ServoDetails d;
+  std::optional<BusResult> done;
+  for (int i = 0; i < 20 && !done; ++i) done = console.bus().step_inspect(console.now_s(), d);
+  REQUIRE(done);
+  INFO(done->message);
+  REQUIRE(done->ok());
+  auto value = [&](std::string_view name) {
+    for (std::size_t i = 0; i < d.count; ++i) {
+      if (d.values[i].name == name) return d.values[i].value;
+    }
+    FAIL("no " << name);
+    return 0.0;
+  };
+  CHECK(value("ID") == 7);
+  CHECK(value("LED") == 1);
+  CHECK(value("Torque Enable") == 1);
+  CHECK(value("Temperature Limit") == 80);
+  REQUIRE(console.bus().set_servo_torque(6, false).ok());
+  CHECK_FALSE(console.feedback(6).torque_enabled);
+}

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -87,4 +88,78 @@ TEST_CASE("A model's conversions are total: int32 extremes and non-finite angles
   CHECK(m.checked_goal_ticks(0.0) == std::uint32_t{2048});
   CHECK_THAT(m.velocity_deg_s(100), WithinAbs(137.4, 1e-9));
   CHECK_THAT(m.voltage_v(121), WithinAbs(12.1, 1e-12));
+}
+
+TEST_CASE("The detail view's items are in the table, named and converted to the program's units",
+          "[model]") {
+  const ServoModelInfo& xm = *servo_model_named("xm430-w350");
+  const ServoModelInfo& xl = *servo_model_named("xl430-w250");
+  auto item = [](std::string_view name) -> const InspectItem& {
+    for (const InspectItem& i : inspect_items()) {
+      if (i.name == name) return i;
+    }
+    FAIL("no inspect item " << name);
+    return inspect_items().front();
+  };
+  for (const InspectItem& i : inspect_items()) {
+    INFO(i.name);
+    CHECK((kXSeriesControlTable.*i.item).present());
+    CHECK((kXSeriesControlTable.*i.item).address < kXSeriesControlTable.end());
+  }
+  // Every item the brief of the detail view names is there, once.
+  for (const char* name : {"Model Number",
+                           "Firmware Version",
+                           "ID",
+                           "Baud Rate",
+                           "Return Delay Time",
+                           "Drive Mode",
+                           "Operating Mode",
+                           "Temperature Limit",
+                           "Max Voltage Limit",
+                           "Min Voltage Limit",
+                           "PWM Limit",
+                           "Current Limit",
+                           "Velocity Limit",
+                           "Max Position Limit",
+                           "Min Position Limit",
+                           "Torque Enable",
+                           "LED",
+                           "Status Return Level",
+                           "Hardware Error Status",
+                           "Present PWM",
+                           "Present Current",
+                           "Present Velocity",
+                           "Present Position",
+                           "Present Input Voltage",
+                           "Present Temperature",
+                           "Bus Watchdog",
+                           "Shutdown"}) {
+    INFO(name);
+    CHECK(std::count_if(inspect_items().begin(), inspect_items().end(),
+                        [&](const InspectItem& i) { return i.name == name; }) == 1);
+  }
+  CHECK(inspect_value(xm, item("Temperature Limit"), 80) == 80.0);
+  CHECK(inspect_unit(xm, item("Temperature Limit")) == "C");
+  CHECK(inspect_value(xm, item("Max Voltage Limit"), 160) == Approx(16.0));
+  CHECK(inspect_unit(xm, item("Present Input Voltage")) == "V");
+  CHECK(inspect_value(xm, item("Baud Rate"), 3) == 1000000.0);
+  CHECK(inspect_value(xm, item("Baud Rate"), 9) == 0.0);  // not a baud code
+  CHECK(inspect_value(xm, item("Return Delay Time"), 250) == Approx(500.0));
+  CHECK(inspect_unit(xm, item("Return Delay Time")) == "us");
+  CHECK(inspect_value(xm, item("Present Position"), 2048) == 0.0);
+  CHECK(inspect_value(xm, item("Present Position"), 3072) == Approx(90.0));
+  CHECK(inspect_unit(xm, item("Min Position Limit")) == "deg");
+  CHECK(inspect_value(xm, item("Present Velocity"), -10) == Approx(-10 * 0.229 * 6.0));
+  CHECK(inspect_unit(xm, item("Velocity Limit")) == "deg/s");
+  CHECK(inspect_value(xm, item("PWM Limit"), 885) == Approx(100.0).epsilon(0.001));
+  CHECK(inspect_value(xm, item("Bus Watchdog"), 13) == Approx(260.0));
+  CHECK(inspect_value(xm, item("Bus Watchdog"), 255) == -1.0);  // tripped
+  // Present Current in mA with a current sensor, Present Load in % without.
+  CHECK(inspect_value(xm, item("Present Current"), 100) == Approx(269.0));
+  CHECK(inspect_unit(xm, item("Present Current")) == "mA");
+  CHECK(inspect_name(xm, item("Present Current")) == "Present Current");
+  CHECK(inspect_value(xl, item("Present Current"), 100) == Approx(10.0));
+  CHECK(inspect_unit(xl, item("Present Current")) == "%");
+  CHECK(inspect_name(xl, item("Present Current")) == "Present Load");
+  CHECK_FALSE((xl.items.*item("Current Limit").item).present());
 }

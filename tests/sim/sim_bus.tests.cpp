@@ -114,3 +114,45 @@ TEST_CASE("SimBus hands the scan, the watchdog and the stepwise reboot to its Dy
   CHECK_FALSE(servo.torque_enabled());
   CHECK(std::abs(servo.goal_position_ticks() - servo.present_position_ticks()) <= 1);
 }
+
+TEST_CASE("SimBus answers the servo actions from each simulated servo's own state", "[sim]") {
+  const RobotModel r = robot("xm430-w350", 4);
+  SimBus bus(r);
+  bus.open();
+  REQUIRE(bus.configure().ok());
+  double t = 0.01;
+  bus.read_feedback(t);
+  PingReply ping;
+  REQUIRE(bus.ping(3, ping).ok());
+  CHECK(ping.model_number == 1020);
+  CHECK(ping.round_trip_s > 0.0);
+  // LED and torque are each servo's own.
+  REQUIRE(bus.set_led(1, true).ok());
+  REQUIRE(bus.set_servo_torque(2, true).ok());
+  CHECK(bus.chain().servo(2)->control_table()[65] == 1);
+  CHECK(bus.chain().servo(1)->control_table()[65] == 0);
+  CHECK(bus.chain().servo(3)->torque_enabled());
+  CHECK_FALSE(bus.chain().servo(4)->torque_enabled());
+  CHECK(bus.feedback()[2].torque_enabled);
+  CHECK_FALSE(bus.feedback()[3].torque_enabled);
+  bus.chain().servo(3)->set_temperature_c(47.0);
+  // The table read comes back in steps, in the bus's virtual time.
+  std::string why;
+  REQUIRE(bus.start_inspect(2, t, why));
+  ServoDetails d;
+  std::optional<BusResult> done;
+  for (int i = 0; i < 10 && !done; ++i) done = bus.step_inspect(t += 0.01, d);
+  REQUIRE(done);
+  REQUIRE(done->ok());
+  auto value = [&](std::string_view name) {
+    for (std::size_t i = 0; i < d.count; ++i) {
+      if (d.values[i].name == name) return d.values[i].value;
+    }
+    FAIL("no " << name);
+    return 0.0;
+  };
+  CHECK(value("ID") == 3);
+  CHECK(value("Torque Enable") == 1);
+  CHECK(value("LED") == 0);
+  CHECK(value("Present Temperature") == 47);
+}

@@ -76,6 +76,14 @@ class DynamixelBus : public ServoBus {
   /// is not 0. Refused (Fault, nothing sent) when timeout_s is not finite, negative or beyond
   /// 127 units (2.54 s).
   BusResult set_bus_watchdog(double timeout_s) override;
+  BusResult ping(std::size_t module, PingReply& reply) override;
+  BusResult set_led(std::size_t module, bool on) override;
+  BusResult set_servo_torque(std::size_t module, bool on) override;
+  /// Reads Model Number..Operating Mode (0..11), Temperature Limit..Hardware Error Status
+  /// (31..70) and Bus Watchdog..Present Temperature (98..146): one READ per step_inspect(), a
+  /// lost reply asked again up to twice.
+  bool start_inspect(std::size_t module, double now_s, std::string& why) override;
+  std::optional<BusResult> step_inspect(double now_s, ServoDetails& details) override;
   /// A state machine: one open attempt per reconnect_interval_s, then one short transaction per
   /// call (torque off, Bus Watchdog off, then each servo pinged, read and configured, then one
   /// read of every servo). Unexpected and duplicated ids are checked by open() only.
@@ -220,6 +228,16 @@ class DynamixelBus : public ServoBus {
   double wire_busy_until_s_ = 0.0;  ///< when our last packet is through the wire (bus clock)
   BusHealth health_;
   ScanReport last_scan_;
+
+  // servo.inspect (dynamixel_inspect.cpp): the read under way, and the table image it fills.
+  /// Why a single-servo call cannot go ahead ("" when it can).
+  std::string refusal(std::size_t module) const;
+  void fill_details(std::size_t module, double now_s, ServoDetails& details) const;
+  bool inspecting_ = false;
+  std::size_t inspect_module_ = 0;
+  std::size_t inspect_block_ = 0;
+  int inspect_attempts_ = 0;
+  std::vector<std::uint8_t> inspect_image_;
 
   ReconnectPhase reconnect_phase_ = ReconnectPhase::Idle;
   ServoJob reconnect_job_;

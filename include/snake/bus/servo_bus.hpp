@@ -65,6 +65,13 @@ struct ServoDetails {
   std::size_t count = 0;
 };
 
+/// What one servo's PING said (servo.ping).
+struct PingReply {
+  std::uint16_t model_number = 0;
+  std::uint8_t firmware = 0;
+  double round_trip_s = 0.0;  ///< from the request on the wire to the reply, bus clock
+};
+
 /// How a bus call went.
 enum class BusStatus {
   Ok,
@@ -177,6 +184,52 @@ class ServoBus {
   }
   /// The module whose reboot is under way, if any.
   virtual std::optional<std::size_t> rebooting() const { return std::nullopt; }
+
+  // ---- One servo at a time, for the operator (servo.ping, servo.led, servo.torque,
+  // servo.inspect). Each call is a bounded amount of work the loop can do within a tick: a few
+  // short transactions at most; the control-table read advances one block per call. A module
+  // that does not exist or a bus that is not open is refused (Fault, with a message), nothing
+  // sent. The defaults are for buses without servos of their own (test doubles).
+
+  /// PING of one module's servo (one transaction): model number, firmware, round trip.
+  virtual BusResult ping(std::size_t module, PingReply& reply) {
+    (void)module;
+    (void)reply;
+    return {BusStatus::Fault, "this bus cannot ping one servo"};
+  }
+  /// LED (address 65) of one module's servo on or off (one WRITE); feedback().led_on follows
+  /// what the servo acknowledged.
+  virtual BusResult set_led(std::size_t module, bool on) {
+    (void)module;
+    (void)on;
+    return {BusStatus::Fault, "this bus has no LEDs"};
+  }
+  /// Torque Enable (address 64) of one module's servo. On: its position read fresh and Goal
+  /// Position = Present Position first (never a lunge to a stale goal). Then the WRITE and a
+  /// read-back: feedback().torque_enabled follows what the servo confirmed (unknown after asking
+  /// for on counts as off). Partial, with a message, when the servo did not confirm.
+  virtual BusResult set_servo_torque(std::size_t module, bool on) {
+    (void)module;
+    (void)on;
+    return {BusStatus::Fault, "this bus cannot switch one servo's torque"};
+  }
+  /// Starts reading one module's control table for the detail view (servo.inspect); a start
+  /// replaces a read under way. False (with `why`) when the module does not exist or the bus is
+  /// not open.
+  virtual bool start_inspect(std::size_t module, double now_s, std::string& why) {
+    (void)module;
+    (void)now_s;
+    why = "this bus cannot read a servo's control table";
+    return false;
+  }
+  /// Advances the read under way by one READ of one block; once it is over, fills `details`
+  /// (module, values in the program's units; ok false and error when it failed) and returns how
+  /// it went. Nothing while under way or when none is. Called once per tick.
+  virtual std::optional<BusResult> step_inspect(double now_s, ServoDetails& details) {
+    (void)now_s;
+    (void)details;
+    return std::nullopt;
+  }
 
   /// Sets every servo's Bus Watchdog (address 98): the firmware stops a servo whose bus has been
   /// quiet for `timeout_s` (rounded up to its 20 ms units), so that a dead console stops the

@@ -271,6 +271,51 @@ struct ServoModelInfo {
   bool plausible_temperature(std::uint8_t c) const { return c <= 150; }
 };
 
+// ---- The detail view's items (servo.inspect) -------------------------------------------------
+
+/// The program's unit a control-table item is shown in, and so how its raw value converts.
+enum class ItemUnit : std::uint8_t {
+  Count,          ///< as read: a number, a mode, a flag, a bit field ("")
+  BaudRate,       ///< Baud Rate's code, shown as bits per second ("bps")
+  ReturnDelay,    ///< 2 us units, shown in microseconds ("us")
+  Celsius,        ///< "C"
+  Volt,           ///< 0.1 V units ("V")
+  PwmPercent,     ///< 0.113 % units ("%")
+  CurrentOrLoad,  ///< current units in mA ("mA"); Present Load in % on models without a sensor
+  Velocity,       ///< 0.229 rpm units, shown in deg/s ("deg/s")
+  Acceleration,   ///< 214.577 rev/min^2 units, shown in deg/s^2 ("deg/s^2")
+  Position,       ///< ticks, shown as the servo's angle from its centre tick ("deg")
+  BusWatchdog,    ///< 20 ms units ("ms"); the firmware's 255 (tripped) shows as -1
+};
+
+/// One item of the detail view: its e-manual name, where it is, how it converts.
+struct InspectItem {
+  std::string_view name;
+  /// Its name on models without a current sensor (Present Current is Present Load there), or
+  /// empty for the same name.
+  std::string_view name_without_current_sensor;
+  ControlItem ControlTable::*item = nullptr;
+  ItemUnit unit = ItemUnit::Count;
+  bool is_signed = false;
+  enum class Group : std::uint8_t { Identity, Limits, State } group = Group::Identity;
+};
+
+/// The control-table items servo.inspect reads and the detail view lists, in order: identity
+/// (model, firmware, id, baud, return delay, drive and operating mode), limits (temperature,
+/// voltages, PWM, current, velocity, positions), state (torque, LED, status return level,
+/// hardware error, present values, Bus Watchdog, Shutdown). An item a model lacks (size 0 in
+/// its table, such as an XL430's Current Limit) is left out for that model.
+std::span<const InspectItem> inspect_items();
+
+/// `raw` (the item's bytes as read, sign-extended when the item is signed) in the program's
+/// units on `model`.
+double inspect_value(const ServoModelInfo& model, const InspectItem& item, std::int64_t raw);
+/// The unit text for `item` on `model`: "C", "V", "%", "mA", "deg/s", "deg/s^2", "deg", "us",
+/// "ms", "bps" or "" (static storage).
+std::string_view inspect_unit(const ServoModelInfo& model, const InspectItem& item);
+/// The item's name on `model` (static storage).
+std::string_view inspect_name(const ServoModelInfo& model, const InspectItem& item);
+
 /// Every servo model the console knows.
 std::span<const ServoModelInfo> servo_models();
 /// As a vector, for callers that predate servo_models().

@@ -54,6 +54,15 @@ class SimBus : public ServoBus {
   bool start_reboot(std::size_t module, double now_s, std::string& why) override;
   std::optional<BusResult> step_reboot(double now_s) override;
   std::optional<std::size_t> rebooting() const override { return bus_->rebooting(); }
+  BusResult ping(std::size_t module, PingReply& reply) override {
+    return bus_->ping(module, reply);
+  }
+  BusResult set_led(std::size_t module, bool on) override { return bus_->set_led(module, on); }
+  BusResult set_servo_torque(std::size_t module, bool on) override {
+    return bus_->set_servo_torque(module, on);
+  }
+  bool start_inspect(std::size_t module, double now_s, std::string& why) override;
+  std::optional<BusResult> step_inspect(double now_s, ServoDetails& details) override;
   BusResult set_bus_watchdog(double timeout_s) override {
     return bus_->set_bus_watchdog(timeout_s);
   }
