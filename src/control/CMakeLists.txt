@@ -12,6 +12,7 @@ add_library(snake_control
   loop_runner.cpp
   operator_commands.cpp
   recorder.cpp
+  servo_actions.cpp
   setpoints.cpp
   supervisor.cpp
   telemetry.cpp

@@ -170,6 +170,16 @@ void ControlCore::update_arm_block(const TickInput& in) {
 }
 
 void ControlCore::arm(const TickInput& in) {
+  const bool some_limp =
+      std::find(torque_expected_.begin(), torque_expected_.end(), 0) != torque_expected_.end();
+  if (state_ == MotionState::Armed && some_limp && !setpoints_.blending()) {
+    // Armed with a servo switched off (servo.torque): arming puts torque back on every one,
+    // each holding where it is now.
+    hold_present(in.feedback);
+    requests_.torque = true;
+    events_.add(EventKind::Action, "armed: torque back on every servo, holding the present pose");
+    return;
+  }
   if (state_ != MotionState::Disarmed) {
     events_.add(EventKind::Warning, "motion.arm ignored: %s",
                 latched() ? "clear the fault first (motion.clear_fault)" : "already armed");
@@ -370,6 +380,7 @@ const BusRequests& ControlCore::update(const TickInput& in) {
   if (in.reconnected) on_reconnected();
 
   if (in.reboot_done) on_reboot_done(in);
+  if (in.inspect_done) on_inspect_done(in);
   if (in.recording_failed && !recording_failed_) {
     recording_failed_ = true;
     // The record of what the robot does is part of the product: without it, the gait stops
@@ -397,8 +408,10 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     std::fill(torque_expected_.begin(), torque_expected_.end(), 0);
     if (latched()) limp_ = true;
   }
-  if (on && state_ == MotionState::Armed) {
+  if (on && (state_ == MotionState::Armed || moving())) {
+    // Armed (and perhaps started) in this tick: without torque nothing may claim to hold.
     state_ = MotionState::Disarmed;
+    motion_scale_ = 0.0;
     events_.add(EventKind::Warning, "cannot arm: %s", result.message.c_str());
   } else if (on && latched()) {
     events_.add(EventKind::Warning, "torque on failed, now without torque: %s",

@@ -162,6 +162,13 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
     if (in.reboot_done) reboot_module_.reset();
   }
   in.rebooting = bus_.rebooting();
+  if (inspecting_) {
+    in.inspect_done = bus_.step_inspect(now_s, inspect_details_);  // one READ per tick
+    if (in.inspect_done) {
+      inspecting_ = false;
+      in.inspected = &inspect_details_;
+    }
+  }
   in.recording_failed = recorder_ != nullptr && recorder_->failed();
 
   // Update, then write.
@@ -189,9 +196,40 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
     core_.reboot_started(*r.reboot, ok, why, now_s);
     if (ok) reboot_module_ = *r.reboot;
   }
+  for (std::size_t i = 0; i < r.servo_count; ++i) carry_out(r.servo[i], now_s);
   // Asked for, and still wanted after the torque result (a refused arming takes it back).
   if (r.write_goals && core_.torque_on() && bus_.health().connected) {
     core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
+  }
+}
+
+void ControlLoop::carry_out(const ServoRequest& r, double now_s) {
+  switch (r.action) {
+    case ActionId::ServoPing: {
+      PingReply reply;
+      const BusResult result = bus_.ping(r.module, reply);
+      core_.ping_result(r.module, result, reply, now_s);
+      break;
+    }
+    case ActionId::ServoLed:
+      core_.led_result(r.module, r.on, bus_.set_led(r.module, r.on), now_s);
+      break;
+    case ActionId::ServoTorque: {
+      const BusResult result = bus_.set_servo_torque(r.module, r.on);
+      const std::span<const ServoFeedback> fb = bus_.feedback();
+      const bool now_on = r.module < fb.size() && fb[r.module].torque_enabled;
+      core_.servo_torque_result(r.module, r.on, result, now_on, now_s);
+      break;
+    }
+    case ActionId::ServoInspect: {
+      std::string why;
+      const bool ok = bus_.start_inspect(r.module, now_s, why);
+      core_.inspect_started(r.module, ok, why, now_s);
+      if (ok) inspecting_ = true;
+      break;
+    }
+    default:
+      break;
   }
 }
 

@@ -63,17 +63,13 @@ void ControlCore::handle_steer(const Command& c) {
 }
 
 void ControlCore::handle_reboot(const Command& c) {
-  std::size_t m = 0;
-  while (m < robot_.module_count() && robot_.modules[m].servo_id != c.servo_id) ++m;
-  if (m == robot_.module_count()) {
-    events_.add(EventKind::Warning, "servo.reboot: no servo with id %d", c.servo_id);
-    return;
-  }
+  const std::optional<std::size_t> m = servo_module(c);
+  if (!m) return;
   if (moving()) {
     events_.add(EventKind::Warning, "servo.reboot ignored: stop the gait first");
     return;
   }
-  requests_.reboot = m;
+  requests_.reboot = *m;
 }
 
 void ControlCore::handle_release(const Command& c, const TickInput& in) {
@@ -109,6 +105,18 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
       }
       if (supervisor_.refuses_start()) {
         events_.add(EventKind::Warning, "motion.start refused: servos too hot or loaded");
+        break;
+      }
+      // (Arming in this same tick puts torque on every servo: nothing is left limp.)
+      if (const auto limp = std::find(torque_expected_.begin(), torque_expected_.end(), 0);
+          limp != torque_expected_.end() && !requests_.torque.value_or(false)) {
+        // A gait on a robot with a limp joint is not what "armed" promises.
+        const int id =
+            robot_.modules[static_cast<std::size_t>(limp - torque_expected_.begin())].servo_id;
+        events_.add(EventKind::Warning,
+                    "motion.start refused: servo id %d has no torque (servo.torque %d, or "
+                    "motion.arm for every servo)",
+                    id, id);
         break;
       }
       if (sources_.empty()) break;
@@ -198,8 +206,7 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::ServoLed:
     case ActionId::ServoTorque:
     case ActionId::ServoInspect:
-      // Interface step of issue 9: the bus side of these lands with the servo actions.
-      events_.add(EventKind::Warning, "%s: not available yet", action_info(c.action).name.data());
+      handle_servo(c, in);
       break;
     case ActionId::RecordMark:
       events_.add(EventKind::Mark, "%s", c.text.data());

@@ -56,8 +56,8 @@ const char* describe_servo_error(std::span<char> out, int id, std::size_t module
   // Temperature is above its limit: rebooting helps only once the servo has cooled.
   std::array<char, 64> remedy{};
   if (limit_known && f.temperature_c > firmware_limit_c) {
-    std::snprintf(remedy.data(), remedy.size(), "let it cool to %.0f C or below, then servo.reboot %d",
-                  firmware_limit_c, id);
+    std::snprintf(remedy.data(), remedy.size(),
+                  "let it cool to %.0f C or below, then servo.reboot %d", firmware_limit_c, id);
   } else {
     std::snprintf(remedy.data(), remedy.size(), "reboot it with servo.reboot %d", id);
   }

@@ -84,6 +84,7 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
   const std::optional<std::size_t> rebooting = bus.rebooting();
   s.rebooting_module = rebooting ? static_cast<int>(*rebooting) : -1;
   s.fault_module = core.fault_module();
+  s.details = core.details();
   s.lease_required = core.lease_required();
   s.lease_left_s = core.lease_left_s(now_s);
   s.feedback_ok =

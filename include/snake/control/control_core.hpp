@@ -32,12 +32,21 @@ struct TickInput {
   BusStatus read = BusStatus::Ok;
   std::span<const ServoFeedback> feedback;
   bool connected = true;
-  bool reconnected = false;              ///< the bus came back during this tick
-  const ScanReport* scan = nullptr;      ///< the latest scan's findings (may block arming)
-  std::optional<BusResult> reboot_done;  ///< a reboot under way finished this tick...
-  std::size_t reboot_module = 0;         ///< ...of this module
-  std::optional<std::size_t> rebooting;  ///< the module being rebooted, if any
-  bool recording_failed = false;         ///< the recorder could not write (its error() says why)
+  bool reconnected = false;                 ///< the bus came back during this tick
+  const ScanReport* scan = nullptr;         ///< the latest scan's findings (may block arming)
+  std::optional<BusResult> reboot_done;     ///< a reboot under way finished this tick...
+  std::size_t reboot_module = 0;            ///< ...of this module
+  std::optional<std::size_t> rebooting;     ///< the module being rebooted, if any
+  bool recording_failed = false;            ///< the recorder could not write (its error() says why)
+  std::optional<BusResult> inspect_done;    ///< a servo.inspect read finished this tick...
+  const ServoDetails* inspected = nullptr;  ///< ...with these details
+};
+
+/// One operator action on one servo (servo.ping, servo.led, servo.torque, servo.inspect).
+struct ServoRequest {
+  ActionId action = ActionId::ServoPing;
+  std::size_t module = 0;
+  bool on = false;  ///< servo.led and servo.torque: the state wanted (they toggle)
 };
 
 /// What the update asks of the bus, carried out by the loop after it, in this order.
@@ -45,7 +54,11 @@ struct BusRequests {
   std::optional<bool> torque;         ///< set_torque(on) for every servo
   std::optional<double> watchdog_s;   ///< set_bus_watchdog(s); 0 turns it off
   std::optional<std::size_t> reboot;  ///< start_reboot(module)
-  bool write_goals = false;           ///< write goal_deg() (torque is on)
+  /// One-servo actions, in the order given (each a few short transactions at most).
+  static constexpr std::size_t kMaxServoRequests = 4;
+  std::array<ServoRequest, kMaxServoRequests> servo{};
+  std::size_t servo_count = 0;
+  bool write_goals = false;  ///< write goal_deg() (torque is on)
 };
 
 /// The control loop's update, a pure function of its state, the tick's input and the measured
@@ -71,6 +84,14 @@ class ControlCore {
   void watchdog_result(double timeout_s, const BusResult& result, double now_s);
   void reboot_started(std::size_t module, bool ok, std::string_view why, double now_s);
   void write_result(const BusResult& result, double now_s);
+  // servo_actions.cpp: how the one-servo requests went.
+  void ping_result(std::size_t module, const BusResult& result, const PingReply& reply,
+                   double now_s);
+  void led_result(std::size_t module, bool on, const BusResult& result, double now_s);
+  /// `torque_now`: the servo's Torque Enable as the bus confirmed it afterwards.
+  void servo_torque_result(std::size_t module, bool on, const BusResult& result, bool torque_now,
+                           double now_s);
+  void inspect_started(std::size_t module, bool ok, std::string_view why, double now_s);
 
   /// Latches EStop now (the loop's quit path).
   void latch_estop(double now_s, const char* why);
@@ -111,6 +132,8 @@ class ControlCore {
   bool recording_failed() const { return recording_failed_; }
   /// The module whose hardware error latched the Fault, -1 for none (cleared with the fault).
   int fault_module() const { return fault_module_; }
+  /// The newest servo.inspect read (module -1 before the first); read_at_s in run time.
+  const ServoDetails& details() const { return details_; }
 
  private:
   // operator_commands.cpp: one operator command.
@@ -119,6 +142,15 @@ class ControlCore {
   void handle_steer(const Command& command);
   void handle_reboot(const Command& command);
   void handle_release(const Command& command, const TickInput& in);
+  // servo_actions.cpp: the one-servo actions.
+  /// The module of a servo command's id, or nothing (with a warning: no id, unknown id).
+  std::optional<std::size_t> servo_module(const Command& command);
+  void handle_servo(const Command& command, const TickInput& in);
+  void handle_servo_torque(std::size_t module, const TickInput& in);
+  bool ask_servo(ActionId action, std::size_t module, bool on);
+  void on_inspect_done(const TickInput& in);
+  /// "servo id 7 (module 6)" into `out`.
+  const char* who(std::size_t module, std::array<char, 32>& out) const;
   void renew_lease(double now_s, double lease_s);
   void select_source(std::size_t index);
 
@@ -169,6 +201,7 @@ class ControlCore {
   bool recording_failed_ = false;
   bool watchdog_warned_ = false;
   int fault_module_ = -1;
+  ServoDetails details_;
   /// Hardware errors that make the firmware cut a servo's torque (Shutdown, address 63; the
   /// model's factory value, which the console never changes).
   std::uint8_t shutdown_bits_ = 0x34;

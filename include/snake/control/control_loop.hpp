@@ -130,6 +130,7 @@ class ControlLoop {
 
  private:
   void carry_out(const BusRequests& requests, double now_s);
+  void carry_out(const ServoRequest& request, double now_s);
   void publish(double now_s, double late_s);
   void drain_events();
   void wake();
@@ -156,6 +157,8 @@ class ControlLoop {
   ScanReport scan_;
   const ScanReport* scan_in_force_ = &scan_;
   std::optional<std::size_t> reboot_module_;
+  bool inspecting_ = false;  ///< a servo.inspect read is under way on the bus
+  ServoDetails inspect_details_;
   std::uint64_t tick_ = 0;
   double start_s_ = 0.0;
   bool started_ = false;
