@@ -104,6 +104,7 @@ void ControlCore::hold_goal() {
 void ControlCore::latch(MotionState state, const char* why) {
   const bool had_torque = torque_on();
   state_ = state;
+  fault_module_ = -1;  // a hardware error's latch names its module right after (supervise())
   format_to(reason_, "%s", why);
   hold_goal();
   if (robot_.stop_policy == StopPolicy::Limp && had_torque) {

@@ -347,6 +347,41 @@ TEST_CASE("A forced overheat latches the overheating error and cuts torque until
   CHECK(servo.torque_enabled());
 }
 
+TEST_CASE("After a forced overheat a reboot clears the error only once the servo has cooled",
+          "[bus]") {
+  // As the firmware does: REBOOT clears Hardware Error Status, and overheating latches again at
+  // once while Present Temperature is still above the limit (the console says so, see
+  // tests/control/recovery.tests.cpp). The servo cools by itself, torque off.
+  SimulatedServo servo(quick_config());
+  REQUIRE(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
+  servo.force_overheat();
+  double t = 0.0;
+  while (servo.hardware_error_status() == 0 && t < 10.0) {
+    servo.step(0.01);
+    t += 0.01;
+  }
+  REQUIRE(servo.hardware_error_status() != 0);
+  servo.step(0.5);
+  REQUIRE(servo.present_temperature_c() > 80);
+  servo.reboot();
+  CHECK(servo.hardware_error_status() == 0);
+  servo.step(0.01);
+  CHECK(dxl2::has_hardware_error(servo.hardware_error_status(), dxl2::HardwareError::Overheating));
+  // Cooling to the limit takes seconds, not minutes.
+  double cooled = 0.0;
+  while (servo.present_temperature_c() > 80 && cooled < 60.0) {
+    servo.step(0.1);
+    cooled += 0.1;
+  }
+  CHECK(cooled > 2.0);
+  CHECK(cooled < 30.0);
+  servo.reboot();
+  servo.step(1.0);
+  CHECK(servo.hardware_error_status() == 0);
+  CHECK(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
+  CHECK(servo.torque_enabled());
+}
+
 TEST_CASE("Current above the current limit for over a second latches overload", "[bus]") {
   SimulatedServo servo(quick_config());
   REQUIRE(write_u8(servo, xs::kTorqueEnable, 1) == kOk);
