@@ -37,6 +37,7 @@ bool DynamixelBus::start_reboot(std::size_t module, double now_s, std::string& w
   // A servo that heard the REBOOT comes back with torque off; one that did not is claimed off
   // too, the safe side (arming turns every servo on).
   feedback_[module].torque_enabled = false;
+  feedback_[module].led_on = false;  // the RAM area, LED included, is back at its defaults
   if (!acknowledged) {
     why = "servo id " + std::to_string(ids_[module]) + " did not answer the REBOOT";
     return false;
@@ -142,7 +143,11 @@ bool DynamixelBus::try_reconnect(double now_s) {
     case ReconnectPhase::TorqueOff:
       // Whatever the servos did while the adapter was away, they start from torque off.
       if (sync_write_all(xs::kTorqueEnable, 0).ok()) {
-        for (ServoFeedback& f : feedback_) f.torque_enabled = false;
+        // The adapter may have been away because the servos lost power: LEDs are off then.
+        for (ServoFeedback& f : feedback_) {
+          f.torque_enabled = false;
+          f.led_on = false;
+        }
         reconnect_phase_ = ReconnectPhase::WatchdogOff;
       }
       break;

@@ -298,3 +298,14 @@ TEST_CASE("servo.inspect asks a lost block again and reports a silent servo", "[
     CHECK(why == "the bus is not open");
   }
 }
+
+TEST_CASE("A reboot puts the LED flag back off with the servo's RAM", "[bus][servo]") {
+  Opened o;
+  REQUIRE(o.rig.bus.set_led(2, true).ok());
+  REQUIRE(o.rig.bus.feedback()[2].led_on);
+  const BusResult r = o.rig.bus.reboot(2);
+  INFO(r.message);
+  REQUIRE(r.ok());
+  CHECK(o.rig.servo(3).control_table()[65] == 0);
+  CHECK_FALSE(o.rig.bus.feedback()[2].led_on);
+}
