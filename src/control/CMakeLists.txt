@@ -13,6 +13,7 @@ add_library(snake_control
   operator_commands.cpp
   recorder.cpp
   recording_metadata.cpp
+  servo_actions.cpp
   setpoints.cpp
   supervisor.cpp
   telemetry.cpp

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "snake/model/servo_model.hpp"
+
 namespace snake {
 namespace {
 
@@ -26,6 +28,9 @@ ControlCore::ControlCore(const RobotModel& robot,
       supervisor_(robot, config),
       torque_expected_(robot.module_count(), 0),
       present_(robot.module_count(), 0.0) {
+  if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
+    shutdown_bits_ = model->factory.shutdown;
+  }
   const std::size_t sidewinding = source_index("sidewinding");
   selected_ = sidewinding < sources_.size() ? sidewinding : 0;
 }
@@ -68,7 +73,13 @@ bool ControlCore::torque_on() const {
 }
 
 double ControlCore::lease_left_s(double now_s) const {
-  return std::max(0.0, config_.input_lease_s - (now_s - last_input_s_));
+  return std::max(0.0, lease_until_s_ - now_s);
+}
+
+void ControlCore::renew_lease(double now_s, double lease_s) {
+  // A repeat never shortens the lease already granted (the first one covers the auto-repeat
+  // delay; a repeat that comes early must not cut it).
+  lease_until_s_ = std::max(lease_until_s_, now_s + lease_s);
 }
 
 void ControlCore::hold_present(std::span<const ServoFeedback> feedback) {
@@ -93,6 +104,7 @@ void ControlCore::hold_goal() {
 void ControlCore::latch(MotionState state, const char* why) {
   const bool had_torque = torque_on();
   state_ = state;
+  fault_module_ = -1;  // a hardware error's latch names its module right after (supervise())
   format_to(reason_, "%s", why);
   hold_goal();
   if (robot_.stop_policy == StopPolicy::Limp && had_torque) {
@@ -100,8 +112,11 @@ void ControlCore::latch(MotionState state, const char* why) {
     requests_.watchdog_s = 0.0;
     limp_ = true;
   }
-  events_.add(EventKind::Fault, "%s: %s (%s; motion.clear_fault to recover)",
-              state == MotionState::EStop ? "STOP" : "FAULT", why,
+  // EStop is only ever the operator's stop (the stop key, the stop flag of a signal or the UI,
+  // a quit): an action, not a fault; Fault is what went wrong.
+  const bool stop = state == MotionState::EStop;
+  events_.add(stop ? EventKind::Action : EventKind::Fault,
+              "%s: %s (%s; motion.clear_fault to recover)", stop ? "STOP" : "FAULT", why,
               limp_ ? "torque off" : (had_torque ? "holding" : "nothing was moving"));
 }
 
@@ -133,6 +148,13 @@ void ControlCore::update_arm_block(const TickInput& in) {
   for (std::size_t n = 0; n < in.feedback.size() && n < robot_.module_count(); ++n) {
     const ServoFeedback& f = in.feedback[n];
     const int id = robot_.modules[n].servo_id;
+    if (in.rebooting && *in.rebooting == n) continue;  // said below: it is rebooting
+    if (f.alert || f.hardware_error != 0) {
+      // Its firmware keeps torque off until a reboot: arming would claim a servo that is limp.
+      describe_servo_error(arm_block_, id, n, f, supervisor_.firmware_temperature_limit_c(),
+                           "still has");
+      return;
+    }
     if (f.implausible) {
       format_to(arm_block_, "servo id %d reports an impossible position: not holding it", id);
       return;
@@ -149,6 +171,16 @@ void ControlCore::update_arm_block(const TickInput& in) {
 }
 
 void ControlCore::arm(const TickInput& in) {
+  const bool some_limp =
+      std::find(torque_expected_.begin(), torque_expected_.end(), 0) != torque_expected_.end();
+  if (state_ == MotionState::Armed && some_limp && !setpoints_.blending()) {
+    // Armed with a servo switched off (servo.torque): arming puts torque back on every one,
+    // each holding where it is now.
+    hold_present(in.feedback);
+    requests_.torque = true;
+    events_.add(EventKind::Action, "armed: torque back on every servo, holding the present pose");
+    return;
+  }
   if (state_ != MotionState::Disarmed) {
     events_.add(EventKind::Warning, "motion.arm ignored: %s",
                 latched() ? "clear the fault first (motion.clear_fault)" : "already armed");
@@ -183,7 +215,16 @@ void ControlCore::disarm() {
 
 void ControlCore::clear_fault(const TickInput& in) {
   if (!latched()) return;
+  if (torque_on() && in.connected && arm_block_[0] != '\0') {
+    // Clearing a latch that holds re-arms every servo; that cannot work yet (a servo still in
+    // hardware error would re-latch the fault at once), and disarming instead would drop a
+    // robot that holds. Stay latched, holding, and say what is still wrong.
+    events_.add(EventKind::Warning, "motion.clear_fault refused, still %s (holding): %s",
+                state_ == MotionState::EStop ? "STOP" : "FAULT", arm_block_.data());
+    return;
+  }
   reason_[0] = '\0';
+  fault_module_ = -1;
   supervisor_.forget_hardware_errors();
   if (limp_ || !in.connected || arm_block_[0] != '\0') {
     // Torque is off (or the servos cannot be trusted): observe until the operator arms.
@@ -261,12 +302,19 @@ void ControlCore::supervise(const TickInput& in) {
   const SupervisorVerdict v = supervisor_.check(
       {in.now_s, in.period_s, in.feedback, torque_on(), latched(), state_ == MotionState::Running},
       events_);
-  if (v.fault) latch(MotionState::Fault, v.why.data());
+  if (v.fault) {
+    latch(MotionState::Fault, v.why.data());
+    fault_module_ = v.hardware_module;
+  }
   if (v.stop) begin_stop(v.why.data());
+  // A hardware error listed in Shutdown has cut that servo's torque in its firmware: say so,
+  // so that every servo has torque as the console says.
+  for (std::size_t n = 0; n < in.feedback.size() && n < torque_expected_.size(); ++n) {
+    if ((in.feedback[n].hardware_error & shutdown_bits_) != 0) torque_expected_[n] = 0;
+  }
 
   // The operator-input lease: motion started by a held key lasts only while it is held.
-  if (state_ == MotionState::Running && lease_required_ &&
-      in.now_s - last_input_s_ > config_.input_lease_s) {
+  if (state_ == MotionState::Running && lease_required_ && in.now_s > lease_until_s_) {
     begin_stop("input lease expired (no operator input)");
   }
 }
@@ -333,6 +381,7 @@ const BusRequests& ControlCore::update(const TickInput& in) {
   if (in.reconnected) on_reconnected();
 
   if (in.reboot_done) on_reboot_done(in);
+  if (in.inspect_done) on_inspect_done(in);
   if (in.recording_failed && !recording_failed_) {
     recording_failed_ = true;
     // The record of what the robot does is part of the product: without it, the gait stops
@@ -355,10 +404,19 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     std::fill(torque_expected_.begin(), torque_expected_.end(), on ? 1 : 0);
     return;
   }
-  if (on && state_ == MotionState::Armed) {
-    // Some servos may have taken torque: take it off again and say why.
+  if (on) {
+    // The loop has taken torque off every servo again (some may have taken it): nothing holds.
+    std::fill(torque_expected_.begin(), torque_expected_.end(), 0);
+    if (latched()) limp_ = true;
+  }
+  if (on && (state_ == MotionState::Armed || moving())) {
+    // Armed (and perhaps started) in this tick: without torque nothing may claim to hold.
     state_ = MotionState::Disarmed;
+    motion_scale_ = 0.0;
     events_.add(EventKind::Warning, "cannot arm: %s", result.message.c_str());
+  } else if (on && latched()) {
+    events_.add(EventKind::Warning, "torque on failed, now without torque: %s",
+                result.message.c_str());
   } else {
     events_.add(EventKind::Warning, "torque %s failed: %s", on ? "on" : "off",
                 result.message.c_str());

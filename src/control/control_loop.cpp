@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <stdexcept>
 
 #include "snake/control/gait_motion.hpp"
 #include "snake/control/recorder.hpp"
@@ -19,6 +20,12 @@ std::vector<std::unique_ptr<MotionSource>> gait_sources(const RobotModel& robot,
   return sources;
 }
 
+const LoopConfig& checked(const LoopConfig& config) {
+  const std::string problem = loop_config_problem(config);
+  if (!problem.empty()) throw std::invalid_argument("loop settings: " + problem);
+  return config;
+}
+
 std::size_t max_param_count(const std::vector<GaitSpec>& gaits) {
   std::size_t n = 0;
   for (GaitSpec g : gaits) n = std::max(n, gait_params(g).size());
@@ -32,7 +39,7 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
     : robot_(robot),
       file_gaits_(std::move(gaits)),
       bus_(bus),
-      config_(config),
+      config_(checked(config)),
       core_(robot, gait_sources(robot, file_gaits_), config_),
       telemetry_(robot.module_count(), max_param_count(file_gaits_)),
       snapshots_(telemetry_.snapshot()) {
@@ -157,6 +164,13 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
     if (in.reboot_done) reboot_module_.reset();
   }
   in.rebooting = bus_.rebooting();
+  if (inspecting_) {
+    in.inspect_done = bus_.step_inspect(now_s, inspect_details_);  // one READ per tick
+    if (in.inspect_done) {
+      inspecting_ = false;
+      in.inspected = &inspect_details_;
+    }
+  }
   in.recording_failed = recorder_ != nullptr && recorder_->failed();
 
   // Update, then write.
@@ -184,9 +198,40 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
     core_.reboot_started(*r.reboot, ok, why, now_s);
     if (ok) reboot_module_ = *r.reboot;
   }
+  for (std::size_t i = 0; i < r.servo_count; ++i) carry_out(r.servo[i], now_s);
   // Asked for, and still wanted after the torque result (a refused arming takes it back).
   if (r.write_goals && core_.torque_on() && bus_.health().connected) {
     core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
+  }
+}
+
+void ControlLoop::carry_out(const ServoRequest& r, double now_s) {
+  switch (r.action) {
+    case ActionId::ServoPing: {
+      PingReply reply;
+      const BusResult result = bus_.ping(r.module, reply);
+      core_.ping_result(r.module, result, reply, now_s);
+      break;
+    }
+    case ActionId::ServoLed:
+      core_.led_result(r.module, r.on, bus_.set_led(r.module, r.on), now_s);
+      break;
+    case ActionId::ServoTorque: {
+      const BusResult result = bus_.set_servo_torque(r.module, r.on);
+      const std::span<const ServoFeedback> fb = bus_.feedback();
+      const bool now_on = r.module < fb.size() && fb[r.module].torque_enabled;
+      core_.servo_torque_result(r.module, r.on, result, now_on, now_s);
+      break;
+    }
+    case ActionId::ServoInspect: {
+      std::string why;
+      const bool ok = bus_.start_inspect(r.module, now_s, why);
+      core_.inspect_started(r.module, ok, why, now_s);
+      if (ok) inspecting_ = true;
+      break;
+    }
+    default:
+      break;
   }
 }
 
