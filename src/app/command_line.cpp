@@ -124,6 +124,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "ms: motion started by a held key stops this long after the last key repeat")
       ->check(finite_in(50.0, 5000.0))
       ->capture_default_str();
+  cli.add_option("--input-first-lease", o.input_first_lease_ms,
+                 "ms: the first press of a held key lasts this long, covering the keyboard's "
+                 "delay before it repeats (250-660 ms)")
+      ->check(finite_in(50.0, 5000.0))
+      ->capture_default_str();
   cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
   cli.add_flag("--on-side", o.on_side,
                "the robot lies on its side: swap the roles of vertical and lateral modules");

@@ -230,6 +230,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   config.loop.rate_hz = o.rate_hz;
   config.loop.stale_timeout_s = o.stale_timeout_ms / 1e3;
   config.loop.input_lease_s = o.input_lease_ms / 1e3;
+  config.loop.input_first_lease_s = o.input_first_lease_ms / 1e3;
   config.fast = o.fast;
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;

@@ -27,6 +27,8 @@ struct Options {
   double rate_hz = 100.0;
   double stale_timeout_ms = 100.0;  ///< feedback older than this, with torque on, is a fault
   double input_lease_ms = 300.0;    ///< held motion stops this long after the last repeat
+  /// The first press's lease: a keyboard waits 250-660 ms before it auto-repeats.
+  double input_first_lease_ms = 700.0;
   bool fast = false;
   bool on_side = false;  ///< the robot has rolled onto its side
   std::optional<std::string> record;

@@ -45,7 +45,7 @@ check "--fast without --headless is refused" test "$status" -eq 2
 # Every number on the command line is finite and in its range, or the run does not start: NaN
 # passes a range check written as `v < min || v > max`, so each flag is tried with each hostile
 # value. A run that starts anyway is cut short by timeout (status 124), which fails the check.
-for flag in --rate --duration --stale-timeout --input-lease --sim-drop --sim-corrupt; do
+for flag in --rate --duration --stale-timeout --input-lease --input-first-lease --sim-drop --sim-corrupt; do
   for value in nan NaN -nan inf -inf infinity 1e308 -1e308 -5; do
     length=(--duration 0.05)
     [ "$flag" = --duration ] && length=()
