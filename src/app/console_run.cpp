@@ -22,24 +22,31 @@ std::string footer(const Keymap& keymap) {
     std::optional<ActionId> pair;
     const char* label;
   };
+  // Most needed first: the footer is cut at the terminal's width.
   static const Entry kEntries[] = {
       {ActionId::UiHelp, {}, "help"},
       {ActionId::MotionEstop, {}, "STOP"},
       {ActionId::MotionArm, {}, "arm"},
       {ActionId::MotionStart, {}, "start"},
       {ActionId::MotionStop, {}, "stop"},
+      {ActionId::UiLog, {}, "log"},
       {ActionId::UiGaitPicker, {}, "gait"},
       {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
       {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
+      {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
+      {ActionId::UiServoDetail, {}, "detail"},
+      {ActionId::MotionClearFault, {}, "clear"},
+      {ActionId::UiMark, {}, "mark"},
       {ActionId::GaitReverse, {}, "reverse"},
       {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
-      {ActionId::MotionClearFault, {}, "clear"},
-      {ActionId::RecordMark, {}, "mark"},
       {ActionId::AppQuit, {}, "quit"},
   };
   std::string out;
   for (const Entry& e : kEntries) {
     std::string chord = keymap.chord_for(e.action);
+    // A keymap without the typed mark may still drop a fixed one.
+    if (chord.empty() && e.action == ActionId::UiMark)
+      chord = keymap.chord_for(ActionId::RecordMark);
     if (chord.empty()) continue;
     if (e.pair) {
       const std::string other = keymap.chord_for(*e.pair);
@@ -64,6 +71,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
   }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();
+  info.port = config.port;
   info.recording = config.record.value_or("");
   info.target_rate_hz = config.loop.rate_hz;
   for (const Binding& b : keymap.bindings) {
@@ -112,7 +120,7 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   ControlLoop loop(robot, std::move(gaits), bus, config.loop);
   loop.enable_event_queue();  // the console's log keeps every line of the run
   const std::unique_ptr<Recorder> recorder =
-      attach_recorder(loop, robot.module_count(), config.record);
+      attach_recorder(loop, robot.module_count(), config.record, config.metadata);
   if (!recorder) return 1;
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.

@@ -8,6 +8,7 @@
 
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
+#include "snake/control/recording_metadata.hpp"
 #include "snake/input/keymap.hpp"
 
 namespace snake::app {
@@ -16,9 +17,11 @@ struct ConsoleRunConfig {
   LoopConfig loop;  ///< rate and watchdog limits
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;
+  RecordingMetadata metadata;       ///< for the recordings' sidecar JSON
   std::optional<std::string> gait;  ///< preselected
   std::vector<TimedCommand> script;
   std::vector<std::string> warnings;  ///< start-up findings for the log
+  std::string port;                   ///< --port, empty for the dry run (the header names it)
 };
 
 /// The interactive console: the start-up self-test, then the control loop on its thread and the

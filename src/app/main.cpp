@@ -16,6 +16,7 @@
 #include "headless_run.hpp"
 #include "options.hpp"
 #include "reports.hpp"
+#include "session.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/keymap_loader.hpp"
@@ -59,16 +60,16 @@ void print_action_list() {
     fmt::print("{:<{}}  {}\n", a.usage, width, a.description);
 }
 
-/// Loads --script and checks what the loader cannot: gait names and parameter paths.
+/// Loads --script and checks what the loader cannot: gait names, parameter paths and servo ids.
 std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
-                                                     const GaitLibrary& gaits) {
+                                                     const RunTarget& target) {
   Loaded<Script> script = load_script_file(path);
   Diagnostics problems = script.diagnostics;
   std::vector<TimedCommand> steps;
   if (script.value) {
-    // Every gait, parameter and value the script names must exist in this library and be in
+    // Every gait, parameter, value and servo the script names must exist in this run and be in
     // range, reported at its line:col, before anything moves.
-    const Diagnostics against = check_script_against(*script.value, gaits, path);
+    const Diagnostics against = check_script_against(*script.value, target, path);
     problems.insert(problems.end(), against.begin(), against.end());
     for (const Script::Step& step : script.value->steps) steps.push_back({step.at_s, step.command});
   }
@@ -79,6 +80,12 @@ std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
   return steps;
 }
 constexpr const char* kDemoGait = "sidewinding";
+
+void print_unknown_gait(const std::string& name, const GaitLibrary& gaits) {
+  fmt::print(stderr, "snake-console: error: no gait named '{}'; known gaits:", name);
+  for (const std::string& n : gaits.names()) fmt::print(stderr, " {}", n);
+  fmt::print(stderr, "\n");
+}
 
 /// Applies one `--set AXIS.KEY=VALUE`; prints why and returns false when it cannot.
 bool apply_set(GaitSpec& gait, const std::string& assignment) {
@@ -138,11 +145,18 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
   return std::make_unique<SimBus>(robot, options);
 }
 
-int run(const app::Options& o) {
+int run(const app::Options& o, const std::vector<std::string>& argv) {
   if (!o.check.empty()) {
-    // Scripts are checked against the gait library they would run with.
+    // Scripts and keymaps are checked against the run they would drive: the gait folder, the
+    // robot and the first gait this command line gives.
     const Loaded<GaitLibrary> library = load_gait_dir(app::locate(o.gaits));
-    return app::check_files(o.check, library.value ? &*library.value : nullptr);
+    const Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
+    if (o.gait && library.value && library.value->find(*o.gait) == nullptr) {
+      print_unknown_gait(*o.gait, *library.value);
+      return kUsageError;
+    }
+    return app::check_files(o.check, {library.value ? &*library.value : nullptr,
+                                      robot.value ? &*robot.value : nullptr, o.gait.value_or("")});
   }
   if (o.list_actions) {
     print_action_list();
@@ -168,9 +182,7 @@ int run(const app::Options& o) {
   const std::string gait_name = o.describe_gait.value_or(o.gait.value_or(kDemoGait));
   const GaitSpec* found = gaits.value->find(gait_name);
   if (found == nullptr) {
-    fmt::print(stderr, "snake-console: error: no gait named '{}'; known gaits:", gait_name);
-    for (const std::string& n : gaits.value->names()) fmt::print(stderr, " {}", n);
-    fmt::print(stderr, "\n");
+    print_unknown_gait(gait_name, *gaits.value);
     return kUsageError;
   }
   // --set edits the selected gait where the loop will find it.
@@ -185,7 +197,8 @@ int run(const app::Options& o) {
   }
   std::vector<TimedCommand> script;
   if (o.script) {
-    auto loaded = load_script(app::locate(*o.script), *gaits.value);
+    auto loaded =
+        load_script(app::locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")});
     if (!loaded) return kUsageError;
     script = std::move(*loaded);
   }
@@ -217,6 +230,7 @@ int run(const app::Options& o) {
   config.loop.rate_hz = o.rate_hz;
   config.loop.stale_timeout_s = o.stale_timeout_ms / 1e3;
   config.loop.input_lease_s = o.input_lease_ms / 1e3;
+  config.loop.input_first_lease_s = o.input_first_lease_ms / 1e3;
   config.fast = o.fast;
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
@@ -225,9 +239,11 @@ int run(const app::Options& o) {
   // With a script, --gait only preselects; without one, the run plays that gait.
   config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
   if (config.gait->empty()) config.gait.reset();
+  config.metadata = app::run_metadata(argv, *robot.value, config.gait);
   install_signal_handlers();
   if (o.headless) {
     config.duration_s = o.duration_s;
+    config.end = o.end;
     if (!o.script && !config.duration_s) config.duration_s = 10.0;
     return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
   }
@@ -239,6 +255,8 @@ int run(const app::Options& o) {
   console.gait = o.gait;
   console.script = script;
   console.warnings = notes;
+  console.port = o.port.value_or("");
+  console.metadata = app::run_metadata(argv, *robot.value, o.gait);
   return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
                               g_keep_going);
 }
@@ -249,7 +267,7 @@ int main(int argc, char** argv) {
   const app::ParsedCommandLine parsed = app::parse_command_line(argc, argv);
   if (!parsed.options) return parsed.exit_status;
   try {
-    return run(*parsed.options);
+    return run(*parsed.options, std::vector<std::string>(argv, argv + argc));
   } catch (const std::exception& e) {
     fmt::print(stderr, "snake-console: fatal: {}\n", e.what());
     return EXIT_FAILURE;

@@ -83,6 +83,8 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
   std::copy(torque.begin(), torque.end(), s.torque_expected.begin());
   const std::optional<std::size_t> rebooting = bus.rebooting();
   s.rebooting_module = rebooting ? static_cast<int>(*rebooting) : -1;
+  s.fault_module = core.fault_module();
+  s.details = core.details();
   s.lease_required = core.lease_required();
   s.lease_left_s = core.lease_left_s(now_s);
   s.feedback_ok =
@@ -131,6 +133,7 @@ void Telemetry::fill_record(TickRecord& r, double late_s) const {
     r.goal_deg[n] = s.goal_deg[n];
     r.present_deg[n] = f.position_deg;
     r.current_ma[n] = f.current_ma;
+    r.voltage_v[n] = f.voltage_v;
     r.temperature_c[n] = f.temperature_c;
     r.error_bits[n] = f.hardware_error;
     r.stale[n] = f.stale ? 1 : 0;

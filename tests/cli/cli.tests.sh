@@ -6,6 +6,8 @@ bin="$1"
 src="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
+# Flight records of runs without --record go to the state folder: keep it in the temporary one.
+export XDG_STATE_HOME="$work/state"
 # Run from an unrelated folder: shipped files must be found through the source tree.
 cd "$work"
 
@@ -43,7 +45,7 @@ check "--fast without --headless is refused" test "$status" -eq 2
 # Every number on the command line is finite and in its range, or the run does not start: NaN
 # passes a range check written as `v < min || v > max`, so each flag is tried with each hostile
 # value. A run that starts anyway is cut short by timeout (status 124), which fails the check.
-for flag in --rate --duration --stale-timeout --input-lease --sim-drop --sim-corrupt; do
+for flag in --rate --duration --stale-timeout --input-lease --input-first-lease --sim-drop --sim-corrupt; do
   for value in nan NaN -nan inf -inf infinity 1e308 -1e308 -5; do
     length=(--duration 0.05)
     [ "$flag" = --duration ] && length=()
@@ -96,6 +98,74 @@ check "--check with a bad file exits 2" test "$status" -eq 2
 check "--check reports the good files" contains "$out" "sidewinding.toml: ok (gait)"
 check "--check locates the problem" contains "$err" "bad.toml:1:1: error: cannot tell"
 
+# --check validates a script against the run it would drive: gait names in the gait folder, the
+# parameter paths and ranges of the gait in effect at each step (following gait.select in order,
+# from --gait or the default gait), the servo ids of the robot. The run refuses the same script.
+cat > checked.toml <<'SCRIPT'
+schema = 1
+[[step]]
+at_s = 0
+action = "gait.select"
+args = ["rolling"]
+[[step]]
+at_s = 1
+action = "gait.set"
+args = ["lateral.amplitude_deg", 35]
+[[step]]
+at_s = 2
+action = "servo.reboot"
+args = [40]
+[[step]]
+at_s = 3
+action = "gait.select"
+args = ["sidewinder"]
+SCRIPT
+run --check checked.toml
+check "--check of a script with a value out of its gait's range exits 2" test "$status" -eq 2
+check "--check names the gait in effect and its range" contains "$err" \
+  "checked.toml:9:8: error: 'gait.set lateral.amplitude_deg' value 35 is outside [0, 30], the range of gait 'rolling'"
+check "--check refuses a servo id the robot does not have" contains "$err" \
+  "checked.toml:13:8: error: 'servo.reboot 40': robot 'snake16' has no servo with id 40"
+check "--check refuses an unknown gait with a suggestion" contains "$err" \
+  "checked.toml:17:8: error: no gait named 'sidewinder' (did you mean 'sidewinding'?)"
+check "--check does not call a bad script ok" test "$(contains "$out" "checked.toml: ok"; echo $?)" -ne 0
+run --headless --fast --script checked.toml
+check "the run refuses the script --check refuses" test "$status" -eq 2
+check "the run says why, as --check does" contains "$err" "checked.toml:9:8: error:"
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "gait.set"\nargs = ["lateral.amplitude_deg", 45]\n' > wide.toml
+run --check wide.toml
+check "--check of a script from the default gait (sidewinding) is ok" contains "$out" "wide.toml: ok (script)"
+run --check wide.toml --gait rolling
+check "--check follows --gait" test "$status" -eq 2
+check "--check says the gait came from --gait" contains "$err" "the range of gait 'rolling' (selected by --gait)"
+run --check wide.toml --gait rollin
+check "--check with an unknown --gait exits 2" test "$status" -eq 2
+check "--check with an unknown --gait says so" contains "$err" "no gait named 'rollin'"
+run --check "$src/tests/data/sidewinding_script.toml"
+check "--check of the example script is ok" contains "$out" "sidewinding_script.toml: ok (script)"
+# Actions only the console can do have no place in a script.
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "ui.help"\n' > ui.toml
+run --check ui.toml
+check "--check of a script with a ui action exits 2" test "$status" -eq 2
+check "--check says only the console can do it" contains "$err" \
+  "ui.toml:4:10: error: 'ui.help' is the console's own action: a script cannot use it"
+printf 'schema = 1\n[[step]]\nat_s = 0\naction = "gait.save"\n' > save.toml
+run --check save.toml
+check "--check of a script with gait.save exits 2" test "$status" -eq 2
+check "--check says gait.save is the console's" contains "$err" \
+  "save.toml:4:10: error: 'gait.save' is the console's own action"
+# --check of a keymap validates its gait.select names and gait.set paths against the gait folder.
+sed 's/action = "gait.next"/action = "gait.select"\nargs = ["rolling"]/' "$src/keymaps/default.toml" > select_ok.toml
+run --check select_ok.toml
+check "--check of a keymap selecting a real gait is ok" contains "$out" "select_ok.toml: ok (keymap)"
+sed 's/action = "gait.next"/action = "gait.select"\nargs = ["roling"]/' "$src/keymaps/default.toml" > select_bad.toml
+run --check select_bad.toml
+check "--check of a keymap selecting a missing gait exits 2" test "$status" -eq 2
+check "--check of a keymap names the missing gait at its args" contains "$err" \
+  "select_bad.toml:$(grep -n '"roling"' select_bad.toml | cut -d: -f1):8: error: no gait named 'roling'"
+run --check "$src"/keymaps/*.toml
+check "--check of the shipped keymaps is ok" test "$status" -eq 0
+
 # Only regular files of at most 1 MiB are read: a device, a FIFO or a folder is refused at once
 # (reading /dev/zero used to end in std::bad_alloc, a FIFO blocked for ever).
 mkfifo "$work/pipe.toml"
@@ -138,9 +208,40 @@ for column in desired_deg goal_deg present_deg current_ma temperature_c error st
 done
 check "the header ends with the events" test "${header##*,}" = "events"
 check "tick 999 is at 9.99 s and running" contains "$(sed -n 1001p out.csv)" "9.990000,999,running,sidewinding"
-check "the run ends disarmed" contains "$(tail -n 1 out.csv)" ",disarmed,"
+check "the run ends armed: holding, torque on" contains "$(tail -n 1 out.csv)" ",armed,"
 check "operator actions are in the events column" contains "$(cat out.csv)" "action: armed"
 check "the dry run says so" contains "$err" "DRY RUN: 16 simulated servos"
+
+# The end of a run (--end): by default the robot is left holding its last pose with torque on (a
+# robot wrapped around a pole must not drop because a run ended), and the summary says so and how
+# to release it; --end disarm ends limp, as runs used to.
+summary="$(tail -n 1 "$work/err")"
+check "the summary says the robot is left holding with torque on" contains "$summary" \
+  "left holding: torque on"
+check "the summary says how to release it" contains "$summary" "--end disarm"
+run --headless --gait sidewinding --duration 1 --record limp.csv --fast --end disarm
+check "--end disarm exits 0" test "$status" -eq 0
+check "--end disarm ends disarmed" contains "$(tail -n 1 limp.csv)" ",disarmed,"
+check "--end disarm does not claim to hold" test "$(contains "$err" "left holding"; echo $?)" -ne 0
+check "--end disarm says it ended disarmed" contains "$(tail -n 1 "$work/err")" "ended disarmed"
+run --headless --gait sidewinding --duration 1 --record hold.csv --fast --end hold
+check "--end hold ends armed" contains "$(tail -n 1 hold.csv)" ",armed,"
+check "--end hold records the same run as the default" cmp -s <(head -n 101 hold.csv) \
+  <(head -n 101 limp.csv)
+run --headless --script "$src/tests/data/sidewinding_script.toml" --record script.csv --fast
+check "a script that ends with motion.stop exits 0" test "$status" -eq 0
+check "a script's end leaves the robot holding" contains "$(tail -n 1 script.csv)" ",armed,"
+check "a script's end says it holds" contains "$err" "left holding: torque on"
+for bad in "--end limp" "--end" "--end HOLD,disarm"; do
+  # shellcheck disable=SC2086
+  run --headless --gait sidewinding --duration 0.1 --fast $bad
+  check "'$bad' exits 2" test "$status" -eq 2
+  check "'$bad' names the flag" contains "$err" "--end"
+  check "'$bad' prints usage" contains "$err" "Usage:"
+done
+run --end disarm --gait sidewinding
+check "--end without --headless is refused: the operator ends a console run" test "$status" -eq 2
+check "--end without --headless says why" contains "$err" "--end needs --headless"
 
 # A gait of 58 parameters (ten extra sine components) in the library: every run still works, and
 # its own recording holds every parameter (the recorder used to refuse more than 48, failing every
@@ -151,12 +252,11 @@ run --gaits "$work/gaits58" --headless --gait sidewinding --duration 0.2 --recor
 check "a 58-parameter gait in the library does not stop another gait's run" test "$status" -eq 0
 run --gaits "$work/gaits58" --headless --gait ten_components --duration 0.5 --record ten.csv --fast
 check "a 58-parameter gait runs and records" test "$status" -eq 0
-extra="$(sed -n 20p ten.csv)"
 for c in 1 5 10; do
-  check "component $c is recorded" contains "$extra" "lateral.component$c.amplitude_deg="
+  check "component $c is recorded" test -n "$(column "lateral.component$c.amplitude_deg" ten.csv | sed -n 19p)"
 done
-check "component 10's last parameter is recorded" contains "$extra" \
-  "lateral.component10.phase_deg=10.0000"
+check "component 10's last parameter is recorded" \
+  test "$(column lateral.component10.phase_deg ten.csv | sed -n 19p)" = "10.0000"
 
 # A silent servo: with one missing the run refuses to move at all.
 run --headless --gait sidewinding --duration 0.5 --record silent.csv --fast --sim-silent 5
@@ -208,7 +308,7 @@ for sig in INT TERM HUP; do
   check "SIG$sig: it says why it ended" contains "$summary" "after a signal"
   check "SIG$sig: it ran for a while" test "$executed" -gt 50
   check "SIG$sig: recorded ticks equal executed ticks" test "$rows" -eq "$executed"
-  check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",estop,"
+  check "SIG$sig: the last row is the stop" contains "$(tail -n 1 "sig_$sig.csv")" ",stop,"
 done
 
 # One exit rule: a run that ends latched by its own stop (here a script's stop key) exits 3; the
@@ -231,7 +331,7 @@ args = ["after the stop"]
 SCRIPT
 run --headless --script estop_script.toml --fast
 check "a script's stop key ends the run latched: exit 3" test "$status" -eq 3
-check "a run ended latched says so" contains "$err" "ended estop (stop key)"
+check "a run ended latched says so" contains "$err" "ended stop (stop key)"
 
 # --set changes what is sent.
 run --headless --gait sidewinding --duration 0.5 --record base.csv --fast

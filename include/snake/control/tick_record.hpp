@@ -12,7 +12,8 @@ namespace snake {
 /// plays a gait; Stopping ramps it to rest; Fault and EStop are latched until cleared.
 enum class MotionState : std::uint8_t { Disarmed, Armed, Running, Stopping, Fault, EStop };
 
-/// "disarmed", "armed", "running", "stopping", "fault", "estop".
+/// "disarmed", "armed", "running", "stopping", "fault", "stop": the words the screen shows (in
+/// upper case there), so that a recording and the screen name a state alike.
 const char* motion_state_name(MotionState state);
 
 /// What kind of line a ControlEvent is.
@@ -60,6 +61,7 @@ struct TickRecord {
   std::vector<double> goal_deg;     ///< what was sent, after the limiter
   std::vector<double> present_deg;  ///< last reading (see stale)
   std::vector<double> current_ma;
+  std::vector<double> voltage_v;  ///< input voltage at the servo (ServoFeedback::voltage_v)
   std::vector<double> temperature_c;
   std::vector<std::uint8_t> error_bits;  ///< Hardware Error Status
   std::vector<std::uint8_t> stale;       ///< 1 when the reading is old
