@@ -76,8 +76,9 @@ constexpr std::array kActions = {
         ActionId::GaitSave, "gait.save", None, "gait.save",
         "save the gait in effect as NAME-tuned.toml in its folder (press twice to overwrite)"},
     ActionInfo{ActionId::UiHelp, "ui.help", None, "ui.help", "show or hide the keymap help"},
-    ActionInfo{ActionId::UiGaitPicker, "ui.gait_picker", None, "ui.gait_picker",
-               "open the gait picker (choose with the parameter keys, confirm with start)"},
+    ActionInfo{
+        ActionId::UiGaitPicker, "ui.gait_picker", None, "ui.gait_picker",
+        "open the gait picker (move with the parameter keys; enter or start picks, never starts)"},
     ActionInfo{ActionId::UiParamNext, "ui.param_next", None, "ui.param_next",
                "move the parameter cursor down"},
     ActionInfo{ActionId::UiParamPrev, "ui.param_prev", None, "ui.param_prev",

@@ -73,7 +73,7 @@ std::vector<Line> feedback_lines(const ConsoleInfo& info, const LoopSnapshot& s,
   out.push_back({"voltage", view::cat({num(f.voltage_v, 1), " V"}), reading});
   std::string temp = view::cat({num(f.temperature_c, 1), " C"});
   if (info.robot != nullptr) {
-    temp += view::cat({" (limit ", num(info.robot->temperature_limit_c, 0), " C)"});
+    temp += view::cat({" (console limit ", num(info.robot->temperature_limit_c, 0), " C)"});
   }
   const bool hot =
       info.robot != nullptr && f.temperature_c >= info.robot->temperature_limit_c - 5.0;
@@ -182,8 +182,10 @@ void draw_servo_detail(TextCanvas& canvas, int x, int y, int w, int h, const Con
     val_w = std::max(val_w,
                      text_width(value_text(d.values[i].value)) + 1 + text_width(d.values[i].unit));
   }
-  const int col_w = std::max(kValueColumnMin, name_w + 2 + val_w);
+  int col_w = std::max(kValueColumnMin, name_w + 2 + val_w);
   const int cols = std::max(1, (right_w + 2) / (col_w + 2));
+  // One narrow column (80 columns): the names are shortened, never the values and their units.
+  if (cols == 1) col_w = std::max(val_w + 2, std::min(col_w, right_w));
   const int right_need = 1 + (static_cast<int>(count) + cols - 1) / cols;
   const int left_need = static_cast<int>(lines.size()) + 2;
   const int top_rows =
@@ -249,7 +251,7 @@ void draw_servo_detail(TextCanvas& canvas, int x, int y, int w, int h, const Con
         const ControlValue& v = d.values[i];
         const int cx = right_x + static_cast<int>(i / per_col) * (col_w + 2);
         const int cy = 1 + static_cast<int>(i % per_col);
-        const int nw = std::min(name_w, col_w - val_w - 1);
+        const int nw = std::max(1, std::min(name_w, col_w - val_w - 1));
         inner.put(cx, cy, view::truncate(v.name, nw, g.ellipsis), Role::Dim);
         const std::string value =
             view::cat({value_text(v.value), v.unit.empty() ? "" : " ", v.unit});

@@ -1,7 +1,7 @@
 # The key handling, without a terminal: key events in, commands and screen state out.
 add_executable(tui_tests key_handler.tests.cpp)
 target_link_libraries(tui_tests PRIVATE snake_catch_main snake_tui snake_warnings)
-catch_discover_tests(tui_tests TEST_PREFIX "tui: ")
+catch_discover_tests(tui_tests TEST_PREFIX "tui:")
 
-add_test(NAME "tui: console end to end in tmux" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tui.tests.sh $<TARGET_FILE:snake-console>)
-set_tests_properties("tui: console end to end in tmux" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME "tmux: the console end to end" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tui.tests.sh $<TARGET_FILE:snake-console>)
+set_tests_properties("tmux: the console end to end" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -249,6 +249,31 @@ TEST_CASE("the servo table highlights the cursor's row and scrolls to keep it in
   CHECK(row_index(e, "  0   1  V") > 0);
 }
 
+TEST_CASE("at 80 columns the detail view shortens names, never values or units", "[view][servo]") {
+  ViewRig rig;
+  LoopSnapshot s = overheated(rig);
+  ServoDetails& d = s.details;
+  d.module = 6;
+  d.ok = true;
+  d.read_at_s = 11.0;
+  const ControlValue values[] = {
+      {"Model Number", 1060, ""},       {"Baud Rate", 1000000, "baud"},
+      {"Temperature Limit", 80, "C"},   {"Max Voltage Limit", 16, "V"},
+      {"Current Limit", 2300, "mA"},    {"Min Position Limit", -180, "deg"},
+      {"Hardware Error Status", 4, ""}, {"Profile Acceleration", 21454, "deg/s^2"}};
+  for (const ControlValue& v : values) d.values[d.count++] = v;
+  UiState ui;
+  ui.servo_cursor = 6;
+  ui.overlay = Overlay::ServoDetail;
+  LogBook log;
+  const TextCanvas c = screen(rig, s, log, ui, 80, 30);
+  check_fits(c);
+  for (const char* want :
+       {"1060", "1000000 baud", "80 C", "16 V", "2300 mA", "-180 deg", "21454 deg/s^2"}) {
+    CHECK_THAT(c.to_text(), Contains(want));
+  }
+}
+
 TEST_CASE("the servo detail view shows every control-table value, the feedback and the history",
           "[view][servo]") {
   ViewRig rig;
