@@ -159,6 +159,9 @@ class ConsoleOnPty {
   bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
   /// Quits with q and waits up to 5 s; returns the exit status or -1.
   int quit() {
+    // Quitting while armed asks for a second press within a second.
+    key('q');
+    std::this_thread::sleep_for(100ms);
     key('q');
     for (int i = 0; i < 500; ++i) {
       int status = 0;
