@@ -198,27 +198,6 @@ BusResult DynamixelBus::sync_write_all(dxl2::ControlItem item, std::uint32_t val
   return sync_write(item, std::vector<std::uint32_t>(ids_.size(), value));
 }
 
-BusResult DynamixelBus::configure_servo(std::size_t module) {
-  if (!info_[module].found) {
-    return {BusStatus::Partial, "id " + std::to_string(ids_[module]) + " missing"};
-  }
-  ServoJob job = make_job(module, false, true, false);
-  return run_job(job) == Advance::Done ? BusResult::success() : job.result;
-}
-
-BusResult DynamixelBus::configure() {
-  if (!health_.connected) return {BusStatus::Fault, "the bus is not open"};
-  BusResult off = set_torque(false);
-  if (off.status == BusStatus::Fault) return off;
-  BusResult result;
-  for (std::size_t n = 0; n < ids_.size(); ++n) {
-    BusResult r = configure_servo(n);
-    if (r.status == BusStatus::Fault) return r;
-    if (!r.ok() && result.ok()) result = r;
-  }
-  return result;
-}
-
 BusResult DynamixelBus::confirm_torque(bool on, std::vector<std::uint8_t>& unconfirmed) {
   // Torque Enable as each servo reports it, -1 while unknown. A lost reply (or a SYNC_WRITE a
   // servo did not take) is asked again: write and read back until all agree or attempts run out.

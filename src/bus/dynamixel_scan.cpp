@@ -1,5 +1,5 @@
-// The Dynamixel bus's scan of its servos and the per-servo jobs (scan, configure, post-REBOOT
-// setup) that advance one short transaction at a time.
+// The Dynamixel bus's scan of its servos, their configuration, and the per-servo jobs (scan,
+// configure, post-REBOOT setup) that advance one short transaction at a time.
 #include <algorithm>
 #include <string>
 
@@ -102,14 +102,35 @@ void DynamixelBus::finish_scan(ScanReport& report) {
   std::vector<std::uint8_t> slow_return, wrong_mode;
   fast_supported_ = report.servos_found > 0;
   fast_backoff_ = 0;
+  report.servos.assign(ids_.size(), ScanReport::ServoAtStart{});
   for (std::size_t n = 0; n < ids_.size(); ++n) {
     const ServoInfo& info = info_[n];
     if (!info.found) continue;
-    fast_supported_ = fast_supported_ && supports_fast_read(info.model_number, info.firmware);
-    if (info.return_delay != 0) slow_return.push_back(ids_[n]);
-    if (info.operating_mode != kPositionMode && info.operating_mode != kUnknownMode) {
-      wrong_mode.push_back(ids_[n]);
+    ScanReport::ServoAtStart& found = report.servos[n];
+    found.torque = info.torque;
+    if (info.goal_ticks) {
+      found.goal_deg = robot_.servo_to_joint_deg(n, xunits::ticks_to_deg(*info.goal_ticks));
     }
+    fast_supported_ = fast_supported_ && supports_fast_read(info.model_number, info.firmware);
+    const bool mode_wrong = info.operating_mode != kPositionMode;
+    const std::string who = "servo id " + std::to_string(ids_[n]);
+    if (info.torque == 1) {
+      // Holding a pose (a previous run ended with --end hold): EEPROM is writable only with
+      // torque off, and cutting it would drop a robot wrapped around a pole. The operator
+      // decides: disarm, then start again.
+      if (mode_wrong) {
+        report.error(who + " is holding with torque on and needs Operating Mode = position: " +
+                     "disarm first (A), then restart");
+      }
+      if (info.return_delay != 0 && options_.fix_return_delay) {
+        report.warning(who + " is holding with torque on: Return Delay Time stays " +
+                       std::to_string(info.return_delay * 2) +
+                       " us (it needs torque off); disarm first (A), then restart to set it");
+      }
+      continue;
+    }
+    if (info.return_delay != 0) slow_return.push_back(ids_[n]);
+    if (mode_wrong && info.operating_mode != kUnknownMode) wrong_mode.push_back(ids_[n]);
   }
   if (!slow_return.empty()) {
     const std::string us = std::to_string(info_[module_of(slow_return[0])].return_delay * 2);
@@ -176,6 +197,46 @@ void DynamixelBus::report_servo(const ServoJob& job, std::uint64_t crc_before,
   }
 }
 
+BusResult DynamixelBus::configure_servo(std::size_t module) {
+  if (!info_[module].found) {
+    return {BusStatus::Partial, "id " + std::to_string(ids_[module]) + " missing"};
+  }
+  ServoJob job = make_job(module, false, true, false);
+  return run_job(job) == Advance::Done ? BusResult::success() : job.result;
+}
+
+bool DynamixelBus::needs_eeprom_write(std::size_t module) const {
+  const ServoInfo& info = info_[module];
+  return info.found && (info.operating_mode != kPositionMode ||
+                        (options_.fix_return_delay && info.return_delay != 0));
+}
+
+BusResult DynamixelBus::configure() {
+  if (!health_.connected) return {BusStatus::Fault, "the bus is not open"};
+  BusResult result;
+  for (std::size_t n = 0; n < ids_.size(); ++n) {
+    // Torque off only where EEPROM must be written and the servo was not found holding: a servo
+    // that holds a pose keeps it (the scan's finding tells the operator what to do), and the
+    // RAM settings below are written with torque on.
+    if (needs_eeprom_write(n) && !holding(n) && info_[n].torque != 0) {
+      BusResult off;
+      for (int attempt = 0; attempt < kScanAttempts; ++attempt) {
+        off = write_one_once(n, xs::kTorqueEnable, 0);
+        if (off.ok() || off.status == BusStatus::Fault) break;
+      }
+      if (off.status == BusStatus::Fault) return off;
+      if (off.ok()) {
+        info_[n].torque = 0;
+        feedback_[n].torque_enabled = false;
+      }
+    }
+    BusResult r = configure_servo(n);
+    if (r.status == BusStatus::Fault) return r;
+    if (!r.ok() && result.ok()) result = r;
+  }
+  return result;
+}
+
 DynamixelBus::ServoJob DynamixelBus::make_job(std::size_t module, bool scan, bool configure,
                                               bool hold) {
   ServoJob job;
@@ -201,10 +262,16 @@ bool DynamixelBus::applies(const ServoJob& job, Step step) const {
       return job.scan;
     case Step::ReadMode:
       return job.scan || job.configure;
+    case Step::ReadTorque:
+      return job.scan;
+    case Step::ReadGoal:
+      return job.scan && info.torque == 1;
+    // EEPROM: never on a servo with torque on (configure() cuts torque first where it may).
     case Step::WriteMode:
-      return job.configure && info.operating_mode != kPositionMode;
+      return job.configure && info.operating_mode != kPositionMode && !holding(job.module);
     case Step::WriteReturnDelay:
-      return job.configure && options_.fix_return_delay && info.return_delay != 0;
+      return job.configure && options_.fix_return_delay && info.return_delay != 0 &&
+             !holding(job.module);
     case Step::WriteProfileVelocity:
     case Step::WriteProfileAcceleration:
       return job.configure;
@@ -262,6 +329,19 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
       r = read_one_once(m, xs::kOperatingMode, data_);
       if (r.ok()) info.operating_mode = data_[0];
       break;
+    case Step::ReadTorque:
+      r = read_one_once(m, xs::kTorqueEnable, data_);
+      if (r.ok()) {
+        info.torque = data_[0] != 0 ? 1 : 0;
+        feedback_[m].torque_enabled = info.torque == 1;
+      }
+      break;
+    case Step::ReadGoal:
+      r = read_one_once(m, xs::kGoalPosition, data_);
+      if (r.ok() && plausible_ticks(dxl2::decode_i32(data_, 0))) {
+        info.goal_ticks = dxl2::decode_i32(data_, 0);
+      }
+      break;
     case Step::WriteMode:
       r = write_one_once(m, xs::kOperatingMode, kPositionMode);
       if (r.ok()) info.operating_mode = kPositionMode;
@@ -307,7 +387,9 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
   const bool lost = !r.ok() && r.message.rfind("no reply", 0) == 0;
   if (lost && ++job.attempts < kScanAttempts) return Advance::Working;
   // What the scan only reads is not worth failing a servo for: an unknown mode is written anyway.
-  const bool optional = job.step == Step::ReadReturnDelay || job.step == Step::ReadMode;
+  // Torque Enable unknown: configure() switches that servo off before any EEPROM write.
+  const bool optional = job.step == Step::ReadReturnDelay || job.step == Step::ReadMode ||
+                        job.step == Step::ReadTorque || job.step == Step::ReadGoal;
   if (!r.ok() && !optional) {
     job.result = r;
     job.step = Step::Done;

@@ -53,9 +53,14 @@ class DynamixelBus : public ServoBus {
                DynamixelBusOptions options = {});
 
   /// Blocking (the start-up scan): opens the transport, checks every servo of the profile (found,
-  /// model, settings), looks for unexpected and duplicated ids and reads every position once.
-  /// Also in last_scan().
+  /// model, settings, Torque Enable, and the Goal Position of one found holding), looks for
+  /// unexpected and duplicated ids and reads every position once. ServoFeedback::torque_enabled
+  /// is what each servo reported. Also in last_scan().
   ScanReport open() override;
+  /// Position mode, Return Delay Time (when asked), the profiles. A servo that needs an EEPROM
+  /// write is switched off first only when the scan found it off (or could not tell); one found
+  /// holding keeps its torque and its EEPROM (an Error finding of the scan names it). Nothing
+  /// else touches Torque Enable or the Bus Watchdog.
   BusResult configure() override;
   /// On: refused unless every position is freshly read and plausible; then Bus Watchdog off
   /// (clearing a watchdog stop, which would refuse the next write), goal = present, torque on,
@@ -110,6 +115,8 @@ class DynamixelBus : public ServoBus {
     std::uint8_t firmware = 0;
     std::uint8_t return_delay = 0;  ///< 2 us units
     std::uint8_t operating_mode = 0;
+    int torque = -1;  ///< Torque Enable as the scan read it: 1, 0, or -1 unknown
+    std::optional<std::int32_t> goal_ticks;  ///< Goal Position of a servo found holding
   };
 
   /// One servo's scan, configuration or post-REBOOT setup, one transaction per advance().
@@ -117,6 +124,8 @@ class DynamixelBus : public ServoBus {
     Ping,
     ReadReturnDelay,
     ReadMode,
+    ReadTorque,
+    ReadGoal,
     WriteMode,
     WriteReturnDelay,
     WriteProfileVelocity,
@@ -129,7 +138,7 @@ class DynamixelBus : public ServoBus {
     std::size_t module = 0;
     Step step = Step::Done;
     int attempts = 0;
-    bool scan = false;       ///< Ping, then read Return Delay Time and Operating Mode
+    bool scan = false;       ///< Ping, then read Return Delay Time, Operating Mode, Torque Enable
     bool configure = false;  ///< then position mode, Return Delay Time, profiles
     bool hold = false;       ///< then goal = present (after a REBOOT)
     std::int32_t present_ticks = 0;
@@ -180,6 +189,11 @@ class DynamixelBus : public ServoBus {
   /// the ids that did not confirm `on` go to `unconfirmed`.
   BusResult confirm_torque(bool on, std::vector<std::uint8_t>& unconfirmed);
   BusResult configure_servo(std::size_t module);
+  /// Whether configuring `module` writes an EEPROM setting (Operating Mode, Return Delay Time).
+  bool needs_eeprom_write(std::size_t module) const;
+  /// The servo has torque on as far as the bus knows (found so by the scan, or switched on
+  /// since): EEPROM stays as it is, never written by cutting torque behind the operator's back.
+  bool holding(std::size_t module) const { return feedback_[module].torque_enabled; }
   std::size_t module_of(std::uint8_t id) const;
 
   // Servo jobs (dynamixel_steps.cpp).

@@ -95,9 +95,24 @@ struct ScanReport {
     enum class Level { Info, Warning, Error } level = Level::Info;
     std::string message;
   };
+  /// One module's servo as the scan found it: a servo may already hold a pose with torque on (a
+  /// previous run ended with --end hold), and the start must neither drop it nor claim it limp.
+  struct ServoAtStart {
+    /// Torque Enable (address 64) as read: 1 on, 0 off, -1 unknown (not found, no reply).
+    int torque = -1;
+    /// Goal Position (address 116) of a servo found holding, joint degrees: the pose it holds.
+    /// Nothing when its torque is off, or the read failed or was outside one turn.
+    std::optional<double> goal_deg;
+  };
   std::vector<Finding> findings;
+  /// Per module, in module order; empty from a bus that does not scan its servos (test doubles),
+  /// which then counts as every servo found with torque off.
+  std::vector<ServoAtStart> servos;
   std::size_t servos_expected = 0;
   std::size_t servos_found = 0;
+
+  /// Whether module `m`'s servo was found holding (torque on).
+  bool holding(std::size_t m) const { return m < servos.size() && servos[m].torque == 1; }
 
   bool all_found() const { return servos_found == servos_expected; }
   /// Error findings (a missing or duplicated id, a wrong model, an impossible reading) make
@@ -138,7 +153,8 @@ class ServoBus {
   virtual ScanReport open() = 0;
 
   /// Puts every servo in the state the console needs (position mode, profile from the robot
-  /// model). Torque must be off.
+  /// model). Torque is cut only where an EEPROM setting must be written, and never on a servo the
+  /// scan found holding (its finding says what to do instead): servos keep their torque.
   virtual BusResult configure() = 0;
 
   /// Torque on or off for every servo.
