@@ -96,7 +96,7 @@ std::string holding_text(const ControlThreadResult& result, const RobotModel& ro
   if (!result.holding) return "";
   std::string text =
       "; left holding: torque on, the last pose, until disarmed (motion.disarm in the console; "
-      "the next run's start-up also turns torque off; --end disarm ends runs limp)";
+      "the next run's start-up keeps it holding; --end disarm ends runs limp)";
   if (!result.holding->ok()) {
     text += "; the Bus Watchdog could not be turned off (" + result.holding->message +
             "): the servos stop where they are when it trips";

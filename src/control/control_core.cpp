@@ -120,6 +120,66 @@ void ControlCore::latch(MotionState state, const char* why) {
               limp_ ? "torque off" : (had_torque ? "holding" : "nothing was moving"));
 }
 
+bool ControlCore::adopt_holding(std::span<const std::uint8_t> holding,
+                                std::span<const double> goal_deg,
+                                std::span<const ServoFeedback> feedback, const ScanReport& scan,
+                                double now_s) {
+  events_.stamp(now_s - start_s_, tick_);
+  const std::size_t modules = torque_expected_.size();
+  std::size_t count = 0;
+  std::array<char, ControlEvent::kTextCapacity> ids{};
+  std::size_t used = 0;
+  for (std::size_t m = 0; m < modules; ++m) {
+    torque_expected_[m] = m < holding.size() && holding[m] != 0 ? 1 : 0;
+    if (torque_expected_[m] == 0) continue;
+    ++count;
+    const int n = std::snprintf(ids.data() + used, ids.size() - used, "%s%d", used ? ", " : "",
+                                robot_.modules[m].servo_id);
+    if (n > 0) used = std::min(ids.size() - 1, used + static_cast<std::size_t>(n));
+  }
+  if (count == 0) return false;
+  // Arming's own checks, on what the scan and the first read found.
+  TickInput in;
+  in.now_s = now_s;
+  in.feedback = feedback;
+  in.scan = &scan;
+  update_arm_block(in);
+  const bool every = count == modules && goal_deg.size() >= modules;
+  if (every && arm_block_[0] == '\0') {
+    std::copy_n(goal_deg.begin(), modules, present_.begin());
+    limiter_.reset(present_);  // clamps to the joint limits...
+    const std::span<const double> held = limiter_.goal_deg();
+    // ...which would move a joint held beyond them: that one is the operator's to arm.
+    if (std::equal(held.begin(), held.end(), present_.begin())) {
+      setpoints_.hold(held);
+      motion_scale_ = 0.0;
+      supervisor_.forget_hardware_errors();
+      limp_ = false;
+      last_write_ok_s_ = now_s;
+      state_ = MotionState::Armed;
+      watchdog_pending_ = true;
+      events_.add(EventKind::Info,
+                  "found holding with torque on (a previous run ended with --end hold): holding "
+                  "the present pose; motion.disarm lets go");
+      return true;
+    }
+    format_to(arm_block_, "a servo holds beyond its joint limits");
+  }
+  if (every) {
+    events_.add(EventKind::Warning,
+                "every servo found holding with torque on (a previous run ended with --end "
+                "hold): disarmed, they keep holding (cannot arm: %s); motion.disarm lets go",
+                arm_block_.data());
+  } else {
+    events_.add(EventKind::Warning,
+                "servo id%s %s found holding with torque on (a previous run ended with --end "
+                "hold): disarmed, %s holding; motion.arm holds every servo's present pose, "
+                "motion.disarm lets go of all",
+                count == 1 ? "" : "s", ids.data(), count == 1 ? "it keeps" : "they keep");
+  }
+  return false;
+}
+
 void ControlCore::latch_estop(double now_s, const char* why) {
   events_.stamp(now_s - start_s_, tick_);
   if (!latched()) latch(MotionState::EStop, why);
@@ -360,6 +420,12 @@ void ControlCore::compute_goals(const TickInput& in) {
 const BusRequests& ControlCore::update(const TickInput& in) {
   requests_ = BusRequests{};
   events_.stamp(in.now_s - start_s_, tick_);
+  if (watchdog_pending_) {
+    // Armed by adopt_holding(): the Bus Watchdog as arming sets it (0 first, which also clears
+    // a watchdog stop that would refuse every goal). A disarm in this tick overrides it.
+    watchdog_pending_ = false;
+    if (torque_on()) requests_.watchdog_s = config_.bus_watchdog_s;
+  }
   // Why arming would be refused matters while disarmed or latched (shown, and checked by
   // motion.arm and motion.clear_fault); a moving robot has nothing to arm.
   if (state_ == MotionState::Disarmed || latched()) {

@@ -95,17 +95,37 @@ ScanReport ControlLoop::start(double now_s) {
                                                                             : EventKind::Fault;
     core_.note(kind, f.message, now_s);
   }
+  bool holding = false;
   if (bus_.health().connected) {
     const BusResult configured = bus_.configure();
     if (!configured.ok()) core_.note(EventKind::Warning, configured.message, now_s);
     bus_.read_feedback(now_s);
+    holding = adopt_holding(now_s);
   }
   if (scan_.blocks_arming()) {
     core_.note(EventKind::Fault, "arming refused until the findings above are fixed", now_s);
   }
-  core_.note(EventKind::Info, bus_.describe() + ": observing only until armed", now_s);
+  if (!holding)
+    core_.note(EventKind::Info, bus_.describe() + ": observing only until armed", now_s);
   drain_events();
   return scan_;
+}
+
+bool ControlLoop::adopt_holding(double now_s) {
+  // Servos found with torque on that still have it after configure(): a previous run left the
+  // robot holding (--end hold), and the console's state must say so, never claim them limp.
+  const std::span<const ServoFeedback> fb = bus_.feedback();
+  const std::size_t modules = robot_.module_count();
+  std::vector<std::uint8_t> holding(modules, 0);
+  std::vector<double> goal(modules, 0.0);
+  for (std::size_t m = 0; m < modules && m < fb.size(); ++m) {
+    holding[m] = scan_.holding(m) && fb[m].torque_enabled ? 1 : 0;
+    // The servo's own goal, so the pose does not sag to where the load has pushed it.
+    const std::optional<double> own =
+        m < scan_.servos.size() ? scan_.servos[m].goal_deg : std::nullopt;
+    goal[m] = own.value_or(fb[m].position_deg);
+  }
+  return core_.adopt_holding(holding, goal, fb, scan_, now_s);
 }
 
 void ControlLoop::set_run_start(double now_s) {

@@ -93,6 +93,15 @@ class ControlCore {
                            double now_s);
   void inspect_started(std::size_t module, bool ok, std::string_view why, double now_s);
 
+  /// After the start-up scan: the servos found holding with torque on (`holding`, per module; a
+  /// previous run ended with --end hold) keep it. When every servo holds and nothing blocks
+  /// arming (the scan's Error findings, the checks of motion.arm on `feedback`), the state becomes
+  /// Armed holding `goal_deg` (the servos' own goals, joint degrees) exactly, and the next update
+  /// sets the Bus Watchdog as arming does; nothing moves until the operator starts a gait.
+  /// Otherwise it stays Disarmed with torque_expected() as found, and a warning names them.
+  /// Call after start(), before the first update. Returns whether it armed.
+  bool adopt_holding(std::span<const std::uint8_t> holding, std::span<const double> goal_deg,
+                     std::span<const ServoFeedback> feedback, const ScanReport& scan, double now_s);
   /// Latches EStop now (the loop's quit path).
   void latch_estop(double now_s, const char* why);
   /// A line from outside the tick (start-up findings), into this tick's events.
@@ -200,6 +209,7 @@ class ControlCore {
   bool bus_fault_reported_ = false;
   bool recording_failed_ = false;
   bool watchdog_warned_ = false;
+  bool watchdog_pending_ = false;  ///< armed by adopt_holding(): set the Bus Watchdog next update
   int fault_module_ = -1;
   ServoDetails details_;
   /// Hardware errors that make the firmware cut a servo's torque (Shutdown, address 63; the

@@ -80,7 +80,10 @@ class ControlLoop {
     return events_not_queued_.load(std::memory_order_relaxed);
   }
 
-  /// Opens the bus and reads it once: the start-up self-test. Observe-only afterwards.
+  /// Opens the bus and reads it once: the start-up self-test. Observe-only afterwards: nothing
+  /// moves until the operator arms and starts a gait. Servos found holding with torque on keep
+  /// it (ControlCore::adopt_holding): every one holding starts the loop Armed on their own goals,
+  /// some of them leave it Disarmed with their torque shown as it is.
   ScanReport start(double now_s);
   /// Run time (event and recording times, script times) counts from `now_s`: the first tick,
   /// after a start-up scan that may take a while.
@@ -134,6 +137,8 @@ class ControlLoop {
   void publish(double now_s, double late_s);
   void drain_events();
   void wake();
+  /// start(): hands the servos found holding to the core; true when it armed.
+  bool adopt_holding(double now_s);
 
   const RobotModel& robot_;
   std::vector<GaitSpec> file_gaits_;
