@@ -52,6 +52,7 @@ struct Options {
   int return_delay_us = 0;
   std::uint64_t seed = 1;
   std::string log_sync_writes;
+  std::string log_torque;
 };
 
 /// A shipped file: as given when it exists, else the same relative path in the source tree (as
@@ -137,6 +138,9 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   cli.add_option("--log-sync-writes", o.log_sync_writes,
                  "benchmarks: log each Goal Position SYNC_WRITE to this file (CLOCK_MONOTONIC "
                  "ns when received, then the goal ticks)");
+  cli.add_option("--log-torque", o.log_torque,
+                 "log each servo's Torque Enable to this file: one line per servo at start, "
+                 "then one per change (seconds since start, id, 0 or 1)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -211,6 +215,7 @@ int run(const Options& o) {
   options.unplug_after_s = o.unplug_after_s;
   options.unplug_for_s = o.unplug_for_s;
   options.sync_write_log = o.log_sync_writes;
+  options.torque_log = o.log_torque;
   servo_sim::ServoEmulator emulator(chain, options);
   std::string error;
   if (!emulator.open_log(error) || !emulator.plug(error)) {

@@ -53,9 +53,18 @@ ServoEmulator::ServoEmulator(sim::SimulatedServoChain& chain, EmulatorOptions op
 ServoEmulator::~ServoEmulator() {
   if (!linked_target_.empty()) remove_link(options_.link_path, linked_target_);
   if (sync_write_log_ != nullptr) std::fclose(sync_write_log_);
+  if (torque_log_ != nullptr) std::fclose(torque_log_);
 }
 
 bool ServoEmulator::open_log(std::string& error) {
+  if (!options_.torque_log.empty()) {
+    torque_log_ = std::fopen(options_.torque_log.c_str(), "w");
+    if (torque_log_ == nullptr) {
+      error = "cannot write " + options_.torque_log + ": " + std::generic_category().message(errno);
+      return false;
+    }
+    logged_torque_.assign(chain_.servos().size(), -1);
+  }
   if (options_.sync_write_log.empty()) return true;
   sync_write_log_ = std::fopen(options_.sync_write_log.c_str(), "w");
   if (sync_write_log_ == nullptr) {
@@ -84,6 +93,18 @@ void ServoEmulator::log_sync_writes(std::span<const std::uint8_t> bytes, std::in
     std::fputc('\n', sync_write_log_);
     std::fflush(sync_write_log_);
   });
+}
+
+void ServoEmulator::log_torque(double now_s) {
+  if (torque_log_ == nullptr) return;
+  const std::span<const sim::SimulatedServo> servos = chain_.servos();
+  for (std::size_t i = 0; i < servos.size() && i < logged_torque_.size(); ++i) {
+    const int torque = servos[i].torque_enabled() ? 1 : 0;
+    if (torque == logged_torque_[i]) continue;
+    logged_torque_[i] = torque;
+    std::fprintf(torque_log_, "%.6f %d %d\n", now_s, servos[i].id(), torque);
+    std::fflush(torque_log_);
+  }
 }
 
 double ServoEmulator::now_s() const {
@@ -121,6 +142,7 @@ bool ServoEmulator::receive() {
       const double end = std::max(now_s(), rx_line_free_s_) + chain_.wire_time_s(count);
       rx_line_free_s_ = end;
       chain_.feed(std::span<const std::uint8_t>(rx_.data(), count), end);
+      log_torque(end);
       counters_.bytes_in += count;
       if (sync_write_log_ != nullptr) {
         timespec received{};
@@ -190,6 +212,7 @@ int ServoEmulator::serve(const volatile std::sig_atomic_t& stop, const sigset_t&
     send_due(now);
     if (now >= next_advance_s) {
       chain_.advance(now);
+      log_torque(now);  // a latched hardware error cuts torque by itself
       next_advance_s = now + options_.advance_period_s;
     }
     if (pty_ && now >= next_exclusive_check_s) {

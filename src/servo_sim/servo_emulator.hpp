@@ -35,6 +35,10 @@ struct EmulatorOptions {
   /// time, CLOCK_MONOTONIC nanoseconds, then the goal ticks in packet order), flushed per line.
   /// Empty: no log.
   std::string sync_write_log;
+  /// Where to log each servo's Torque Enable: one line per servo when serving starts, then one
+  /// per change (seconds since start, id, 0 or 1), flushed per line, so that a test sees whether
+  /// the servos kept their torque across console runs. Empty: no log.
+  std::string torque_log;
 };
 
 /// What the emulator has done, for its closing line.
@@ -62,7 +66,7 @@ class ServoEmulator {
   ServoEmulator(const ServoEmulator&) = delete;
   ServoEmulator& operator=(const ServoEmulator&) = delete;
 
-  /// Opens the SYNC_WRITE log when one is asked for. False with `error`.
+  /// Opens the SYNC_WRITE and torque logs when they are asked for. False with `error`.
   bool open_log(std::string& error);
   /// Plugs the adapter in: a new pseudo-terminal, linked at the link path. False with `error`.
   bool plug(std::string& error);
@@ -83,6 +87,8 @@ class ServoEmulator {
   void unplug();
   bool receive();
   void log_sync_writes(std::span<const std::uint8_t> bytes, std::int64_t received_ns);
+  /// A line for every servo whose Torque Enable differs from the last one logged.
+  void log_torque(double now_s);
   void send_due(double now_s);
 
   sim::SimulatedServoChain& chain_;
@@ -99,6 +105,8 @@ class ServoEmulator {
   EmulatorCounters counters_;
   std::FILE* sync_write_log_ = nullptr;
   std::unique_ptr<dxl2::StatusParser> log_parser_;
+  std::FILE* torque_log_ = nullptr;
+  std::vector<int> logged_torque_;  ///< per servo of the chain, -1 before the first line
 };
 
 }  // namespace snake::servo_sim

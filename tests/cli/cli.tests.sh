@@ -396,5 +396,28 @@ wait "$sim_pid"
 check "the emulator exits 0 on SIGTERM" test "$?" -eq 0
 check "the emulator removes its link" test ! -e "$link" -a ! -L "$link"
 
+# A run that ends holding (--end hold) and the next run on the same servos: the robot wrapped
+# around a pole never drops in between. The emulator keeps its servos' state between consoles and
+# logs every change of their Torque Enable (seconds, id, 0 or 1).
+"$sim" --link "$link" --log-torque "$work/torque.log" >"$work/sim.out" 2>"$work/sim.err" &
+sim_pid=$!
+trap 'kill "$sim_pid" 2>/dev/null; rm -rf "$work"' EXIT
+for _ in $(seq 1 500); do [ -L "$link" ] && break; sleep 0.01; done
+run --headless --port "$link" --gait sidewinding --duration 0.5 --end hold
+check "a first run on the emulator ends holding" test "$status" -eq 0
+check "the first run says it left the robot holding" contains "$err" "left holding"
+run --headless --port "$link" --gait sidewinding --duration 0.5 --end hold --record again.csv
+check "the next run on servos left holding exits 0" test "$status" -eq 0
+check "the next run says it found them holding" contains "$err" "found holding with torque on"
+check "the next run does not claim them limp" test "$(contains "$err" "observing only"; echo $?)" -ne 0
+check "the next run plays its gait" test "$(awk -F, 'NR > 1 && $3 == "running"' again.csv | wc -l)" -gt 0
+kill "$sim_pid"
+wait "$sim_pid"
+# Per servo, its torque as logged: off at power on, on with the first run, never off again.
+histories="$(awk '{ h[$2] = h[$2] $3 } END { for (id in h) print id, h[id] }' "$work/torque.log" | sort -n)"
+check "the emulator logged the torque of 16 servos" test "$(printf '%s\n' "$histories" | wc -l)" -eq 16
+check "no servo lost its torque between the two runs ($(printf '%s' "$histories" | tr '\n' ' '))" \
+  test "$(printf '%s\n' "$histories" | awk '$2 != "01"' | wc -l)" -eq 0
+
 echo "cli: $passed passed, $failed failed"
 test "$failed" -eq 0

@@ -14,6 +14,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -532,4 +533,46 @@ TEST_CASE("The emulator answers the servo actions: ping, LED, one servo's torque
   CHECK(value("Temperature Limit") == 80);
   REQUIRE(console.bus().set_servo_torque(6, false).ok());
   CHECK_FALSE(console.feedback(6).torque_enabled);
+}
+
+TEST_CASE("Servos left holding by one console are still holding for the next one",
+          "[emulator][holding]") {
+  // A run that ends with --end hold leaves the servos holding; the emulator keeps their state
+  // between consoles, as real servos do, and its torque log shows every change.
+  const std::string log = std::filesystem::temp_directory_path() /
+                          ("snake-torque-log-" + std::to_string(::getpid()) + ".log");
+  Emulator sim({"--log-torque", log});
+  {
+    Console first(sim.link());
+    REQUIRE(first.bus().open().all_found());
+    REQUIRE(first.bus().configure().ok());
+    first.bus().read_feedback(first.now_s());
+    REQUIRE(first.bus().set_torque(true).ok());
+    first.bus().close();
+  }
+  Console second(sim.link());
+  const ScanReport report = second.bus().open();
+  REQUIRE(report.all_found());
+  CHECK_FALSE(report.blocks_arming());
+  REQUIRE(report.servos.size() == 16);
+  for (std::size_t n = 0; n < 16; ++n) {
+    CHECK(report.servos[n].torque == 1);
+    CHECK(report.servos[n].goal_deg.has_value());
+  }
+  REQUIRE(second.bus().configure().ok());
+  for (int i = 0; i < 20; ++i) second.tick();
+  for (std::size_t n = 0; n < 16; ++n) CHECK(second.feedback(n).torque_enabled);
+  second.bus().close();
+  sim.stop();
+  // Each servo: off at power on, on once, never off again.
+  std::map<int, std::string> changes;
+  std::ifstream in(log);
+  double t = 0.0;
+  for (int id = 0, torque = 0; in >> t >> id >> torque;) changes[id] += std::to_string(torque);
+  std::filesystem::remove(log);
+  REQUIRE(changes.size() == 16);
+  for (const auto& [id, history] : changes) {
+    INFO("servo id " << id);
+    CHECK(history == "01");
+  }
 }
