@@ -8,6 +8,7 @@ add_library(snake_control
   control_loop.cpp
   event_buffer.cpp
   gait_motion.cpp
+  holding_start.cpp
   limiter.cpp
   loop_runner.cpp
   operator_commands.cpp

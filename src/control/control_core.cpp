@@ -27,6 +27,7 @@ ControlCore::ControlCore(const RobotModel& robot,
       limiter_(robot),
       supervisor_(robot, config),
       torque_expected_(robot.module_count(), 0),
+      silent_warned_(robot.module_count(), 0),
       present_(robot.module_count(), 0.0) {
   if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
     shutdown_bits_ = model->factory.shutdown;
@@ -118,66 +119,6 @@ void ControlCore::latch(MotionState state, const char* why) {
   events_.add(stop ? EventKind::Action : EventKind::Fault,
               "%s: %s (%s; motion.clear_fault to recover)", stop ? "STOP" : "FAULT", why,
               limp_ ? "torque off" : (had_torque ? "holding" : "nothing was moving"));
-}
-
-bool ControlCore::adopt_holding(std::span<const std::uint8_t> holding,
-                                std::span<const double> goal_deg,
-                                std::span<const ServoFeedback> feedback, const ScanReport& scan,
-                                double now_s) {
-  events_.stamp(now_s - start_s_, tick_);
-  const std::size_t modules = torque_expected_.size();
-  std::size_t count = 0;
-  std::array<char, ControlEvent::kTextCapacity> ids{};
-  std::size_t used = 0;
-  for (std::size_t m = 0; m < modules; ++m) {
-    torque_expected_[m] = m < holding.size() && holding[m] != 0 ? 1 : 0;
-    if (torque_expected_[m] == 0) continue;
-    ++count;
-    const int n = std::snprintf(ids.data() + used, ids.size() - used, "%s%d", used ? ", " : "",
-                                robot_.modules[m].servo_id);
-    if (n > 0) used = std::min(ids.size() - 1, used + static_cast<std::size_t>(n));
-  }
-  if (count == 0) return false;
-  // Arming's own checks, on what the scan and the first read found.
-  TickInput in;
-  in.now_s = now_s;
-  in.feedback = feedback;
-  in.scan = &scan;
-  update_arm_block(in);
-  const bool every = count == modules && goal_deg.size() >= modules;
-  if (every && arm_block_[0] == '\0') {
-    std::copy_n(goal_deg.begin(), modules, present_.begin());
-    limiter_.reset(present_);  // clamps to the joint limits...
-    const std::span<const double> held = limiter_.goal_deg();
-    // ...which would move a joint held beyond them: that one is the operator's to arm.
-    if (std::equal(held.begin(), held.end(), present_.begin())) {
-      setpoints_.hold(held);
-      motion_scale_ = 0.0;
-      supervisor_.forget_hardware_errors();
-      limp_ = false;
-      last_write_ok_s_ = now_s;
-      state_ = MotionState::Armed;
-      watchdog_pending_ = true;
-      events_.add(EventKind::Info,
-                  "found holding with torque on (a previous run ended with --end hold): holding "
-                  "the present pose; motion.disarm lets go");
-      return true;
-    }
-    format_to(arm_block_, "a servo holds beyond its joint limits");
-  }
-  if (every) {
-    events_.add(EventKind::Warning,
-                "every servo found holding with torque on (a previous run ended with --end "
-                "hold): disarmed, they keep holding (cannot arm: %s); motion.disarm lets go",
-                arm_block_.data());
-  } else {
-    events_.add(EventKind::Warning,
-                "servo id%s %s found holding with torque on (a previous run ended with --end "
-                "hold): disarmed, %s holding; motion.arm holds every servo's present pose, "
-                "motion.disarm lets go of all",
-                count == 1 ? "" : "s", ids.data(), count == 1 ? "it keeps" : "they keep");
-  }
-  return false;
 }
 
 void ControlCore::latch_estop(double now_s, const char* why) {
@@ -373,6 +314,8 @@ void ControlCore::supervise(const TickInput& in) {
     if ((in.feedback[n].hardware_error & shutdown_bits_) != 0) torque_expected_[n] = 0;
   }
 
+  if (state_ == MotionState::Disarmed) warn_silent_holders(in);
+
   // The operator-input lease: motion started by a held key lasts only while it is held.
   if (state_ == MotionState::Running && lease_required_ && in.now_s > lease_until_s_) {
     begin_stop("input lease expired (no operator input)");
@@ -471,9 +414,11 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     return;
   }
   if (on) {
-    // The loop has taken torque off every servo again (some may have taken it): nothing holds.
-    std::fill(torque_expected_.begin(), torque_expected_.end(), 0);
-    if (latched()) limp_ = true;
+    // The loop has taken torque off again every servo that had none before the request (some
+    // may have taken it); those that held before keep holding, as torque_expected_ says.
+    const bool some_hold =
+        std::find(torque_expected_.begin(), torque_expected_.end(), 1) != torque_expected_.end();
+    if (latched() && !some_hold) limp_ = true;
   }
   if (on && (state_ == MotionState::Armed || moving())) {
     // Armed (and perhaps started) in this tick: without torque nothing may claim to hold.
@@ -481,7 +426,8 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     motion_scale_ = 0.0;
     events_.add(EventKind::Warning, "cannot arm: %s", result.message.c_str());
   } else if (on && latched()) {
-    events_.add(EventKind::Warning, "torque on failed, now without torque: %s",
+    events_.add(EventKind::Warning, "torque on failed, now %s: %s",
+                limp_ ? "without torque" : "the servos that held keep holding",
                 result.message.c_str());
   } else {
     events_.add(EventKind::Warning, "torque %s failed: %s", on ? "on" : "off",

@@ -204,8 +204,7 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
 void ControlLoop::carry_out(const BusRequests& r, double now_s) {
   if (r.torque && bus_.health().connected) {
     const BusResult result = bus_.set_torque(*r.torque);
-    // Some servos may have taken torque before one refused: none keeps it.
-    if (*r.torque && !result.ok()) bus_.set_torque(false);
+    if (*r.torque && !result.ok()) let_go_after_failed_arming();
     core_.torque_result(*r.torque, result, now_s);
   }
   if (r.watchdog_s && bus_.health().connected) {
@@ -222,6 +221,20 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
   // Asked for, and still wanted after the torque result (a refused arming takes it back).
   if (r.write_goals && core_.torque_on() && bus_.health().connected) {
     core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
+  }
+}
+
+void ControlLoop::let_go_after_failed_arming() {
+  // Some servos may have taken torque before one refused: none keeps it, except those that held
+  // before the request (found holding at the start, switched on one by one): a failed arming
+  // must not drop a robot that was holding.
+  const std::span<const std::uint8_t> before = core_.torque_expected();
+  if (std::none_of(before.begin(), before.end(), [](std::uint8_t t) { return t != 0; })) {
+    bus_.set_torque(false);
+    return;
+  }
+  for (std::size_t m = 0; m < before.size(); ++m) {
+    if (before[m] == 0) bus_.set_servo_torque(m, false);
   }
 }
 

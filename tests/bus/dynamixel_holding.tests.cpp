@@ -123,7 +123,7 @@ TEST_CASE("A holding servo that needs an EEPROM write is named, not switched off
   CHECK_FALSE(rig.servo(4).torque_enabled());
 }
 
-TEST_CASE("--fix-return-delay leaves a holding servo's Return Delay Time and says so",
+TEST_CASE("With --fix-return-delay a holding servo keeps its Return Delay Time, named",
           "[bus][holding]") {
   const RobotModel r = robot(2);
   SimBusOptions slow;

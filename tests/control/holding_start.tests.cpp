@@ -233,3 +233,41 @@ TEST_CASE("A Bus Watchdog that tripped before the start is cleared when the loop
   rig.tick(20);
   CHECK(rig.servo(1).goal_position_ticks() != before);
 }
+
+TEST_CASE("An arming that fails does not drop the servos that were holding before it",
+          "[control][holding]") {
+  HoldRig rig(4);
+  rig.hold(1);
+  rig.hold(3);
+  rig.start();
+  rig.tick(10);
+  REQUIRE(rig.loop.state() == MotionState::Disarmed);
+  // Servo 2 falls silent just now: one lost reply does not refuse arming, but set_torque(true)
+  // finds no fresh position for it and refuses.
+  rig.bus.chain().faults().silent_ids.push_back(2);
+  rig.send(command(ActionId::MotionArm));
+  rig.tick();
+  CHECK(rig.loop.state() == MotionState::Disarmed);
+  CHECK_THAT(rig.warnings, Contains("cannot arm"));
+  CHECK(rig.servo_torque() == std::vector<bool>{true, false, true, false});
+  CHECK(rig.torque_expected() == std::vector<std::uint8_t>{1, 0, 1, 0});
+}
+
+TEST_CASE("Disarmed with some servos holding, one of them falling silent is warned, once",
+          "[control][holding]") {
+  HoldRig rig(4);
+  rig.hold(1);
+  rig.hold(3);
+  rig.start();
+  rig.tick(10);
+  rig.bus.chain().faults().silent_ids.push_back(3);
+  rig.bus.chain().faults().silent_ids.push_back(4);  // limp: its silence is only a stale row
+  rig.tick(50);
+  CHECK(rig.loop.state() == MotionState::Disarmed);
+  CHECK_THAT(rig.warnings, Contains("servo id 3 (module 2) holds with torque on but has not "
+                                    "answered for"));
+  CHECK_THAT(rig.warnings, !Contains("servo id 4 (module 3) holds"));
+  const std::string once = rig.warnings;
+  rig.tick(50);
+  CHECK(rig.warnings == once);
+}

@@ -79,7 +79,8 @@ class ControlCore {
   const BusRequests& update(const TickInput& in);
 
   /// How the requests went (the loop calls these right after carrying each out). A failed
-  /// torque on is followed by torque off for every servo (the loop's rule: none keeps it).
+  /// torque on is followed by torque off for every servo that had none before the request (the
+  /// loop's rule: none keeps it, and a servo that was holding is never dropped by it).
   void torque_result(bool on, const BusResult& result, double now_s);
   void watchdog_result(double timeout_s, const BusResult& result, double now_s);
   void reboot_started(std::size_t module, bool ok, std::string_view why, double now_s);
@@ -99,7 +100,7 @@ class ControlCore {
   /// Armed holding `goal_deg` (the servos' own goals, joint degrees) exactly, and the next update
   /// sets the Bus Watchdog as arming does; nothing moves until the operator starts a gait.
   /// Otherwise it stays Disarmed with torque_expected() as found, and a warning names them.
-  /// Call after start(), before the first update. Returns whether it armed.
+  /// Call after start(), before the first update. Returns whether it armed. (holding_start.cpp)
   bool adopt_holding(std::span<const std::uint8_t> holding, std::span<const double> goal_deg,
                      std::span<const ServoFeedback> feedback, const ScanReport& scan, double now_s);
   /// Latches EStop now (the loop's quit path).
@@ -172,6 +173,8 @@ class ControlCore {
   void hold_present(std::span<const ServoFeedback> feedback);
   void hold_goal();
   void supervise(const TickInput& in);
+  // holding_start.cpp: servos that hold while disarmed.
+  void warn_silent_holders(const TickInput& in);
   void on_bus_fault();
   void on_reconnected();
   void on_reboot_done(const TickInput& in);
@@ -216,7 +219,8 @@ class ControlCore {
   /// model's factory value, which the console never changes).
   std::uint8_t shutdown_bits_ = 0x34;
   std::vector<std::uint8_t> torque_expected_;
-  std::vector<double> present_;  ///< scratch: present positions as a pose
+  std::vector<std::uint8_t> silent_warned_;  ///< per module: warned as a silent holder
+  std::vector<double> present_;              ///< scratch: present positions as a pose
 };
 
 }  // namespace snake

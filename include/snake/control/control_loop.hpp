@@ -139,6 +139,8 @@ class ControlLoop {
   void wake();
   /// start(): hands the servos found holding to the core; true when it armed.
   bool adopt_holding(double now_s);
+  /// After a refused torque on: off again every servo that had no torque before the request.
+  void let_go_after_failed_arming();
 
   const RobotModel& robot_;
   std::vector<GaitSpec> file_gaits_;
