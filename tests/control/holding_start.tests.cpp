@@ -271,3 +271,22 @@ TEST_CASE("Disarmed with some servos holding, one of them falling silent is warn
   rig.tick(50);
   CHECK(rig.warnings == once);
 }
+
+TEST_CASE("A servo found holding beyond its joint limits is not pulled back by the start",
+          "[control][holding]") {
+  HoldRig rig(4);
+  // 100 degrees on a joint limited to +-90: holding there, arming would clamp (move) it.
+  const auto beyond = static_cast<std::int32_t>(xunits::goal_ticks(100.0));
+  const std::uint8_t goal[4] = {static_cast<std::uint8_t>(beyond & 0xFF),
+                                static_cast<std::uint8_t>((beyond >> 8) & 0xFF), 0, 0};
+  REQUIRE(rig.servo(2).write(xs::kGoalPosition.address, goal) == 0);
+  rig.servo(2).set_present_position(beyond);
+  rig.hold_all();
+  rig.start();
+  CHECK(rig.loop.state() == MotionState::Disarmed);
+  CHECK_THAT(rig.warnings, Contains("every servo found holding with torque on") &&
+                               Contains("a servo holds beyond its joint limits"));
+  rig.tick(100);
+  CHECK(rig.servo(2).goal_position_ticks() == beyond);
+  CHECK(rig.servo_torque() == std::vector<bool>(4, true));
+}
