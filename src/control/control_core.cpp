@@ -27,6 +27,7 @@ ControlCore::ControlCore(const RobotModel& robot,
       limiter_(robot),
       supervisor_(robot, config),
       torque_expected_(robot.module_count(), 0),
+      silent_warned_(robot.module_count(), 0),
       present_(robot.module_count(), 0.0) {
   if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
     shutdown_bits_ = model->factory.shutdown;
@@ -313,6 +314,8 @@ void ControlCore::supervise(const TickInput& in) {
     if ((in.feedback[n].hardware_error & shutdown_bits_) != 0) torque_expected_[n] = 0;
   }
 
+  if (state_ == MotionState::Disarmed) warn_silent_holders(in);
+
   // The operator-input lease: motion started by a held key lasts only while it is held.
   if (state_ == MotionState::Running && lease_required_ && in.now_s > lease_until_s_) {
     begin_stop("input lease expired (no operator input)");
@@ -360,6 +363,12 @@ void ControlCore::compute_goals(const TickInput& in) {
 const BusRequests& ControlCore::update(const TickInput& in) {
   requests_ = BusRequests{};
   events_.stamp(in.now_s - start_s_, tick_);
+  if (watchdog_pending_) {
+    // Armed by adopt_holding(): the Bus Watchdog as arming sets it (0 first, which also clears
+    // a watchdog stop that would refuse every goal). A disarm in this tick overrides it.
+    watchdog_pending_ = false;
+    if (torque_on()) requests_.watchdog_s = config_.bus_watchdog_s;
+  }
   // Why arming would be refused matters while disarmed or latched (shown, and checked by
   // motion.arm and motion.clear_fault); a moving robot has nothing to arm.
   if (state_ == MotionState::Disarmed || latched()) {
@@ -405,9 +414,11 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     return;
   }
   if (on) {
-    // The loop has taken torque off every servo again (some may have taken it): nothing holds.
-    std::fill(torque_expected_.begin(), torque_expected_.end(), 0);
-    if (latched()) limp_ = true;
+    // The loop has taken torque off again every servo that had none before the request (some
+    // may have taken it); those that held before keep holding, as torque_expected_ says.
+    const bool some_hold =
+        std::find(torque_expected_.begin(), torque_expected_.end(), 1) != torque_expected_.end();
+    if (latched() && !some_hold) limp_ = true;
   }
   if (on && (state_ == MotionState::Armed || moving())) {
     // Armed (and perhaps started) in this tick: without torque nothing may claim to hold.
@@ -415,7 +426,8 @@ void ControlCore::torque_result(bool on, const BusResult& result, double now_s) 
     motion_scale_ = 0.0;
     events_.add(EventKind::Warning, "cannot arm: %s", result.message.c_str());
   } else if (on && latched()) {
-    events_.add(EventKind::Warning, "torque on failed, now without torque: %s",
+    events_.add(EventKind::Warning, "torque on failed, now %s: %s",
+                limp_ ? "without torque" : "the servos that held keep holding",
                 result.message.c_str());
   } else {
     events_.add(EventKind::Warning, "torque %s failed: %s", on ? "on" : "off",

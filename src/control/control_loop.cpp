@@ -95,17 +95,37 @@ ScanReport ControlLoop::start(double now_s) {
                                                                             : EventKind::Fault;
     core_.note(kind, f.message, now_s);
   }
+  bool holding = false;
   if (bus_.health().connected) {
     const BusResult configured = bus_.configure();
     if (!configured.ok()) core_.note(EventKind::Warning, configured.message, now_s);
     bus_.read_feedback(now_s);
+    holding = adopt_holding(now_s);
   }
   if (scan_.blocks_arming()) {
     core_.note(EventKind::Fault, "arming refused until the findings above are fixed", now_s);
   }
-  core_.note(EventKind::Info, bus_.describe() + ": observing only until armed", now_s);
+  if (!holding)
+    core_.note(EventKind::Info, bus_.describe() + ": observing only until armed", now_s);
   drain_events();
   return scan_;
+}
+
+bool ControlLoop::adopt_holding(double now_s) {
+  // Servos found with torque on that still have it after configure(): a previous run left the
+  // robot holding (--end hold), and the console's state must say so, never claim them limp.
+  const std::span<const ServoFeedback> fb = bus_.feedback();
+  const std::size_t modules = robot_.module_count();
+  std::vector<std::uint8_t> holding(modules, 0);
+  std::vector<double> goal(modules, 0.0);
+  for (std::size_t m = 0; m < modules && m < fb.size(); ++m) {
+    holding[m] = scan_.holding(m) && fb[m].torque_enabled ? 1 : 0;
+    // The servo's own goal, so the pose does not sag to where the load has pushed it.
+    const std::optional<double> own =
+        m < scan_.servos.size() ? scan_.servos[m].goal_deg : std::nullopt;
+    goal[m] = own.value_or(fb[m].position_deg);
+  }
+  return core_.adopt_holding(holding, goal, fb, scan_, now_s);
 }
 
 void ControlLoop::set_run_start(double now_s) {
@@ -184,8 +204,7 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
 void ControlLoop::carry_out(const BusRequests& r, double now_s) {
   if (r.torque && bus_.health().connected) {
     const BusResult result = bus_.set_torque(*r.torque);
-    // Some servos may have taken torque before one refused: none keeps it.
-    if (*r.torque && !result.ok()) bus_.set_torque(false);
+    if (*r.torque && !result.ok()) let_go_after_failed_arming();
     core_.torque_result(*r.torque, result, now_s);
   }
   if (r.watchdog_s && bus_.health().connected) {
@@ -202,6 +221,20 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
   // Asked for, and still wanted after the torque result (a refused arming takes it back).
   if (r.write_goals && core_.torque_on() && bus_.health().connected) {
     core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
+  }
+}
+
+void ControlLoop::let_go_after_failed_arming() {
+  // Some servos may have taken torque before one refused: none keeps it, except those that held
+  // before the request (found holding at the start, switched on one by one): a failed arming
+  // must not drop a robot that was holding.
+  const std::span<const std::uint8_t> before = core_.torque_expected();
+  if (std::none_of(before.begin(), before.end(), [](std::uint8_t t) { return t != 0; })) {
+    bus_.set_torque(false);
+    return;
+  }
+  for (std::size_t m = 0; m < before.size(); ++m) {
+    if (before[m] == 0) bus_.set_servo_torque(m, false);
   }
 }
 

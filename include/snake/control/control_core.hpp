@@ -79,7 +79,8 @@ class ControlCore {
   const BusRequests& update(const TickInput& in);
 
   /// How the requests went (the loop calls these right after carrying each out). A failed
-  /// torque on is followed by torque off for every servo (the loop's rule: none keeps it).
+  /// torque on is followed by torque off for every servo that had none before the request (the
+  /// loop's rule: none keeps it, and a servo that was holding is never dropped by it).
   void torque_result(bool on, const BusResult& result, double now_s);
   void watchdog_result(double timeout_s, const BusResult& result, double now_s);
   void reboot_started(std::size_t module, bool ok, std::string_view why, double now_s);
@@ -93,6 +94,15 @@ class ControlCore {
                            double now_s);
   void inspect_started(std::size_t module, bool ok, std::string_view why, double now_s);
 
+  /// After the start-up scan: the servos found holding with torque on (`holding`, per module; a
+  /// previous run ended with --end hold) keep it. When every servo holds and nothing blocks
+  /// arming (the scan's Error findings, the checks of motion.arm on `feedback`), the state becomes
+  /// Armed holding `goal_deg` (the servos' own goals, joint degrees) exactly, and the next update
+  /// sets the Bus Watchdog as arming does; nothing moves until the operator starts a gait.
+  /// Otherwise it stays Disarmed with torque_expected() as found, and a warning names them.
+  /// Call after start(), before the first update. Returns whether it armed. (holding_start.cpp)
+  bool adopt_holding(std::span<const std::uint8_t> holding, std::span<const double> goal_deg,
+                     std::span<const ServoFeedback> feedback, const ScanReport& scan, double now_s);
   /// Latches EStop now (the loop's quit path).
   void latch_estop(double now_s, const char* why);
   /// A line from outside the tick (start-up findings), into this tick's events.
@@ -163,6 +173,8 @@ class ControlCore {
   void hold_present(std::span<const ServoFeedback> feedback);
   void hold_goal();
   void supervise(const TickInput& in);
+  // holding_start.cpp: servos that hold while disarmed.
+  void warn_silent_holders(const TickInput& in);
   void on_bus_fault();
   void on_reconnected();
   void on_reboot_done(const TickInput& in);
@@ -200,13 +212,15 @@ class ControlCore {
   bool bus_fault_reported_ = false;
   bool recording_failed_ = false;
   bool watchdog_warned_ = false;
+  bool watchdog_pending_ = false;  ///< armed by adopt_holding(): set the Bus Watchdog next update
   int fault_module_ = -1;
   ServoDetails details_;
   /// Hardware errors that make the firmware cut a servo's torque (Shutdown, address 63; the
   /// model's factory value, which the console never changes).
   std::uint8_t shutdown_bits_ = 0x34;
   std::vector<std::uint8_t> torque_expected_;
-  std::vector<double> present_;  ///< scratch: present positions as a pose
+  std::vector<std::uint8_t> silent_warned_;  ///< per module: warned as a silent holder
+  std::vector<double> present_;              ///< scratch: present positions as a pose
 };
 
 }  // namespace snake
