@@ -113,6 +113,10 @@ void ControlCore::latch(MotionState state, const char* why) {
     requests_.watchdog_s = 0.0;
     limp_ = true;
   }
+  // Latched while disarmed: nothing was armed, so nothing holds for the console (servos held one
+  // by one keep their own torque) and the clear returns to Disarmed: it must never arm.
+  latched_unarmed_ = !had_torque;
+  if (!had_torque) limp_ = true;
   // EStop is only ever the operator's stop (the stop key, the stop flag of a signal or the UI,
   // a quit): an action, not a fault; Fault is what went wrong.
   const bool stop = state == MotionState::EStop;
@@ -231,8 +235,11 @@ void ControlCore::clear_fault(const TickInput& in) {
     // Torque is off (or the servos cannot be trusted): observe until the operator arms.
     state_ = MotionState::Disarmed;
     limp_ = false;
-    requests_.torque = false;  // whatever still had torque lets go, as "disarmed" says
-    requests_.watchdog_s = 0.0;
+    if (!latched_unarmed_) {
+      requests_.torque = false;  // whatever still had torque lets go, as "disarmed" says
+      requests_.watchdog_s = 0.0;
+    }
+    latched_unarmed_ = false;
     events_.add(EventKind::Action, "fault cleared: disarmed%s%s",
                 arm_block_[0] != '\0' ? "; cannot arm yet: " : "", arm_block_.data());
     return;

@@ -419,3 +419,25 @@ TEST_CASE("A rate the bus cannot carry: the run keeps clock time, counts overrun
   }
   CHECK(warnings == 1);
 }
+
+TEST_CASE("A stop pressed while disarmed, then cleared, leaves the robot disarmed: it never arms",
+          "[control][safety]") {
+  // Nothing moves until the operator arms: clearing a stop must not arm a robot that was never
+  // armed (with the hold policy the latch used to count as holding, and the clear re-armed).
+  Rig rig;
+  rig.tick(5);
+  REQUIRE(rig.loop.state() == MotionState::Disarmed);
+  rig.loop.request_estop();
+  rig.tick();
+  REQUIRE(rig.loop.state() == MotionState::EStop);
+  CHECK_FALSE(rig.loop.last_snapshot().torque_on);
+  rig.send(command(ActionId::MotionClearFault));
+  rig.tick(5);
+  CHECK(rig.loop.state() == MotionState::Disarmed);
+  CHECK_FALSE(rig.loop.last_snapshot().torque_on);
+  for (std::uint8_t id = 1; id <= 8; ++id) {
+    INFO("servo id " << int(id));
+    CHECK_FALSE(rig.servo(id).torque_enabled());
+  }
+  for (const std::uint8_t expected : rig.loop.core().torque_expected()) CHECK(expected == 0);
+}

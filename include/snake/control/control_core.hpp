@@ -207,7 +207,8 @@ class ControlCore {
   bool lease_required_ = false;
   double lease_until_s_ = -1e9;  ///< held motion stops after this (the input lease)
   double last_write_ok_s_ = 0.0;
-  bool limp_ = false;  ///< torque cut while latched (limp stop policy, disarm, bus loss)
+  bool limp_ = false;             ///< torque cut while latched (limp stop policy, disarm, bus loss)
+  bool latched_unarmed_ = false;  ///< the latch came while disarmed: clearing it never arms
   bool quit_requested_ = false;
   bool bus_fault_reported_ = false;
   bool recording_failed_ = false;
