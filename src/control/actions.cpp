@@ -101,6 +101,8 @@ constexpr std::array kActions = {
                "open or close the full-screen log (scrollback of the whole run, filters)"},
     ActionInfo{ActionId::UiMark, "ui.mark", None, "ui.mark",
                "type a mark for the recording and the log (enter drops it, esc cancels)"},
+    ActionInfo{ActionId::UiInputTester, "ui.input_tester", None, "ui.input_tester",
+               "show the gamepad tester: live axes and buttons, and what each does now"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -108,7 +110,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::UiMark;
+  return kActions.back().id == ActionId::UiInputTester;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 

@@ -105,6 +105,7 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
       log_key(b, key, s, now_s);
       return;
     case Overlay::ServoDetail:
+    case Overlay::InputTester:  // a page like the detail view: esc closes, the keys act
       detail_key(b, key, s, now_s);
       return;
     case Overlay::None:
@@ -255,6 +256,9 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
         ui_.overlay = Overlay::ServoDetail;
         inspect(now_s);
       }
+      break;
+    case ActionId::UiInputTester:
+      ui_.overlay = ui_.overlay == Overlay::InputTester ? Overlay::None : Overlay::InputTester;
       break;
     case ActionId::UiLog:
       if (ui_.overlay == Overlay::Log) {

@@ -56,6 +56,7 @@ enum class ActionId : std::uint8_t {
   UiServoDetail,
   UiLog,
   UiMark,
+  UiInputTester,
 };
 
 /// True for the actions only the console handles (ui.*, gait.save): never the control loop's.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "snake/control/actions.hpp"
+#include "snake/input/gamepad.hpp"
 
 namespace snake {
 
@@ -28,6 +29,7 @@ struct Keymap {
   std::string description;
   std::string source_path;
   std::vector<Binding> bindings;  ///< file order
+  GamepadMapping gamepad;         ///< the file's [gamepad] part (present = false without one)
 
   const Binding* find(std::string_view chord) const;
   /// The first chord bound to `action`, for the footer and messages ("" when unbound).

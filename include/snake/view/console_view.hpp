@@ -59,7 +59,7 @@ class ServoHistory {
 };
 
 /// Which overlay covers the screen.
-enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail };
+enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail, InputTester };
 
 /// Which lines the full-screen log shows. Warnings shows faults too (everything that went
 /// wrong); Faults only faults; Actions the operator's and the script's commands; Marks marks.
