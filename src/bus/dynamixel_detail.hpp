@@ -37,6 +37,10 @@ inline constexpr std::uint8_t kPositionMode = 3;
 inline constexpr std::uint8_t kUnknownMode = 0xFF;
 /// A lost reply is asked for again this often before the servo counts as not answering.
 inline constexpr int kScanAttempts = 3;
+/// The reply margin of the start-up scan's second, patient pass over servos that did not answer
+/// the quick one: a loaded machine or a USB adapter's latency timer can delay a reply tens of
+/// milliseconds. A servo that is really absent costs three of these more at start-up.
+inline constexpr double kPatientReplyMarginS = 0.05;
 
 /// Position mode (3), the only one the console runs, reports one turn: 0..4095 ticks. Goal
 /// Position cannot take anything else either, so a present position outside it (a corrupted

@@ -50,7 +50,17 @@ ScanReport DynamixelBus::open() {
   for (std::size_t n = 0; n < ids_.size(); ++n) {
     const std::uint64_t crc_before = parser_.stats().crc_errors;
     ServoJob job = make_job(n, true, false, false);
-    if (run_job(job) == Advance::Fault) {
+    Advance done = run_job(job);
+    if (done != Advance::Fault && !info_[n].found) {
+      // Not answering three quick PINGs is not yet missing (which blocks arming for the run):
+      // ask again, patiently.
+      const double quick = options_.reply_margin_s;
+      options_.reply_margin_s = std::max(quick, kPatientReplyMarginS);
+      job = make_job(n, true, false, false);
+      done = run_job(job);
+      options_.reply_margin_s = quick;
+    }
+    if (done == Advance::Fault) {
       report.error("the bus failed while scanning: " + transport_name_);
       last_scan_ = report;
       return report;

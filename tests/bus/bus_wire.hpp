@@ -49,6 +49,10 @@ struct Wire {
   std::optional<dxl2::Instruction> late_after;
   std::optional<std::uint8_t> late_after_id;  ///< ... sent to this id (any when unset)
   std::vector<std::uint8_t> late;
+  /// While lagged_replies > 0, every reply arrives reply_lag_s after the servo sends it (a
+  /// loaded machine, a USB adapter's latency timer); each reply taken counts one.
+  double reply_lag_s = 0.0;
+  int lagged_replies = 0;
   std::deque<std::pair<double, std::vector<std::uint8_t>>> injected;
   std::vector<std::uint8_t> pending;
 
@@ -88,7 +92,9 @@ class WireTransport : public Transport {
     if (!w_.plugged) return TransportStatus::Disconnected;
     if (w_.pending.empty()) {
       const double deadline = w_.now_s + static_cast<double>(timeout.count()) * 1e-6;
-      const std::optional<double> reply = w_.chain.next_ready_s();
+      const double lag = w_.lagged_replies > 0 ? w_.reply_lag_s : 0.0;
+      std::optional<double> reply = w_.chain.next_ready_s();
+      if (reply) *reply += lag;
       const std::optional<double> stray =
           w_.injected.empty() ? std::nullopt : std::optional<double>(w_.injected.front().first);
       const bool stray_first = stray && (!reply || *stray <= *reply);
@@ -102,7 +108,8 @@ class WireTransport : public Transport {
         w_.pending = w_.injected.front().second;
         w_.injected.pop_front();
       } else {
-        w_.chain.pop_ready(w_.now_s, w_.pending);
+        w_.chain.pop_ready(w_.now_s - lag, w_.pending);
+        if (lag > 0.0) --w_.lagged_replies;
       }
     }
     received = std::min(buffer.size(), w_.pending.size());

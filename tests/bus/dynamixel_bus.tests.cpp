@@ -340,6 +340,22 @@ TEST_CASE("One late PING reply in the scan is not taken for a duplicated id", "[
 
 // ---- Defect 6: findings that make holding the pose unsafe block arming ------------------------
 
+TEST_CASE("A servo whose replies come late at start-up is asked again patiently, not missed",
+          "[bus][scan]") {
+  // On a loaded machine (or behind a USB adapter's latency) a reply can come tens of
+  // milliseconds late: three quick PINGs are not enough to call a servo missing, which would
+  // block arming for the whole run.
+  const RobotModel r = robot(4);
+  Rig rig(r, chain_of(r));
+  rig.wire.reply_lag_s = 0.02;
+  rig.wire.lagged_replies = 3;
+  const ScanReport scan = rig.bus.open();
+  CHECK(scan.all_found());
+  CHECK_FALSE(scan.blocks_arming());
+  for (const ScanReport::Finding& f : scan.findings)
+    CHECK_THAT(f.message, !Contains("did not answer"));
+}
+
 TEST_CASE("A wrong model, a duplicated id and a missing servo are Errors that block arming",
           "[bus][scan]") {
   const RobotModel r = robot(4);
