@@ -23,7 +23,8 @@ snake_add_tests(model LIBS snake_model)
 snake_add_tests(gait LIBS snake_gait snake_config)
 # config: the saved-gait proof runs the control loop on simulated servos.
 snake_add_tests(config LIBS snake_config snake_sim)
-snake_add_tests(control LIBS snake_control snake_sim)
+# control: the gamepad mapper drives the real loop in gamepad_loop.tests.cpp.
+snake_add_tests(control LIBS snake_control snake_sim snake_input)
 snake_add_tests(view LIBS snake_view)
 snake_add_tests(kinematics LIBS snake_kinematics)
 snake_add_tests(input LIBS snake_input)

@@ -135,6 +135,11 @@ struct GamepadStatus {
   PadLayer layer = PadLayer::Base;
   bool deadman_held = false;
   std::string warning;  ///< "pad battery low", "pad disconnected: gait stopping", ...
+  /// Motion started from the leading pad runs while its deadman is held (the mapper renews the
+  /// control loop's input lease).
+  bool motion_held = false;
+  /// Axis samples that were not finite numbers (each read as 0), since the start.
+  std::uint64_t nan_axis_values = 0;
 };
 
 }  // namespace snake
