@@ -366,3 +366,296 @@ TEST_CASE("The vim keymap moves the cursor with hjkl and steers with H and L", "
   CHECK(table.at("w") == "motion.start (hold)");
   CHECK(table.at("q") == "app.quit");
 }
+
+// --- The [gamepad] part ---------------------------------------------------------------------
+
+namespace {
+
+const std::string kPadKeymap = R"(schema = 1
+name = "pad"
+
+[[bind]]
+key = "space"
+action = "motion.estop"
+
+[[bind]]
+key = "q"
+action = "app.quit"
+
+[gamepad]
+deadman = "leftshoulder"
+modifier = "rightshoulder"
+
+[[gamepad.button]]
+button = "a"
+action = "motion.start"
+
+[[gamepad.button]]
+button = "b"
+action = "motion.estop"
+
+[[gamepad.button]]
+button = "dpup"
+action = "ui.param_prev"
+
+[[gamepad.button]]
+button = "dpup"
+action = "ui.param_increase"
+layer = "modifier"
+
+[[gamepad.button]]
+raw_button = 9
+action = "gait.set"
+args = ["lateral.amplitude_deg", 35]
+layer = "both"
+
+[[gamepad.axis]]
+axis = "leftx"
+control = "steer"
+
+[[gamepad.axis]]
+raw_axis = 4
+control = "speed"
+deadzone = 0.2
+scale = 2
+expo = 0.5
+invert = true
+layer = "modifier"
+)";
+
+Errors pad_errors(const std::string& text) {
+  return errors_of(load_keymap_text(text, "k.toml"));
+}
+
+PadInput pad_button(PadButton b) {
+  return {PadInput::Kind::Button, static_cast<int>(b)};
+}
+
+}  // namespace
+
+TEST_CASE("A keymap without a [gamepad] part has none", "[config][gamepad]") {
+  const Loaded<Keymap> k = load_keymap_text(kKeymap, "k.toml");
+  REQUIRE(k.ok());
+  CHECK_FALSE(k.value->gamepad.present);
+  CHECK(k.value->gamepad.buttons.empty());
+}
+
+TEST_CASE("A [gamepad] part loads its buttons and axes, named and raw", "[config][gamepad]") {
+  const Loaded<Keymap> k = load_keymap_text(kPadKeymap, "k.toml");
+  for (const Diagnostic& d : k.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(k.ok());
+  const GamepadMapping& g = k.value->gamepad;
+  CHECK(g.present);
+  CHECK(g.deadman == pad_button(PadButton::LeftShoulder));
+  CHECK(g.modifier == pad_button(PadButton::RightShoulder));
+  REQUIRE(g.buttons.size() == 5);
+  CHECK(g.buttons[0].input == pad_button(PadButton::A));
+  CHECK(g.buttons[0].command.action == ActionId::MotionStart);
+  CHECK(g.buttons[0].layer == PadLayer::Base);
+  CHECK(g.buttons[0].line == 17);
+  // The stop acts in every layer, though the entry said nothing of layers.
+  CHECK(g.buttons[1].command.action == ActionId::MotionEstop);
+  CHECK(g.buttons[1].layer == PadLayer::Both);
+  CHECK(g.buttons[3].layer == PadLayer::Modifier);
+  CHECK(g.buttons[3].command.action == ActionId::UiParamIncrease);
+  const PadButtonBinding& raw = g.buttons[4];
+  CHECK(raw.input == PadInput{PadInput::Kind::RawButton, 9});
+  CHECK(raw.layer == PadLayer::Both);
+  CHECK(raw.command.action == ActionId::GaitSet);
+  CHECK(raw.command.value == 35.0);
+  CHECK(raw.action_text == "gait.set lateral.amplitude_deg 35");
+  CHECK(raw.line == 34);
+
+  REQUIRE(g.axes.size() == 2);
+  const PadAxisBinding& steer = g.axes[0];
+  CHECK(steer.input == PadInput{PadInput::Kind::Axis, static_cast<int>(PadAxis::LeftX)});
+  CHECK(steer.control == AxisControl::Steer);
+  CHECK(steer.deadzone == 0.1);  // the defaults
+  CHECK(steer.scale == 1.0);
+  CHECK(steer.expo == 0.0);
+  CHECK_FALSE(steer.invert);
+  CHECK(steer.layer == PadLayer::Base);
+  CHECK(steer.line == 40);
+  const PadAxisBinding& speed = g.axes[1];
+  CHECK(speed.input == PadInput{PadInput::Kind::RawAxis, 4});
+  CHECK(speed.control == AxisControl::Speed);
+  CHECK(speed.deadzone == 0.2);
+  CHECK(speed.scale == 2.0);
+  CHECK(speed.expo == 0.5);
+  CHECK(speed.invert);
+  CHECK(speed.layer == PadLayer::Modifier);
+}
+
+TEST_CASE("The deadman and modifier may be raw button indices; triggers by either name",
+          "[config][gamepad]") {
+  std::string text = edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = 4");
+  text = edit(text, "axis = \"leftx\"", "axis = \"triggerleft\"");
+  const Loaded<Keymap> k = load_keymap_text(text, "k.toml");
+  for (const Diagnostic& d : k.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+  REQUIRE(k.ok());
+  CHECK(k.value->gamepad.deadman == PadInput{PadInput::Kind::RawButton, 4});
+  CHECK(k.value->gamepad.axes[0].input ==
+        PadInput{PadInput::Kind::Axis, static_cast<int>(PadAxis::TriggerLeft)});
+}
+
+TEST_CASE("An unknown key in the [gamepad] part is an error with a suggestion",
+          "[config][gamepad]") {
+  CHECK(pad_errors(edit(kPadKeymap, "modifier =", "modifer =")) ==
+        Errors{"k.toml:14:1: error: unknown key 'modifer' in [gamepad] (did you mean "
+               "'modifier'?)",
+               "k.toml:31:9: error: 'layer' in [[gamepad.button]] #4 is 'modifier' but [gamepad] "
+               "has no 'modifier' button",
+               "k.toml:50:9: error: 'layer' in [[gamepad.axis]] #2 is 'modifier' but [gamepad] "
+               "has no 'modifier' button"});
+  CHECK(pad_errors(edit(kPadKeymap, "expo = 0.5", "exp = 0.5")) ==
+        Errors{"k.toml:48:1: error: unknown key 'exp' in [[gamepad.axis]] #2 (did you mean "
+               "'expo'?)"});
+  CHECK(pad_errors(edit(kPadKeymap, "button = \"a\"", "buton = \"a\"")) ==
+        Errors{"k.toml:16:1: error: missing key 'button' (or 'raw_button') in [[gamepad.button]] "
+               "#1",
+               "k.toml:17:1: error: unknown key 'buton' in [[gamepad.button]] #1 (did you mean "
+               "'button'?)"});
+}
+
+TEST_CASE("A name that is no button or axis is an error with a suggestion and the list",
+          "[config][gamepad]") {
+  const std::string buttons =
+      "buttons are a, b, x, y, back, guide, start, leftstick, rightstick, leftshoulder, "
+      "rightshoulder, dpup, dpdown, dpleft, dpright, misc1, paddle1, paddle2, paddle3, paddle4, "
+      "touchpad";
+  CHECK(pad_errors(edit(kPadKeymap, "\"dpup\"", "\"dup\"")) ==
+        Errors{"k.toml:25:10: error: 'button' in [[gamepad.button]] #3 is 'dup': not a button "
+               "(did you mean 'dpup'?); " +
+               buttons});
+  // What the pads print on their buttons suggests SDL's name.
+  CHECK(pad_errors(edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = \"L1\"")) ==
+        Errors{"k.toml:13:11: error: 'deadman' in [gamepad] is 'L1': not a button (did you mean "
+               "'leftshoulder'?); " +
+               buttons});
+  CHECK(pad_errors(edit(kPadKeymap, "\"b\"", "\"circle\"")) ==
+        Errors{"k.toml:21:10: error: 'button' in [[gamepad.button]] #2 is 'circle': not a button "
+               "(did you mean 'b'?); " +
+               buttons});
+  CHECK(pad_errors(edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = \"zz\"")) ==
+        Errors{"k.toml:13:11: error: 'deadman' in [gamepad] is 'zz': not a button; " + buttons});
+  CHECK(pad_errors(edit(kPadKeymap, "\"leftx\"", "\"leftz\"")) ==
+        Errors{"k.toml:40:8: error: 'axis' in [[gamepad.axis]] #1 is 'leftz': not an axis (did "
+               "you mean 'leftx'?); axes are leftx, lefty, rightx, righty, lefttrigger, "
+               "righttrigger"});
+  CHECK(pad_errors(edit(kPadKeymap, "button = \"a\"", "button = \"lefty\"")) ==
+        Errors{"k.toml:17:10: error: 'button' in [[gamepad.button]] #1 is 'lefty': an axis, not a "
+               "button (bind axes in [[gamepad.axis]])"});
+  CHECK(pad_errors(edit(kPadKeymap, "axis = \"leftx\"", "axis = \"a\"")) ==
+        Errors{"k.toml:40:8: error: 'axis' in [[gamepad.axis]] #1 is 'a': a button, not an axis "
+               "(bind buttons in [[gamepad.button]])"});
+}
+
+TEST_CASE("A button bound twice in one layer is an error at the second", "[config][gamepad]") {
+  CHECK(pad_errors(edit(kPadKeymap, "layer = \"modifier\"\n\n[[gamepad.button]]",
+                        "\n\n[[gamepad.button]]")) ==
+        Errors{"k.toml:29:10: error: button 'dpup' is already bound in the base layer at line 25"});
+  // "both" overlaps either layer.
+  CHECK(pad_errors(edit(kPadKeymap, "raw_button = 9", "button = \"dpup\"")) ==
+        Errors{"k.toml:34:10: error: button 'dpup' is already bound in the base layer at line 25"});
+  // The stop is in both layers: nothing else may share its button.
+  CHECK(pad_errors(edit(kPadKeymap, "raw_button = 9", "button = \"b\"")) ==
+        Errors{"k.toml:34:10: error: button 'b' is already bound in both layers at line 21"});
+  // Raw indices and axes too.
+  // leftx in the base layer and in the modifier layer: fine.
+  CHECK(load_keymap_text(edit(kPadKeymap, "raw_axis = 4", "axis = \"leftx\""), "k.toml").ok());
+  CHECK(
+      pad_errors(edit(edit(kPadKeymap, "raw_axis = 4", "axis = \"leftx\""),
+                      "invert = true\nlayer = \"modifier\"", "invert = true\nlayer = \"both\"")) ==
+      Errors{"k.toml:44:8: error: axis 'leftx' is already bound in the base layer at line 40"});
+}
+
+TEST_CASE("The deadman and the modifier cannot act or be one button", "[config][gamepad]") {
+  CHECK(pad_errors(edit(kPadKeymap, "button = \"a\"", "button = \"leftshoulder\"")) ==
+        Errors{"k.toml:17:10: error: button 'leftshoulder' is the deadman in [gamepad]: it cannot "
+               "also act"});
+  CHECK(
+      pad_errors(edit(kPadKeymap, "modifier = \"rightshoulder\"", "modifier = \"leftshoulder\"")) ==
+      Errors{"k.toml:14:12: error: the modifier is the deadman's button: give it its own"});
+  CHECK(pad_errors(edit(kPadKeymap, "deadman = \"leftshoulder\"\n", "")) ==
+        Errors{"k.toml:12:1: error: missing key 'deadman' in [gamepad] (the button that must be "
+               "held for motion while the pad leads)"});
+}
+
+TEST_CASE("An input given by name and index, or by neither, is an error", "[config][gamepad]") {
+  CHECK(pad_errors(edit(kPadKeymap, "button = \"a\"", "button = \"a\"\nraw_button = 2")) ==
+        Errors{"k.toml:18:14: error: give 'button' or 'raw_button' in [[gamepad.button]] #1, not "
+               "both"});
+  CHECK(pad_errors(edit(kPadKeymap, "raw_axis = 4\n", "")) ==
+        Errors{"k.toml:43:1: error: missing key 'axis' (or 'raw_axis') in [[gamepad.axis]] #2"});
+  CHECK(pad_errors(edit(kPadKeymap, "raw_button = 9", "raw_button = 128")) ==
+        Errors{"k.toml:34:14: error: 'raw_button' in [[gamepad.button]] #5 is 128, outside [0, "
+               "127]"});
+  CHECK(pad_errors(edit(kPadKeymap, "raw_axis = 4", "raw_axis = -1")) ==
+        Errors{"k.toml:44:12: error: 'raw_axis' in [[gamepad.axis]] #2 is -1, outside [0, 63]"});
+  CHECK(pad_errors(edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = 200")) ==
+        Errors{"k.toml:13:11: error: 'deadman' in [gamepad] is 200: a raw button index is 0..127"});
+  CHECK(pad_errors(edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = true")) ==
+        Errors{"k.toml:13:11: error: 'deadman' in [gamepad] must be a button's name or a raw "
+               "button index"});
+}
+
+TEST_CASE("Gamepad bindings check their actions, layers and controls", "[config][gamepad]") {
+  CHECK(pad_errors(edit(kPadKeymap, "\"motion.start\"", "\"motion.strat\"")) ==
+        Errors{"k.toml:18:10: error: unknown action 'motion.strat' (did you mean "
+               "'motion.start'?)"});
+  CHECK(pad_errors(edit(kPadKeymap, "layer = \"both\"", "layer = \"all\"")) ==
+        Errors{"k.toml:37:9: error: 'layer' in [[gamepad.button]] #5 is 'all'; expected one of "
+               "'base', 'modifier', 'both'"});
+  CHECK(pad_errors(edit(kPadKeymap, "control = \"steer\"", "control = \"turn\"")) ==
+        Errors{"k.toml:41:11: error: 'control' in [[gamepad.axis]] #1 is 'turn'; expected one of "
+               "'speed', 'steer', 'param'"});
+  CHECK(pad_errors(edit(kPadKeymap, "control = \"steer\"\n", "")) ==
+        Errors{"k.toml:39:1: error: missing key 'control' in [[gamepad.axis]] #1"});
+  CHECK(pad_errors(edit(kPadKeymap, "invert = true", "invert = 1")) ==
+        Errors{"k.toml:49:10: error: 'invert' in [[gamepad.axis]] #2 must be true or false, not "
+               "an integer"});
+}
+
+TEST_CASE("No axis number is NaN, infinite or out of range", "[config][gamepad]") {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const std::vector<Case> cases = {
+      {"deadzone = 0.2", "deadzone = 0.95",
+       "k.toml:46:12: error: 'deadzone' in [[gamepad.axis]] #2 is 0.95, outside [0, 0.9]"},
+      {"deadzone = 0.2", "deadzone = -0.1",
+       "k.toml:46:12: error: 'deadzone' in [[gamepad.axis]] #2 is -0.1, outside [0, 0.9]"},
+      {"deadzone = 0.2", "deadzone = nan",
+       "k.toml:46:12: error: 'deadzone' in [[gamepad.axis]] #2 is nan, outside [0, 0.9]"},
+      {"scale = 2", "scale = inf",
+       "k.toml:47:9: error: 'scale' in [[gamepad.axis]] #2 is inf, outside [0, 10]"},
+      {"scale = 2", "scale = -inf",
+       "k.toml:47:9: error: 'scale' in [[gamepad.axis]] #2 is -inf, outside [0, 10]"},
+      {"scale = 2", "scale = 0",
+       "k.toml:47:9: error: 'scale' in [[gamepad.axis]] #2 is 0: the axis would do nothing"},
+      {"scale = 2", "scale = 11",
+       "k.toml:47:9: error: 'scale' in [[gamepad.axis]] #2 is 11, outside [0, 10]"},
+      {"expo = 0.5", "expo = 1.5",
+       "k.toml:48:8: error: 'expo' in [[gamepad.axis]] #2 is 1.5, outside [0, 1]"},
+      {"expo = 0.5", "expo = -nan",
+       "k.toml:48:8: error: 'expo' in [[gamepad.axis]] #2 is nan, outside [0, 1]"},
+      {"expo = 0.5", "expo = \"soft\"",
+       "k.toml:48:8: error: 'expo' in [[gamepad.axis]] #2 must be a number, not a string"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.to);
+    CHECK(pad_errors(edit(kPadKeymap, c.from, c.to)) == Errors{c.expected});
+  }
+}
+
+TEST_CASE("Every problem of a [gamepad] part is reported at once, in file order",
+          "[config][gamepad]") {
+  std::string text = edit(kPadKeymap, "\"dpup\"", "\"dup\"");
+  text = edit(text, "deadzone = 0.2", "deadzone = 2");
+  text = edit(text, "\"motion.start\"", "\"motion.strat\"");
+  const Errors errors = pad_errors(text);
+  REQUIRE(errors.size() == 3);
+  CHECK(errors[0].starts_with("k.toml:18:10: error: unknown action 'motion.strat'"));
+  CHECK(errors[1].starts_with("k.toml:25:10: error: 'button' in [[gamepad.button]] #3 is 'dup'"));
+  CHECK(errors[2].starts_with("k.toml:46:12: error: 'deadzone'"));
+}
