@@ -154,11 +154,12 @@ run --check save.toml
 check "--check of a script with gait.save exits 2" test "$status" -eq 2
 check "--check says gait.save is the console's" contains "$err" \
   "save.toml:4:10: error: 'gait.save' is the console's own action"
-# --check of a keymap validates its gait.select names and gait.set paths against the gait folder.
-sed 's/action = "gait.next"/action = "gait.select"\nargs = ["rolling"]/' "$src/keymaps/default.toml" > select_ok.toml
+# --check of a keymap validates its gait.select names and gait.set paths against the gait folder
+# (the first gait.next is the [[bind]] one; the [gamepad] part has another).
+sed '0,/action = "gait.next"/s//action = "gait.select"\nargs = ["rolling"]/' "$src/keymaps/default.toml" > select_ok.toml
 run --check select_ok.toml
 check "--check of a keymap selecting a real gait is ok" contains "$out" "select_ok.toml: ok (keymap)"
-sed 's/action = "gait.next"/action = "gait.select"\nargs = ["roling"]/' "$src/keymaps/default.toml" > select_bad.toml
+sed '0,/action = "gait.next"/s//action = "gait.select"\nargs = ["roling"]/' "$src/keymaps/default.toml" > select_bad.toml
 run --check select_bad.toml
 check "--check of a keymap selecting a missing gait exits 2" test "$status" -eq 2
 check "--check of a keymap names the missing gait at its args" contains "$err" \

@@ -659,3 +659,41 @@ TEST_CASE("Every problem of a [gamepad] part is reported at once, in file order"
   CHECK(errors[1].starts_with("k.toml:25:10: error: 'button' in [[gamepad.button]] #3 is 'dup'"));
   CHECK(errors[2].starts_with("k.toml:46:12: error: 'deadzone'"));
 }
+
+TEST_CASE("The default keymap's gamepad part is the common layout", "[config][gamepad]") {
+  const GamepadMapping g = shipped("default").gamepad;
+  REQUIRE(g.present);
+  CHECK(g.deadman == pad_button(PadButton::LeftShoulder));
+  CHECK(g.modifier == pad_button(PadButton::RightShoulder));
+  std::map<std::string, std::string> table;
+  for (const PadButtonBinding& b : g.buttons) {
+    const char* layer = b.layer == PadLayer::Base   ? ""
+                        : b.layer == PadLayer::Both ? " (both)"
+                                                    : " (modifier)";
+    table[std::string(pad_button_name(static_cast<PadButton>(b.input.index))) + layer] =
+        b.action_text;
+  }
+  CHECK(table == std::map<std::string, std::string>{{"b (both)", "motion.estop"},
+                                                    {"x", "motion.stop"},
+                                                    {"a", "motion.start"},
+                                                    {"y", "motion.arm"},
+                                                    {"back", "motion.clear_fault"},
+                                                    {"start (both)", "ui.input_tester"},
+                                                    {"dpup", "ui.param_prev"},
+                                                    {"dpdown", "ui.param_next"},
+                                                    {"dpleft", "gait.prev"},
+                                                    {"dpright", "gait.next"},
+                                                    {"leftstick (both)", "steer.center"},
+                                                    {"dpup (modifier)", "ui.param_increase"},
+                                                    {"dpdown (modifier)", "ui.param_decrease"},
+                                                    {"dpleft (modifier)", "gait.slower"},
+                                                    {"dpright (modifier)", "gait.faster"},
+                                                    {"x (modifier)", "gait.reverse"},
+                                                    {"a (modifier)", "motion.home"}});
+  REQUIRE(g.axes.size() == 3);
+  CHECK(g.axes[0].control == AxisControl::Steer);
+  CHECK(g.axes[1].control == AxisControl::Speed);
+  CHECK(g.axes[1].invert);  // SDL's y is positive downwards: up is faster
+  CHECK(g.axes[2].control == AxisControl::Param);
+  CHECK(g.axes[2].layer == PadLayer::Modifier);
+}
