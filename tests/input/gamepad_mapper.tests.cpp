@@ -480,3 +480,17 @@ TEST_CASE("A low battery on the leading pad is a warning", "[input][gamepad]") {
   d.update({p});
   CHECK(d.status().warning.empty());
 }
+
+TEST_CASE("Without a deadman no pad leads, but the stop still acts", "[input][gamepad]") {
+  GamepadMapping m = layout();
+  m.deadman.reset();
+  Driver d(m);
+  PadState p = pad(1);
+  d.update({p});
+  hold(p, PadButton::LeftShoulder);
+  hold(p, PadButton::Y);
+  CHECK(d.update({p}).empty());
+  CHECK(d.status().active_instance == -1);
+  hold(p, PadButton::B);
+  CHECK(actions(d.update({p})) == std::vector<ActionId>{ActionId::MotionEstop});
+}

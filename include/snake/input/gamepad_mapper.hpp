@@ -42,7 +42,8 @@ const PadAxisBinding* find_pad_axis(const GamepadMapping& mapping, const PadInpu
 ///
 /// - The stop first: a button bound to motion.estop sends it on its press from any connected
 ///   pad, in every layer, without the deadman and before any other command of that update.
-/// - The leading pad: none until a pad presses its deadman (the first in `pads` order wins when
+/// - The leading pad: none until a pad presses its deadman (a mapping without a deadman never
+///   has one: only its stop buttons act) (the first in `pads` order wins when
 ///   two press at once); then only that pad acts until it disconnects. The keyboard works
 ///   alongside (the console submits both).
 /// - Presses are rising edges; a button already down when a pad is first seen (a reconnect with
@@ -59,6 +60,10 @@ const PadAxisBinding* find_pad_axis(const GamepadMapping& mapping, const PadInpu
 ///   shape_axis, they emit steps at kAxisStepsPerS x |shaped| (at most kAxisMaxStepsPerS), the
 ///   first at once: gait.faster/slower (speed), steer.right/left (steer), ui.param_increase/
 ///   decrease (param), positive values the first of each pair. A NaN axis reads 0 and is counted.
+///
+/// Commands go out as the bindings wrote them: ui.* actions are the console's, servo.* ones
+/// without an id want the selected servo filled in, as for keys. Not thread-safe: one thread
+/// calls update(), observe_motion() and status().
 class GamepadMapper {
  public:
   explicit GamepadMapper(const GamepadMapping& mapping);
