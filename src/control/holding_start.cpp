@@ -75,7 +75,7 @@ void ControlCore::warn_silent_holders(const TickInput& in) {
     const double age = in.now_s - f.last_ok_s;
     const bool silent = torque_expected_[n] != 0 && f.stale && age > config_.stale_timeout_s;
     if (silent && silent_warned_[n] == 0) {
-      std::array<char, 32> w{};
+      ServoName w{};
       events_.add(EventKind::Warning,
                   "%s holds with torque on but has not answered for %.0f ms: its pose and "
                   "temperature are unknown (motion.disarm lets go)",

@@ -9,7 +9,7 @@
 
 namespace snake {
 
-const char* ControlCore::who(std::size_t module, std::array<char, 32>& out) const {
+const char* ControlCore::who(std::size_t module, ServoName& out) const {
   std::snprintf(out.data(), out.size(), "servo id %d (module %zu)", robot_.modules[module].servo_id,
                 module);
   return out.data();
@@ -35,7 +35,7 @@ std::optional<std::size_t> ControlCore::servo_module(const Command& c) {
 
 bool ControlCore::ask_servo(ActionId action, std::size_t module, bool on) {
   if (requests_.servo_count == requests_.servo.size()) {
-    std::array<char, 32> w{};
+    ServoName w{};
     events_.add(EventKind::Warning, "%s %s refused: %zu servo actions in one tick already",
                 action_info(action).name.data(), who(module, w), requests_.servo.size());
     return false;
@@ -97,7 +97,7 @@ void ControlCore::handle_servo_torque(std::size_t m, const TickInput& in) {
 void ControlCore::ping_result(std::size_t m, const BusResult& result, const PingReply& reply,
                               double now_s) {
   events_.stamp(now_s - start_s_, tick_);
-  std::array<char, 32> w{};
+  ServoName w{};
   if (!result.ok()) {
     events_.add(EventKind::Warning, "%s: ping failed: %s", who(m, w), result.message.c_str());
     return;
@@ -118,7 +118,7 @@ void ControlCore::ping_result(std::size_t m, const BusResult& result, const Ping
 
 void ControlCore::led_result(std::size_t m, bool on, const BusResult& result, double now_s) {
   events_.stamp(now_s - start_s_, tick_);
-  std::array<char, 32> w{};
+  ServoName w{};
   if (result.ok()) {
     events_.add(EventKind::Action, "%s: LED %s", who(m, w), on ? "on" : "off");
   } else {
@@ -132,7 +132,7 @@ void ControlCore::servo_torque_result(std::size_t m, bool on, const BusResult& r
   events_.stamp(now_s - start_s_, tick_);
   // What the servo confirmed, whatever was asked: the console never claims torque it has not.
   torque_expected_[m] = torque_now ? 1 : 0;
-  std::array<char, 32> w{};
+  ServoName w{};
   if (result.ok()) {
     events_.add(EventKind::Action, "%s: torque %s", who(m, w),
                 on ? "on, holding its present pose" : "off");
@@ -145,7 +145,7 @@ void ControlCore::servo_torque_result(std::size_t m, bool on, const BusResult& r
 void ControlCore::inspect_started(std::size_t m, bool ok, std::string_view why, double now_s) {
   if (ok) return;  // the read's result says how it went
   events_.stamp(now_s - start_s_, tick_);
-  std::array<char, 32> w{};
+  ServoName w{};
   events_.add(EventKind::Warning, "servo.inspect %s refused: %.*s", who(m, w),
               static_cast<int>(why.size()), why.data());
 }
@@ -156,7 +156,7 @@ void ControlCore::on_inspect_done(const TickInput& in) {
   details_.read_at_s = in.now_s - start_s_;
   const std::size_t m = static_cast<std::size_t>(std::max(0, details_.module));
   if (m >= robot_.module_count()) return;
-  std::array<char, 32> w{};
+  ServoName w{};
   if (in.inspect_done->ok() && details_.ok) {
     events_.add(EventKind::Info, "%s: control table read, %zu values (servo.inspect)", who(m, w),
                 details_.count);

@@ -68,6 +68,9 @@ struct BusRequests {
 /// tested without a bus, and the loop around it stays read -> update -> write.
 ///
 /// Control thread only. update() allocates nothing, locks nothing, does no I/O.
+/// Room for "servo id 252 (module 18446744073709551615)": the longest a servo's name can be.
+using ServoName = std::array<char, 56>;
+
 class ControlCore {
  public:
   ControlCore(const RobotModel& robot, std::vector<std::unique_ptr<MotionSource>> sources,
@@ -160,7 +163,7 @@ class ControlCore {
   bool ask_servo(ActionId action, std::size_t module, bool on);
   void on_inspect_done(const TickInput& in);
   /// "servo id 7 (module 6)" into `out`.
-  const char* who(std::size_t module, std::array<char, 32>& out) const;
+  const char* who(std::size_t module, ServoName& out) const;
   void renew_lease(double now_s, double lease_s);
   void select_source(std::size_t index);
 
