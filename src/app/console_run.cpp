@@ -30,6 +30,8 @@ std::string footer(const Keymap& keymap) {
       {ActionId::MotionStart, {}, "start"},
       {ActionId::MotionStop, {}, "stop"},
       {ActionId::UiLog, {}, "log"},
+      // Before arming with a pad, the operator checks it here: it must be findable.
+      {ActionId::UiInputTester, {}, "pad test"},
       {ActionId::UiGaitPicker, {}, "gait"},
       {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
       {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
@@ -80,6 +82,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
                          b.mode == BindingMode::Hold});
   }
   info.footer = footer(keymap);
+  info.gamepad = keymap.gamepad;  // the input tester shows what each pad input does
   return info;
 }
 

@@ -81,7 +81,7 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
     return canvas;
   }
 
-  draw_status_bar(canvas, 0, 0, w, info, snapshot);
+  draw_status_bar(canvas, 0, 0, w, info, snapshot, ui.gamepad);
   int y = 2;
   const auto banner = static_cast<int>(view::banner_lines(info, snapshot, ui, w).size());
   if (banner > 0) view::draw_banner(canvas, 0, y, w, info, snapshot, ui);
@@ -146,6 +146,8 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   } else if (ui.overlay == Overlay::ServoDetail) {
     draw_servo_detail(canvas, 0, below_banner, w, footer_y - below_banner, info, snapshot, history,
                       log_book, ui);
+  } else if (ui.overlay == Overlay::InputTester) {
+    draw_input_tester(canvas, 0, below_banner, w, footer_y - below_banner, info, ui);
   }
   if (info.ascii) view::to_ascii(canvas);
   return canvas;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "pad_inputs.hpp"
 #include "snake/view/console_view.hpp"
 #include "view_text.hpp"
 
@@ -258,9 +259,93 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   view::draw_pieces(area, 0, pieces, kShrinks, 2);
 }
 
-void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
+/// The pad that leads, or the first one connected (whose battery matters before it leads).
+const PadState* shown_pad(const GamepadStatus& pad) {
+  for (const PadState& p : pad.pads) {
+    if (p.instance_id == pad.active_instance) return &p;
+  }
+  return pad.active_instance < 0 && !pad.pads.empty() ? &pad.pads.front() : nullptr;
+}
+
+/// The gamepad's pieces of the second line: the warning first (it is why the operator looks),
+/// then which input leads, the deadman while a pad leads, the layer while the modifier is held,
+/// and the battery where SDL reports one. Five pieces, dropped ones empty.
+void gamepad_pieces(std::vector<Piece>& pieces, const ConsoleInfo& info, const LoopSnapshot& s,
+                    const GamepadStatus& pad) {
+  const view::Glyphs& g = view::glyphs(info.ascii);
+  if (!pad.warning.empty()) {
+    pieces.push_back(piece(Role::Warn, {{"", pad.warning},
+                                        {"", view::truncate(pad.warning, 40, g.ellipsis)},
+                                        {"", view::truncate(pad.warning, 24, g.ellipsis)}}));
+  } else {
+    pieces.push_back(dropped());
+  }
+  const PadState* active = nullptr;
+  for (const PadState& p : pad.pads) {
+    if (p.instance_id == pad.active_instance && pad.active_instance >= 0) active = &p;
+  }
+  // Nothing to say while no pad is there to lead: the keyboard always does then.
+  if (!pad.enabled || (pad.pads.empty() && active == nullptr)) {
+    for (int k = 0; k < 4; ++k) pieces.push_back(dropped());
+    return;
+  }
+  if (active != nullptr) {
+    const std::string name = view::pad_short_name(*active, pad.pads);
+    pieces.push_back(piece(Role::Highlight, {{"lead", view::truncate(name, 16, g.ellipsis)},
+                                             {"lead", view::truncate(name, 10, g.ellipsis)},
+                                             {"", view::truncate(name, 10, g.ellipsis)}}));
+    const bool moving = s.state == MotionState::Running || s.state == MotionState::Stopping;
+    const Role up = moving ? Role::Warn : Role::Normal;
+    const std::string state = pad.deadman_held ? "held" : "up";
+    pieces.push_back(piece(pad.deadman_held ? Role::Ok : up, {{"deadman", state}, {"dm", state}}));
+  } else {
+    pieces.push_back(piece(Role::Normal, {{"lead", "keyboard"}, {"lead", "keys"}, {"", "keys"}}));
+    pieces.push_back(dropped());
+  }
+  if (pad.layer == PadLayer::Modifier) {
+    pieces.push_back(piece(Role::Highlight, {{"", "layer 2"}, {"", "L2"}}));
+  } else {
+    pieces.push_back(dropped());
+  }
+  const PadState* p = shown_pad(pad);
+  const std::string_view battery = p != nullptr ? view::battery_word(p->power) : "";
+  if (battery.empty()) {
+    pieces.push_back(dropped());
+  } else {
+    const Role role = p->power == PadPower::Empty ? Role::Fault
+                      : p->power == PadPower::Low ? Role::Warn
+                                                  : Role::Normal;
+    pieces.push_back(
+        piece(role, {{"battery", std::string(battery)}, {"bat", std::string(battery)}}));
+  }
+}
+
+// The second line's pieces, by index (the shrink steps name them).
+enum Line2 : std::size_t {
+  kPadWarning,
+  kInput,
+  kPadLead,
+  kPadDeadman,
+  kPadLayer,
+  kPadBattery,
+  kFeedback,
+  kStop,
+  kClamp,
+  kDerate,
+  kBus,
+  kJitter,
+  kOverruns,
+  kRecording,
+};
+
+void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s,
+                const GamepadStatus& pad) {
   const view::Glyphs& g = view::glyphs(info.ascii);
   std::vector<Piece> pieces;
+  gamepad_pieces(pieces, info, s, pad);
+  // The input lease goes between the warning and the lead (its index is kInput).
+  std::vector<Piece> gamepad(pieces.begin() + 1, pieces.end());
+  pieces.resize(1);
 
   // The operator-input lease: held keys keep the robot moving only while they keep coming.
   if (s.state == MotionState::Running && s.lease_required) {
@@ -273,6 +358,8 @@ void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   } else {
     pieces.push_back(piece(Role::Dim, {{"input", "off"}, {"in", "off"}}));
   }
+
+  for (Piece& p : gamepad) pieces.push_back(std::move(p));
 
   const auto stale = static_cast<std::size_t>(std::count_if(
       s.feedback.begin(), s.feedback.end(), [](const ServoFeedback& f) { return f.stale; }));
@@ -350,31 +437,57 @@ void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   }
 
   // Safety lamps keep their words longest; the bus and timing details give way first.
-  static constexpr std::array<Shrink, 13> kShrinks{{{5, 1},
-                                                    {1, 1},
-                                                    {6, 1},
-                                                    {7, 1},
-                                                    {5, 2},
-                                                    {8, 1},
-                                                    {4, 1},
-                                                    {7, 2},
-                                                    {5, 3},
-                                                    {8, 2},
-                                                    {0, 1},
-                                                    {0, 2},
-                                                    {2, 1}}};
-  view::draw_pieces(area, 0, pieces, kShrinks, 2);
+  static constexpr std::array<Shrink, 12> kShrinks{{{kBus, 1},
+                                                    {kFeedback, 1},
+                                                    {kJitter, 1},
+                                                    {kOverruns, 1},
+                                                    {kBus, 2},
+                                                    {kRecording, 1},
+                                                    {kDerate, 1},
+                                                    {kOverruns, 2},
+                                                    {kRecording, 2},
+                                                    {kInput, 1},
+                                                    {kInput, 2},
+                                                    {kStop, 1}}};
+  bool pad_shown = false;
+  for (std::size_t k = kPadWarning; k < kFeedback; ++k) {
+    if (k != kInput && pieces[k].width() > 0) pad_shown = true;
+  }
+  if (!pad_shown) {
+    view::draw_pieces(area, 0, pieces, kShrinks, 2);
+    return;
+  }
+  // With a pad, what it says (who leads, the deadman, the layer, the battery, its warning) comes
+  // before the recording's name and the timing details: those go whole first, the bus last of
+  // them; then the gamepad's labels; a warning is cut last.
+  for (const std::size_t k : {kRecording, kJitter, kOverruns}) pieces[k].forms.push_back({"", ""});
+  if (s.bus.connected) pieces[kBus].forms.push_back({"", ""});
+  // Lamps that say nothing is wrong may go too, before a warning is cut.
+  if (s.clamp_count == 0) pieces[kClamp].forms.push_back({"", ""});
+  if (pieces[kDerate].role == Role::Dim) {
+    // Its short form is itself (the early step stays a no-op), then the drop.
+    pieces[kDerate].forms.push_back(pieces[kDerate].forms.front());
+    pieces[kDerate].forms.push_back({"", ""});
+  }
+  auto last = [&pieces](std::size_t k) { return Shrink{k, pieces[k].forms.size() - 1}; };
+  const std::array<Shrink, 23> pad_shrinks{
+      {{kBus, 1},       {kFeedback, 1},   {kJitter, 1},     {kOverruns, 1},   {kBus, 2},
+       {kRecording, 1}, {kDerate, 1},     last(kRecording), last(kJitter),    last(kOverruns),
+       last(kBus),      {kPadLead, 1},    {kPadBattery, 1}, {kPadDeadman, 1}, {kInput, 1},
+       {kInput, 2},     {kPadWarning, 1}, {kPadLayer, 1},   {kPadLead, 2},    {kStop, 1},
+       last(kDerate),   last(kClamp),     {kPadWarning, 2}}};
+  view::draw_pieces(area, 0, pieces, pad_shrinks, 2);
 }
 
 }  // namespace
 
 void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
-                     const LoopSnapshot& snapshot) {
+                     const LoopSnapshot& snapshot, const GamepadStatus& gamepad) {
   // One cell of margin each side, as in htop: the badge never touches the terminal's edge.
   view::Area line1(canvas, x + 1, y, w - 2, 1);
   view::Area line2(canvas, x + 1, y + 1, w - 2, 1);
   draw_line1(line1, info, snapshot);
-  draw_line2(line2, info, snapshot);
+  draw_line2(line2, info, snapshot, gamepad);
 }
 
 namespace view {

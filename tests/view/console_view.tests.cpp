@@ -522,11 +522,29 @@ TEST_CASE("no render has a line wider than the terminal", "[view]") {
   s.bus.crc_errors = 12345678;
   s.overruns = 42;
   const ServoHistory h = filled_history(s);
-  for (const Overlay overlay : {Overlay::None, Overlay::Help, Overlay::GaitPicker}) {
+  GamepadStatus pads;  // one pad leading with a warning: the status bar and the tester draw it
+  pads.enabled = true;
+  PadState pad;
+  pad.instance_id = 2;
+  pad.name = std::string(90, 'n');
+  pad.guid = std::string(32, '0');
+  pad.mapped = true;
+  pad.power = PadPower::Empty;
+  pads.pads = {pad, pad};
+  pads.pads[1].instance_id = 3;
+  pads.pads[1].mapped = false;
+  pads.pads[1].raw_buttons.assign(40, 1);
+  pads.pads[1].raw_axes.assign(12, -1.0);
+  pads.active_instance = 2;
+  pads.layer = PadLayer::Modifier;
+  pads.warning = std::string(120, 'w');
+  for (const Overlay overlay :
+       {Overlay::None, Overlay::Help, Overlay::GaitPicker, Overlay::InputTester}) {
     for (const auto& [w, ht] : std::vector<std::pair<int, int>>{
              {80, 24}, {81, 25}, {100, 32}, {120, 40}, {200, 50}, {300, 80}, {80, 60}, {250, 24}}) {
       UiState ui;
       ui.overlay = overlay;
+      if (overlay == Overlay::InputTester) ui.gamepad = pads;
       ui.param_cursor = 17;
       ui.table_scroll = 5;
       const TextCanvas c = render_console(rig.info, s, h, log_of(s), ui, w, ht);

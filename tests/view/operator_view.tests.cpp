@@ -504,10 +504,45 @@ TEST_CASE("with ASCII every screen and overlay draws ASCII only", "[view][ascii]
     log.add(log_event(e.t_s, e.tick, e.kind, e.text));
   }
   const ServoHistory history = filled_history(s);
-  for (const Overlay o :
-       {Overlay::None, Overlay::Help, Overlay::GaitPicker, Overlay::Log, Overlay::ServoDetail}) {
+  // A pad whose name is not ASCII, leading with its modifier held, and one SDL has no mapping
+  // for, so that the input tester and the status bar draw every part they have.
+  rig.info.gamepad.present = true;
+  rig.info.gamepad.deadman = PadInput{PadInput::Kind::Button, 10};
+  rig.info.gamepad.modifier = PadInput{PadInput::Kind::Button, 9};
+  PadAxisBinding steer;
+  steer.input = {PadInput::Kind::Axis, 2};
+  steer.expo = 0.3;
+  rig.info.gamepad.axes.push_back(steer);
+  PadButtonBinding stop;
+  stop.input = {PadInput::Kind::Button, 1};
+  stop.command.action = ActionId::MotionEstop;
+  stop.action_text = "motion.estop";
+  rig.info.gamepad.buttons.push_back(stop);
+  GamepadStatus pads;
+  pads.enabled = true;
+  PadState pad;
+  pad.instance_id = 0;
+  pad.name = "Manette sans fil — Éclair";
+  pad.guid = "030000005e040000130b000011050000";
+  pad.mapped = true;
+  pad.power = PadPower::Low;
+  pad.axes = {-0.6, 0.05, 0.7, -1.0, 0.4, 1.0};
+  pad.buttons[1] = pad.buttons[9] = pad.buttons[10] = pad.buttons[20] = true;
+  PadState raw;
+  raw.instance_id = 4;
+  raw.name = "Gamepad «rétro»";
+  raw.raw_axes = {0.3, -0.9};
+  raw.raw_buttons = {1, 0, 0};
+  pads.pads = {pad, raw};
+  pads.active_instance = 0;
+  pads.layer = PadLayer::Modifier;
+  pads.deadman_held = true;
+  pads.warning = "pad battery low · charge it";
+  for (const Overlay o : {Overlay::None, Overlay::Help, Overlay::GaitPicker, Overlay::Log,
+                          Overlay::ServoDetail, Overlay::InputTester}) {
     for (const auto& [w, h] : std::vector<std::pair<int, int>>{{80, 24}, {200, 50}}) {
       UiState ui;
+      ui.gamepad = pads;
       ui.overlay = o;
       ui.servo_cursor = 6;
       ui.notice = "gait running: press A again within 1 s to disarm";

@@ -8,6 +8,7 @@
 
 #include "snake/control/control_loop.hpp"
 #include "snake/gait/gait_spec.hpp"
+#include "snake/input/gamepad.hpp"
 #include "snake/model/robot_model.hpp"
 #include "snake/view/log_book.hpp"
 #include "snake/view/text_canvas.hpp"
@@ -39,6 +40,9 @@ struct ConsoleInfo {
   std::vector<KeyHelp> keys;  ///< the keymap, in file order
   std::string footer;         ///< "? help  space STOP  a arm ..." from the keymap
   bool ascii = false;  ///< draw with ASCII only (TERM=vt100, NO_COLOR terminals that lack UTF-8)
+  /// The keymap's `[gamepad]` part (present = false without one): what each pad input does, for
+  /// the input tester.
+  GamepadMapping gamepad;
 };
 
 /// Short history per module for the sparklines, kept by the UI thread from snapshots.
@@ -95,6 +99,9 @@ struct UiState {
   /// Seconds since the control loop last finished a tick (the UI measures it): above
   /// kStalledAfterS the screen says the loop has stalled, whatever the last snapshot says.
   double loop_silent_s = 0.0;
+  /// The gamepads as the gamepad thread last published them (the UI copies the newest each
+  /// frame): the status bar names the input that leads, the input tester shows every pad.
+  GamepadStatus gamepad;
 };
 
 /// A control loop silent this long is shown as stalled (shared/reference/safety.md: 250 ms).
@@ -113,8 +120,10 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
 
 // The pieces, for tests and for layouts that place them differently. Each draws into the given
 // rectangle of `canvas` and nothing outside it.
+/// Two lines. With `gamepad`, the second also says which input leads (the keyboard or a pad),
+/// the pad's deadman and layer, its battery, and the gamepad warning first, prominently.
 void draw_status_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
-                     const LoopSnapshot& snapshot);  ///< two lines
+                     const LoopSnapshot& snapshot, const GamepadStatus& gamepad = GamepadStatus{});
 void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const UiState& ui);
 void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
@@ -135,6 +144,13 @@ void draw_help(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo
                const UiState& ui);
 void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                       const LoopSnapshot& snapshot, const UiState& ui);
+/// The input tester (Overlay::InputTester) for ui.gamepad: each connected pad's name, id, GUID,
+/// mapping and power; its axes as bars with the deadzone drawn, its buttons lit while pressed, and
+/// what each does in the layer in effect (from info.gamepad), the deadman and the modifier marked
+/// with their state. Fits 80 x 24 by listing unbound buttons compactly and showing one pad (the
+/// one touched) in full when several do not fit; larger terminals show more side by side.
+void draw_input_tester(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                       const UiState& ui);
 
 // For the console's keys: how far each scrolling view can go at a terminal size, so a scroll
 // past the end is clamped where it is made (the views clamp too).
