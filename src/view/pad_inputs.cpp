@@ -29,7 +29,7 @@ const char* control_name(AxisControl c) {
     case AxisControl::Steer:
       return "steer";
     case AxisControl::Param:
-      return "param under cursor";
+      return "param";  // the one under the console's cursor
   }
   return "?";
 }

@@ -228,7 +228,7 @@ TEST_CASE("the input tester shows the meanings of the layer in effect", "[view][
   CHECK_THAT(row_of_text(c, " y "), Contains("gait.set lateral.amplitude_deg 35"));
   CHECK_THAT(row_of_text(c, " a "), Contains("motion.home"));
   CHECK_THAT(row_of_text(c, "motion.estop"), Contains(" b "));  // bound in both layers
-  CHECK_THAT(row_of_text(c, "righty"), Contains("param under cursor x1.0 expo 0.5 inverted"));
+  CHECK_THAT(row_of_text(c, "righty"), Contains("param x1.0 expo 0.5 inverted"));
   CHECK_THAT(row_of_text(c, "rightx"), !Contains("steer"));  // base layer only
   // And back in the base layer.
   r.ui.gamepad.layer = PadLayer::Base;
