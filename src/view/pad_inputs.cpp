@@ -1,9 +1,11 @@
-// A pad's inputs as the views list them: names, values, what each is bound to, power words.
+// A pad's inputs as the views list them: names, values, what each is bound to, power words,
+// and the status bar's pieces about the pads.
 
 #include "pad_inputs.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "view_text.hpp"
 
@@ -32,6 +34,25 @@ const char* control_name(AxisControl c) {
       return "param";  // the one under the console's cursor
   }
   return "?";
+}
+
+Piece piece(Role role, std::vector<Piece::Form> forms) {
+  Piece p;
+  p.forms = std::move(forms);
+  p.role = role;
+  return p;
+}
+
+Piece dropped() {
+  return piece(Role::Normal, {{"", ""}});
+}
+
+/// The pad that leads, or the first one connected (whose battery matters before it leads).
+const PadState* shown_pad(const GamepadStatus& pad) {
+  for (const PadState& p : pad.pads) {
+    if (p.instance_id == pad.active_instance) return &p;
+  }
+  return pad.active_instance < 0 && !pad.pads.empty() ? &pad.pads.front() : nullptr;
 }
 
 }  // namespace
@@ -177,6 +198,56 @@ Role power_role(PadPower power) {
   if (power == PadPower::Empty) return Role::Fault;
   if (power == PadPower::Low) return Role::Warn;
   return Role::Normal;
+}
+
+void gamepad_pieces(std::vector<Piece>& pieces, const ConsoleInfo& info, const LoopSnapshot& s,
+                    const GamepadStatus& pad) {
+  const Glyphs& g = glyphs(info.ascii);
+  if (!pad.warning.empty()) {
+    pieces.push_back(piece(Role::Warn, {{"", pad.warning},
+                                        {"", truncate(pad.warning, 40, g.ellipsis)},
+                                        {"", truncate(pad.warning, 24, g.ellipsis)}}));
+  } else {
+    pieces.push_back(dropped());
+  }
+  const PadState* active = nullptr;
+  for (const PadState& p : pad.pads) {
+    if (p.instance_id == pad.active_instance && pad.active_instance >= 0) active = &p;
+  }
+  // Nothing to say while no pad is there to lead: the keyboard always does then.
+  if (!pad.enabled || (pad.pads.empty() && active == nullptr)) {
+    for (int k = 0; k < 4; ++k) pieces.push_back(dropped());
+    return;
+  }
+  if (active != nullptr) {
+    const std::string name = pad_short_name(*active, pad.pads);
+    pieces.push_back(piece(Role::Highlight, {{"lead", truncate(name, 16, g.ellipsis)},
+                                             {"lead", truncate(name, 10, g.ellipsis)},
+                                             {"", truncate(name, 10, g.ellipsis)}}));
+    const bool moving = s.state == MotionState::Running || s.state == MotionState::Stopping;
+    const Role up = moving ? Role::Warn : Role::Normal;
+    const std::string state = pad.deadman_held ? "held" : "up";
+    pieces.push_back(piece(pad.deadman_held ? Role::Ok : up, {{"deadman", state}, {"dm", state}}));
+  } else {
+    pieces.push_back(piece(Role::Normal, {{"lead", "keyboard"}, {"lead", "keys"}, {"", "keys"}}));
+    pieces.push_back(dropped());
+  }
+  if (pad.layer == PadLayer::Modifier) {
+    pieces.push_back(piece(Role::Highlight, {{"", "layer 2"}, {"", "L2"}}));
+  } else {
+    pieces.push_back(dropped());
+  }
+  const PadState* p = shown_pad(pad);
+  const std::string_view battery = p != nullptr ? battery_word(p->power) : "";
+  if (battery.empty()) {
+    pieces.push_back(dropped());
+  } else {
+    const Role role = p->power == PadPower::Empty ? Role::Fault
+                      : p->power == PadPower::Low ? Role::Warn
+                                                  : Role::Normal;
+    pieces.push_back(
+        piece(role, {{"battery", std::string(battery)}, {"bat", std::string(battery)}}));
+  }
 }
 
 }  // namespace snake::view

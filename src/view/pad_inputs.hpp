@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "snake/input/gamepad.hpp"
+#include "snake/view/console_view.hpp"
 #include "snake/view/text_canvas.hpp"
+#include "view_text.hpp"
 
 namespace snake::view {
 
@@ -48,5 +50,12 @@ Role power_role(PadPower power);
 std::string pad_short_name(const PadState& pad, const std::vector<PadState>& pads);
 /// "empty", "low", "medium", "full" for a battery; "" where SDL does not say or the pad is wired.
 std::string_view battery_word(PadPower power);
+
+/// The status bar's pieces about the gamepads, appended to `pieces`: the warning first (it is
+/// why the operator looks), then which input leads, the deadman while a pad leads, the layer
+/// while the modifier is held, and the battery where SDL reports one. Always five pieces, those
+/// with nothing to say empty (none but the warning without a pad, or with gamepads off).
+void gamepad_pieces(std::vector<Piece>& pieces, const ConsoleInfo& info, const LoopSnapshot& s,
+                    const GamepadStatus& pad);
 
 }  // namespace snake::view

@@ -259,67 +259,6 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   view::draw_pieces(area, 0, pieces, kShrinks, 2);
 }
 
-/// The pad that leads, or the first one connected (whose battery matters before it leads).
-const PadState* shown_pad(const GamepadStatus& pad) {
-  for (const PadState& p : pad.pads) {
-    if (p.instance_id == pad.active_instance) return &p;
-  }
-  return pad.active_instance < 0 && !pad.pads.empty() ? &pad.pads.front() : nullptr;
-}
-
-/// The gamepad's pieces of the second line: the warning first (it is why the operator looks),
-/// then which input leads, the deadman while a pad leads, the layer while the modifier is held,
-/// and the battery where SDL reports one. Five pieces, dropped ones empty.
-void gamepad_pieces(std::vector<Piece>& pieces, const ConsoleInfo& info, const LoopSnapshot& s,
-                    const GamepadStatus& pad) {
-  const view::Glyphs& g = view::glyphs(info.ascii);
-  if (!pad.warning.empty()) {
-    pieces.push_back(piece(Role::Warn, {{"", pad.warning},
-                                        {"", view::truncate(pad.warning, 40, g.ellipsis)},
-                                        {"", view::truncate(pad.warning, 24, g.ellipsis)}}));
-  } else {
-    pieces.push_back(dropped());
-  }
-  const PadState* active = nullptr;
-  for (const PadState& p : pad.pads) {
-    if (p.instance_id == pad.active_instance && pad.active_instance >= 0) active = &p;
-  }
-  // Nothing to say while no pad is there to lead: the keyboard always does then.
-  if (!pad.enabled || (pad.pads.empty() && active == nullptr)) {
-    for (int k = 0; k < 4; ++k) pieces.push_back(dropped());
-    return;
-  }
-  if (active != nullptr) {
-    const std::string name = view::pad_short_name(*active, pad.pads);
-    pieces.push_back(piece(Role::Highlight, {{"lead", view::truncate(name, 16, g.ellipsis)},
-                                             {"lead", view::truncate(name, 10, g.ellipsis)},
-                                             {"", view::truncate(name, 10, g.ellipsis)}}));
-    const bool moving = s.state == MotionState::Running || s.state == MotionState::Stopping;
-    const Role up = moving ? Role::Warn : Role::Normal;
-    const std::string state = pad.deadman_held ? "held" : "up";
-    pieces.push_back(piece(pad.deadman_held ? Role::Ok : up, {{"deadman", state}, {"dm", state}}));
-  } else {
-    pieces.push_back(piece(Role::Normal, {{"lead", "keyboard"}, {"lead", "keys"}, {"", "keys"}}));
-    pieces.push_back(dropped());
-  }
-  if (pad.layer == PadLayer::Modifier) {
-    pieces.push_back(piece(Role::Highlight, {{"", "layer 2"}, {"", "L2"}}));
-  } else {
-    pieces.push_back(dropped());
-  }
-  const PadState* p = shown_pad(pad);
-  const std::string_view battery = p != nullptr ? view::battery_word(p->power) : "";
-  if (battery.empty()) {
-    pieces.push_back(dropped());
-  } else {
-    const Role role = p->power == PadPower::Empty ? Role::Fault
-                      : p->power == PadPower::Low ? Role::Warn
-                                                  : Role::Normal;
-    pieces.push_back(
-        piece(role, {{"battery", std::string(battery)}, {"bat", std::string(battery)}}));
-  }
-}
-
 // The second line's pieces, by index (the shrink steps name them).
 enum Line2 : std::size_t {
   kPadWarning,
@@ -342,7 +281,7 @@ void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
                 const GamepadStatus& pad) {
   const view::Glyphs& g = view::glyphs(info.ascii);
   std::vector<Piece> pieces;
-  gamepad_pieces(pieces, info, s, pad);
+  view::gamepad_pieces(pieces, info, s, pad);
   // The input lease goes between the warning and the lead (its index is kInput).
   std::vector<Piece> gamepad(pieces.begin() + 1, pieces.end());
   pieces.resize(1);
