@@ -144,6 +144,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_flag("--fix-return-delay", o.fix_return_delay,
                "set the servos' Return Delay Time to 0 when it is not (torque off)");
   cli.add_flag("--list-ports", o.list_ports, "list the serial ports and exit");
+  cli.add_flag("--no-joystick", o.no_joystick, "keyboard only: do not start SDL's gamepad support");
+  cli.add_flag("--list-joysticks", o.list_joysticks,
+               "list the connected gamepads and joysticks (name, GUID, mapping, power) and exit");
+  cli.add_option("--controller-db", o.controller_db,
+                 "SDL game-controller mappings for pads SDL does not know (gamecontrollerdb.txt)")
+      ->check(CLI::ExistingFile);
   cli.add_option("--sim-drop", o.sim_drop, "dry run: probability that a servo reply is lost")
       ->check(finite_in(0.0, 1.0));
   cli.add_option("--sim-corrupt", o.sim_corrupt,

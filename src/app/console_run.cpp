@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "gamepad_link.hpp"
 #include "session.hpp"
 #include "snake/config/gait_writer.hpp"
 #include "snake/core/process_clock.hpp"
@@ -128,15 +129,28 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.
   for (const std::string& w : config.warnings) loop.note(EventKind::Warning, w);
+  // The gamepad: its own poll thread, stopped (by the link's destructor) before the loop goes.
+  std::unique_ptr<GamepadLink> pad;
+  if (config.joystick) {
+    std::vector<std::string> pad_warnings;
+    std::string error;
+    GamepadOptions options;
+    options.controller_db = config.controller_db;
+    pad = GamepadLink::start(loop, keymap.gamepad, options, pad_warnings, error);
+    for (const std::string& w : pad_warnings) loop.note(EventKind::Warning, w);
+    if (!pad) loop.note(EventKind::Warning, "no gamepad: " + error + " (keyboard only)");
+  }
   loop.start(process_seconds());
   loop.set_script(opening_commands(config.gait, config.orientation, config.script));
 
   ConsoleHooks hooks;
+  hooks.external = pad ? &pad->external() : nullptr;
   hooks.save_gait = [&loop](std::size_t gait, std::span<const double> values, bool overwrite) {
     return save_gait(loop, gait, values, overwrite);
   };
   const int status = run_console(loop, console_info(robot, loop, bus, keymap, config), keymap,
                                  keep_going, std::move(hooks));
+  pad.reset();  // no more gamepad commands: the loop is about to go
   bus.close();
   const std::uint64_t written = recorder->close();
   fmt::print(

@@ -22,6 +22,8 @@ struct ConsoleRunConfig {
   std::vector<TimedCommand> script;
   std::vector<std::string> warnings;  ///< start-up findings for the log
   std::string port;                   ///< --port, empty for the dry run (the header names it)
+  bool joystick = true;               ///< false: --no-joystick (SDL is not started)
+  std::string controller_db;          ///< --controller-db: SDL game-controller mappings
 };
 
 /// The interactive console: the start-up self-test, then the control loop on its thread and the

@@ -25,6 +25,7 @@
 #include "snake/control/actions.hpp"
 #include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
+#include "snake/gamepad/gamepad_service.hpp"
 #include "snake/serial/latency_timer.hpp"
 #include "snake/serial/open_transport.hpp"
 #include "snake/serial/port_list.hpp"
@@ -166,6 +167,18 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     for (const std::string& line : format_port_list(list_ports())) fmt::print("{}\n", line);
     return 0;
   }
+  if (o.list_joysticks) {
+    GamepadOptions pad_options;
+    pad_options.controller_db = o.controller_db.value_or("");
+    GamepadOpenResult pads = GamepadService::open(pad_options);
+    for (const Diagnostic& d : pads.diagnostics) fmt::print(stderr, "{}\n", format_diagnostic(d));
+    if (!pads.service) {
+      fmt::print(stderr, "snake-console: error: {}\n", pads.error);
+      return 1;
+    }
+    fmt::print("{}", pads.service->list_joysticks());
+    return pads.diagnostics.empty() ? 0 : 2;
+  }
 
   Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
   const Loaded<GaitLibrary> gaits = load_gait_dir(app::locate(o.gaits));
@@ -256,6 +269,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   console.script = script;
   console.warnings = notes;
   console.port = o.port.value_or("");
+  console.joystick = !o.no_joystick;
+  console.controller_db = o.controller_db.value_or("");
   console.metadata = app::run_metadata(argv, *robot.value, o.gait);
   return app::run_interactive(*robot.value, std::move(library), *bus, *keymap.value, console,
                               g_keep_going);

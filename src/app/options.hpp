@@ -39,6 +39,10 @@ struct Options {
   bool fix_return_delay = false;
   bool list_ports = false;
 
+  bool no_joystick = false;  ///< keyboard only: SDL is not started
+  bool list_joysticks = false;
+  std::optional<std::string> controller_db;  ///< SDL game-controller mappings file
+
   // Faults of the dry run's simulated servos, to rehearse what goes wrong.
   double sim_drop = 0.0;
   double sim_corrupt = 0.0;

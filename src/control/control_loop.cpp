@@ -285,6 +285,7 @@ void ControlLoop::publish(double now_s, double late_s) {
                       commands_.refused());
   telemetry_.snapshot().copy_into(snapshots_.back());
   snapshots_.publish();
+  published_state_.store(core_.state(), std::memory_order_release);
   if (recorder_ != nullptr) {
     const MotionState recorded_before = record_.state;
     telemetry_.fill_record(record_, late_s);

@@ -120,6 +120,9 @@ GamepadOpenResult GamepadService::open(const GamepadOptions& options) {
   // Override: an environment variable must not give SDL the console's SIGINT/SIGTERM.
   SDL_SetHintWithPriority(SDL_HINT_NO_SIGNAL_HANDLERS, "1", SDL_HINT_OVERRIDE);
   SDL_SetHintWithPriority(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1", SDL_HINT_OVERRIDE);
+  // The terminal belongs to the console's screen: SDL's own log lines (stderr by default) would
+  // scribble over it. Errors reach us through return values and SDL_GetError() instead.
+  SDL_LogSetOutputFunction([](void*, int, SDL_LogPriority, const char*) {}, nullptr);
   // SDL_INIT_JOYSTICK brings the events subsystem with it (SDL_InitSubSystem adds it); no video.
   if (SDL_Init(SDL_INIT_JOYSTICK | SDL_INIT_GAMECONTROLLER) != 0) {
     result.error = std::string("SDL could not start its joystick subsystem: ") + SDL_GetError();

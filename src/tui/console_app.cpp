@@ -384,6 +384,8 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
     ServoHistory history(info.robot != nullptr ? info.robot->module_count() : 0);
     LogBook log;  // every event of the run, from the loop's event queue
     KeyOutput out{[&loop](const Command& c) { loop.submit(c); }, [&loop] { loop.request_estop(); }};
+    ExternalInput* const external = hooks.external;  // the gamepad's hand-over, if any
+    std::vector<Command> external_commands;
     KeyHandler keys(std::move(out), info, keymap, ui, log, std::move(hooks));
     KeyReader reader(screen);
     auto snapshots = &loop.snapshots();
@@ -411,6 +413,15 @@ int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
         (void)resized;
       }
       if (keys.tick(snapshots->front(), process_seconds())) dirty = true;
+      if (external != nullptr) {
+        external_commands.clear();
+        if (external->take(external_commands, ui.gamepad)) {
+          for (const Command& c : external_commands) {
+            keys.external(c, snapshots->front(), process_seconds());
+          }
+          dirty = true;
+        }
+      }
       if (std::chrono::steady_clock::now() < next_frame && !dirty) continue;
       // A loop that stops ticking publishes nothing: the UI notices by itself.
       const bool stalled = loop_silent_s(loop) > kStalledAfterS;

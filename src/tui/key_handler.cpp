@@ -503,6 +503,31 @@ void KeyHandler::clear_question() {
   }
 }
 
+void KeyHandler::external(const Command& command, const LoopSnapshot& s, double now_s) {
+  Command c = command;
+  if (c.action == ActionId::MotionEstop) {
+    out_.estop();
+    return;
+  }
+  if (c.action == ActionId::GaitSave) {
+    save_gait(keymap_.chord_for(ActionId::GaitSave), s, now_s);
+    return;
+  }
+  if (is_ui_action(c.action)) {
+    ui_action(c.action, s, now_s);
+    return;
+  }
+  const ActionArgs args = action_info(c.action).args;
+  if (args == ActionArgs::ServoId && c.servo_id < 0) {
+    c.servo_id = selected_servo_id();
+    if (c.servo_id < 0) {
+      notice("no servo selected", now_s, kNoticeS);
+      return;
+    }
+  }
+  submit(c);
+}
+
 int KeyHandler::selected_servo_id() const {
   if (info_.robot == nullptr || ui_.servo_cursor >= info_.robot->module_count()) return -1;
   return info_.robot->modules[ui_.servo_cursor].servo_id;

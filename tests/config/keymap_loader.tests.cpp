@@ -348,6 +348,7 @@ TEST_CASE("The default keymap binds what the help and footer promise", "[config]
       {"l", "servo.led"},
       {"P", "servo.ping"},
       {"L", "ui.log"},
+      {"J", "ui.input_tester"},
       {"S", "gait.save"},
   };
   CHECK(table_of(shipped("default")) == expected);

@@ -114,6 +114,10 @@ class ControlLoop {
   /// Latches the stop now (the quit path), before the tick that sends it.
   void latch_estop(double now_s, const char* why) { core_.latch_estop(now_s, why); }
 
+  /// The state as of the newest published tick: any thread (the gamepad's poll thread reads it
+  /// to know whether the motion it holds still runs).
+  MotionState published_state() const { return published_state_.load(std::memory_order_acquire); }
+
   /// The newest snapshot, for the UI thread.
   LatestValue<LoopSnapshot>& snapshots() { return snapshots_; }
 
@@ -171,6 +175,7 @@ class ControlLoop {
   bool started_ = false;
   std::uint64_t overruns_ = 0;
   std::atomic<double> heartbeat_s_{0.0};
+  std::atomic<MotionState> published_state_{MotionState::Disarmed};
 
   LatestValue<LoopSnapshot> snapshots_;
   TickRecord record_;

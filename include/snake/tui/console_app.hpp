@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +23,27 @@ struct GaitSaveResult {
   std::vector<std::string> changes;  ///< "lateral.amplitude_deg 30 -> 35"
 };
 
+/// Commands and status from an input device with a thread of its own (the gamepad), handed to
+/// the console: the ui.* actions and servo actions without an id (they need the console's state:
+/// cursors, overlays, the selected servo) and the device's status for the screen. One producer
+/// thread; the UI thread takes. The mutex is held only to copy.
+class ExternalInput {
+ public:
+  /// Producer thread: a command for the console to carry out as if its key was pressed.
+  void post(const Command& command);
+  /// Producer thread: the device's newest status (pads, which leads, warnings).
+  void set_status(const GamepadStatus& status);
+  /// UI thread: appends the posted commands to `commands`, and copies the status into `status`
+  /// when a newer one was set. True when anything was taken.
+  bool take(std::vector<Command>& commands, GamepadStatus& status);
+
+ private:
+  std::mutex mutex_;
+  std::vector<Command> pending_;
+  GamepadStatus status_;
+  bool status_fresh_ = false;
+};
+
 /// What the console asks of the program around it, for work that is not the screen's: the app
 /// wires these to the config module (the console links no file-format library).
 struct ConsoleHooks {
@@ -29,6 +51,8 @@ struct ConsoleHooks {
   /// its param_paths order) as NAME-tuned.toml in its folder; Exists without `overwrite`.
   std::function<GaitSaveResult(std::size_t gait, std::span<const double> values, bool overwrite)>
       save_gait;
+  /// Another input device's commands and status (null: keyboard only).
+  ExternalInput* external = nullptr;
 };
 
 /// The interactive console: owns the terminal (curses) on the calling thread while the control

@@ -43,6 +43,10 @@ class KeyHandler {
              LogBook& log, ConsoleHooks hooks = {});
 
   void handle(const KeyEvent& key, const LoopSnapshot& snapshot, double now_s);
+  /// A command from another input device (the gamepad), carried out as its bound key would be:
+  /// the stop at once, ui.* on the screen, servo actions without an id on the selected servo.
+  /// The keyboard's two-press guards do not apply: the pad has its deadman.
+  void external(const Command& command, const LoopSnapshot& snapshot, double now_s);
   /// Once per frame: notices and questions run out, the detail view's reads keep coming.
   /// Returns true when the screen changed.
   bool tick(const LoopSnapshot& snapshot, double now_s);
