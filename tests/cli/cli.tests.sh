@@ -421,5 +421,19 @@ check "the emulator logged the torque of 16 servos" test "$(printf '%s\n' "$hist
 check "no servo lost its torque between the two runs ($(printf '%s' "$histories" | tr '\n' ' '))" \
   test "$(printf '%s\n' "$histories" | awk '$2 != "01"' | wc -l)" -eq 0
 
+# The gamepad's command line: SDL starts without a pad (CI has none) and says so; a controller
+# database with a bad line is located (path:line) and is a usage error; a missing one is refused.
+run --list-joysticks
+check "--list-joysticks without a pad exits 0" test "$status" -eq 0
+check "--list-joysticks says there is none" contains "$out" "no joysticks or game controllers found"
+printf '# a comment\nnot,a,mapping\n' >"$work/pads.txt"
+run --list-joysticks --controller-db "$work/pads.txt"
+check "a bad controller database exits 2" test "$status" -eq 2
+check "a bad controller database is located" contains "$err" "$work/pads.txt:2: error:"
+run --controller-db "$work/no-such-file.txt" --list-joysticks
+check "a missing controller database is a usage error" test "$status" -eq 2
+run --no-joystick --headless --fast --duration 0.1
+check "--no-joystick is accepted" test "$status" -eq 0
+
 echo "cli: $passed passed, $failed failed"
 test "$failed" -eq 0
