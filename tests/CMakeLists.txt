@@ -37,7 +37,7 @@ snake_add_tests(serial LIBS snake_serial)
 # app: the headless run's ending on simulated servos; the app is an executable, so the sources
 # under test are compiled in.
 snake_add_tests(app LIBS snake_config snake_control snake_sim snake_bus snake_gait snake_model
-                snake_core snake_tui snake_gamepad fmt::fmt)
+                snake_core snake_tui snake_gamepad SDL2::SDL2 fmt::fmt)
 target_sources(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app/headless_run.cpp
                                  ${SNAKE_SOURCE_DIR}/src/app/session.cpp
                                  ${SNAKE_SOURCE_DIR}/src/app/gamepad_link.cpp)

@@ -17,14 +17,13 @@
 
 #include "../temp_dir.hpp"
 #include "snake/gamepad/gamepad_service.hpp"
+#include "virtual_pad.hpp"
 
 using namespace snake;
+using namespace snake::test;
 using Catch::Matchers::WithinAbs;
 
 namespace {
-
-constexpr Uint16 kXboxVendor = 0x045e;  // Microsoft
-constexpr Uint16 kXbox360Product = 0x028e;
 
 /// What a virtual pad's feedback callbacks received.
 struct FeedbackLog {
@@ -50,75 +49,6 @@ int SDLCALL record_led(void* userdata, Uint8 r, Uint8 g, Uint8 b) {
   log->led = {r, g, b};
   return 0;
 }
-
-SDL_VirtualJoystickDesc xbox_desc(const char* name) {
-  SDL_VirtualJoystickDesc d;
-  SDL_zero(d);
-  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-  d.naxes = 6;
-  d.nbuttons = 15;  // a..dpright, in SDL's order: SDL maps virtual button i to button i
-  d.vendor_id = kXboxVendor;
-  d.product_id = kXbox360Product;
-  d.name = name;
-  return d;
-}
-
-SDL_VirtualJoystickDesc generic_desc(const char* name) {
-  SDL_VirtualJoystickDesc d;
-  SDL_zero(d);
-  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  d.type = SDL_JOYSTICK_TYPE_UNKNOWN;
-  d.naxes = 3;
-  d.nbuttons = 5;
-  d.vendor_id = 0;  // nothing SDL could know a layout for
-  d.name = name;
-  return d;
-}
-
-/// A virtual joystick attached for the test's lifetime, driven through its own handle.
-class VirtualPad {
- public:
-  explicit VirtualPad(const SDL_VirtualJoystickDesc& desc) {
-    const int index = SDL_JoystickAttachVirtualEx(&desc);
-    REQUIRE(index >= 0);
-    joystick_ = SDL_JoystickOpen(index);
-    REQUIRE(joystick_ != nullptr);
-    id = SDL_JoystickInstanceID(joystick_);
-  }
-  ~VirtualPad() { detach(); }
-  VirtualPad(const VirtualPad&) = delete;
-  VirtualPad& operator=(const VirtualPad&) = delete;
-
-  void button(int index, bool down) {
-    REQUIRE(SDL_JoystickSetVirtualButton(joystick_, index, down ? 1 : 0) == 0);
-  }
-  void axis(int index, Sint16 value) {
-    REQUIRE(SDL_JoystickSetVirtualAxis(joystick_, index, value) == 0);
-  }
-  std::string guid() const {
-    char text[33] = {};
-    SDL_JoystickGetGUIDString(SDL_JoystickGetGUID(joystick_), text, sizeof text);
-    return text;
-  }
-  /// Unplugs it: by its current device index, which moves as other devices come and go.
-  void detach() {
-    if (joystick_ == nullptr) return;
-    SDL_JoystickClose(joystick_);
-    joystick_ = nullptr;
-    for (int i = 0; i < SDL_NumJoysticks(); ++i) {
-      if (SDL_JoystickGetDeviceInstanceID(i) == id) {
-        SDL_JoystickDetachVirtual(i);
-        return;
-      }
-    }
-  }
-
-  SDL_JoystickID id = -1;
-
- private:
-  SDL_Joystick* joystick_ = nullptr;
-};
 
 std::unique_ptr<GamepadService> open_service(GamepadOptions options = {}) {
   GamepadOpenResult r = GamepadService::open(options);
