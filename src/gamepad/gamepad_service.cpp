@@ -70,23 +70,6 @@ double normalise_trigger(int value) {
   return std::clamp(value / 32767.0, 0.0, 1.0);
 }
 
-std::string_view pad_power_name(PadPower power) {
-  switch (power) {
-    case PadPower::Empty:
-      return "empty";
-    case PadPower::Low:
-      return "low";
-    case PadPower::Medium:
-      return "medium";
-    case PadPower::Full:
-      return "full";
-    case PadPower::Wired:
-      return "wired";
-    default:
-      return "unknown";
-  }
-}
-
 struct GamepadService::Pad {
   SDL_GameController* controller = nullptr;  ///< null: a joystick SDL has no mapping for
   SDL_Joystick* joystick = nullptr;          ///< the controller's own when there is one

@@ -58,4 +58,21 @@ std::string_view pad_axis_name(PadAxis axis) {
   return i < kAxisNames.size() ? kAxisNames[i] : std::string_view("?");
 }
 
+std::string_view pad_power_name(PadPower power) {
+  switch (power) {
+    case PadPower::Empty:
+      return "empty";
+    case PadPower::Low:
+      return "low";
+    case PadPower::Medium:
+      return "medium";
+    case PadPower::Full:
+      return "full";
+    case PadPower::Wired:
+      return "wired";
+    default:
+      return "unknown";
+  }
+}
+
 }  // namespace snake

@@ -74,21 +74,9 @@ std::string pad_short_name(const PadState& pad, const std::vector<PadState>& pad
 }
 
 std::string_view battery_word(PadPower power) {
-  switch (power) {
-    case PadPower::Empty:
-      return "empty";
-    case PadPower::Low:
-      return "low";
-    case PadPower::Medium:
-      return "medium";
-    case PadPower::Full:
-      return "full";
-    case PadPower::Unknown:
-    case PadPower::Wired:
-    case PadPower::Max:
-      break;
-  }
-  return {};
+  // Only a level is worth a word on the status bar: wired or unknown say nothing.
+  if (power == PadPower::Unknown || power == PadPower::Wired || power == PadPower::Max) return {};
+  return pad_power_name(power);
 }
 
 std::vector<Input> axes_of(const PadState& p) {

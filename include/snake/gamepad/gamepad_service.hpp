@@ -152,7 +152,5 @@ class GamepadService {
 double normalise_stick(int value);
 /// SDL's game-controller trigger value 0..32767 as 0..1 (below 0 is 0).
 double normalise_trigger(int value);
-/// "empty", "low", "medium", "full", "wired", "unknown".
-std::string_view pad_power_name(PadPower power);
 
 }  // namespace snake

@@ -126,6 +126,8 @@ std::optional<PadButton> pad_button_named(std::string_view name);
 std::optional<PadAxis> pad_axis_named(std::string_view name);
 std::string_view pad_button_name(PadButton button);
 std::string_view pad_axis_name(PadAxis axis);
+/// "empty", "low", "medium", "full", "wired", "unknown".
+std::string_view pad_power_name(PadPower power);
 
 /// What the console shows of the gamepads: published by the gamepad thread, read by the UI.
 struct GamepadStatus {
