@@ -90,3 +90,18 @@ TEST_CASE("A virtual SDL pad arms, drives with its deadman, and stops when let g
   pad.detach();
   CHECK(rig.run_until([&] { return rig.loop.state() != MotionState::Running; }, 1000ms));
 }
+
+TEST_CASE("The pad's stop button stops the loop and the pad rumbles", "[app][gamepad][realtime]") {
+  SdlRig rig;
+  test::FeedbackLog feedback;
+  SDL_VirtualJoystickDesc desc = test::xbox_desc("Virtual rumble pad");
+  desc.userdata = &feedback;
+  desc.Rumble = test::record_rumble;
+  test::VirtualPad pad(desc);
+  const int kB = pad.joystick_button_for(SDL_CONTROLLER_BUTTON_B);
+  REQUIRE(kB >= 0);
+  rig.run_for(100ms);  // seen with nothing pressed
+  pad.button(kB, true);
+  REQUIRE(rig.run_until([&] { return rig.loop.state() == MotionState::EStop; }));
+  CHECK(rig.run_until([&] { return feedback.rumbles.load() > 0; }, 1000ms));
+}

@@ -25,31 +25,6 @@ using Catch::Matchers::WithinAbs;
 
 namespace {
 
-/// What a virtual pad's feedback callbacks received.
-struct FeedbackLog {
-  int rumbles = 0;
-  Uint16 low = 0, high = 0;
-  int leds = 0;
-  std::array<Uint8, 3> led{};
-};
-
-int SDLCALL record_rumble(void* userdata, Uint16 low, Uint16 high) {
-  auto* log = static_cast<FeedbackLog*>(userdata);
-  if (low != 0 || high != 0) {  // SDL stops a rumble with 0, 0 when it runs out
-    ++log->rumbles;
-    log->low = low;
-    log->high = high;
-  }
-  return 0;
-}
-
-int SDLCALL record_led(void* userdata, Uint8 r, Uint8 g, Uint8 b) {
-  auto* log = static_cast<FeedbackLog*>(userdata);
-  ++log->leds;
-  log->led = {r, g, b};
-  return 0;
-}
-
 std::unique_ptr<GamepadService> open_service(GamepadOptions options = {}) {
   GamepadOpenResult r = GamepadService::open(options);
   INFO(r.error);

@@ -4,10 +4,37 @@
 
 #include <SDL.h>
 
+#include <array>
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <string>
 
 namespace snake::test {
+
+/// What a virtual pad's feedback callbacks received.
+struct FeedbackLog {
+  std::atomic<int> rumbles{0};  ///< SDL's poll thread calls back while a test reads
+  Uint16 low = 0, high = 0;
+  std::atomic<int> leds{0};
+  std::array<Uint8, 3> led{};
+};
+
+inline int SDLCALL record_rumble(void* userdata, Uint16 low, Uint16 high) {
+  auto* log = static_cast<FeedbackLog*>(userdata);
+  if (low != 0 || high != 0) {  // SDL stops a rumble with 0, 0 when it runs out
+    ++log->rumbles;
+    log->low = low;
+    log->high = high;
+  }
+  return 0;
+}
+
+inline int SDLCALL record_led(void* userdata, Uint8 r, Uint8 g, Uint8 b) {
+  auto* log = static_cast<FeedbackLog*>(userdata);
+  ++log->leds;
+  log->led = {r, g, b};
+  return 0;
+}
 
 inline constexpr Uint16 kXboxVendor = 0x045e;  // Microsoft
 inline constexpr Uint16 kXbox360Product = 0x028e;
