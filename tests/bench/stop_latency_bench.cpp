@@ -33,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -112,6 +113,10 @@ class ConsoleOnPty {
     std::vector<char*> argv;
     for (std::string& w : words) argv.push_back(w.data());
     argv.push_back(nullptr);
+    // Flight records (on a fault) go into the trial's folder: a benchmark writes nowhere else,
+    // and runs where HOME is unset (CI) still have a state folder. Set before the fork: the
+    // child only calls what is safe between fork and exec.
+    ::setenv("XDG_STATE_HOME", (dir + "/state").c_str(), 1);
     pid_ = ::fork();
     if (pid_ == 0) {
       // A session of its own with the slave as its controlling terminal, as a terminal
@@ -255,7 +260,13 @@ Result measure(int rate_hz, int baud, int trials, std::mt19937_64& rng) {
                                              return false;
                                            },
                                            20s);
-    if (!armed) r.error = "the console never armed or wrote no goals";
+    if (!armed) {
+      r.error = console.running() ? "the console never armed or wrote no goals"
+                                  : "the console exited at start";
+      std::ifstream err(dir + "/console.stderr");
+      std::string line;
+      while (std::getline(err, line)) r.error += "\n    console: " + line;
+    }
     std::uniform_real_distribution<double> delay_s(0.3, 0.8);
     std::int64_t running_ns = 0;
     std::size_t running_frames = 0;
