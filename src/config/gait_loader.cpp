@@ -274,7 +274,8 @@ std::vector<std::string> GaitLibrary::names() const {
   return out;
 }
 
-Loaded<GaitLibrary> load_gait_dir(const std::string& dir) {
+Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count) {
+  (void)module_count;  // sequences: next
   namespace fs = std::filesystem;
   Loaded<GaitLibrary> out;
   std::error_code ec;

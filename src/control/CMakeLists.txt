@@ -12,6 +12,7 @@ add_library(snake_control
   limiter.cpp
   loop_runner.cpp
   operator_commands.cpp
+  sequence_commands.cpp
   recorder.cpp
   recording_metadata.cpp
   servo_actions.cpp

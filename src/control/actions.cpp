@@ -58,6 +58,14 @@ constexpr std::array kActions = {
                "go straight again (the lateral offset back to the gait file's value)"},
     ActionInfo{ActionId::BodySwapAxes, "body.swap_axes", None, "body.swap_axes",
                "the robot has rolled onto its side: swap vertical and lateral modules"},
+    ActionInfo{ActionId::SequenceNext, "sequence.next", None, "sequence.next",
+               "a sequence waiting at a gate goes on (or an operator-ended gait phase ends)"},
+    ActionInfo{ActionId::SequenceBack, "sequence.back", None, "sequence.back",
+               "a sequence returns to its previous keyframe along the same path, and waits"},
+    ActionInfo{ActionId::SequencePause, "sequence.pause", None, "sequence.pause",
+               "pause the running sequence where it is; again to resume"},
+    ActionInfo{ActionId::SequenceAbort, "sequence.abort", AbortTo, "sequence.abort [hold|home]",
+               "abandon the sequence: ramp to rest and hold (default), or move home"},
     ActionInfo{ActionId::ServoReboot, "servo.reboot", ServoId, "servo.reboot [ID]",
                "reboot one servo (clears its hardware error; re-arm afterwards)"},
     ActionInfo{ActionId::ServoPing, "servo.ping", ServoId, "servo.ping [ID]",
@@ -68,6 +76,10 @@ constexpr std::array kActions = {
                "switch one servo's torque on or off (only while nothing runs)"},
     ActionInfo{ActionId::ServoInspect, "servo.inspect", ServoId, "servo.inspect [ID]",
                "read one servo's control table (limits, modes, state) for the detail view"},
+    ActionInfo{ActionId::ServoJogUp, "servo.jog_up", ServoId, "servo.jog_up [ID]",
+               "turn one joint up by the jog step (shape a pose to teach; armed, holding)"},
+    ActionInfo{ActionId::ServoJogDown, "servo.jog_down", ServoId, "servo.jog_down [ID]",
+               "turn one joint down by the jog step (shape a pose to teach; armed, holding)"},
     ActionInfo{ActionId::RecordMark, "record.mark", Text, "record.mark TEXT",
                "drop an annotation into the recording"},
     ActionInfo{ActionId::AppQuit, "app.quit", None, "app.quit",
@@ -147,6 +159,7 @@ std::size_t argument_count(ActionArgs args) {
     case Param:
     case ServoId:
     case Text:
+    case AbortTo:
       return 1;
     case ParamValue:
       return 2;
@@ -170,12 +183,28 @@ bool read_name(const ActionInfo& info, const std::string& s, std::string& error)
   return fits(info, "NAME", s, error);
 }
 
-/// Parameter paths are checked against the gait when the command runs; here only their shape.
+/// Parameter paths are checked against the gait when the command runs; here only their shape:
+/// dot-separated words ("lateral.amplitude_deg", "rear.lateral.phase_deg"), or one word for a
+/// sequence's own parameter ("stair_height_mm").
 bool read_param(const ActionInfo& info, const std::string& s, std::string& error) {
-  const auto dot = s.find('.');
-  if (dot == std::string::npos || dot == 0 || s.back() == '.') {
+  bool ok = !s.empty();
+  std::size_t word = 0;  // characters in the current word
+  for (const char c : s) {
+    const bool word_char = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                           (c >= '0' && c <= '9') || c == '_' || c == '-';
+    if (c == '.') {
+      ok = ok && word > 0;
+      word = 0;
+    } else if (word_char) {
+      ++word;
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok || word == 0) {
     error = quoted(info.name) + "AXIS.KEY must be a parameter path such as " +
-            "'lateral.amplitude_deg', not '" + s + "'";
+            "'lateral.amplitude_deg' (or a sequence's parameter such as 'stair_height_mm'), not '" +
+            s + "'";
     return false;
   }
   return fits(info, "AXIS.KEY", s, error);
@@ -249,7 +278,7 @@ std::optional<Command> make_command(std::string_view action, std::span<const std
   }
   const ActionInfo& info = action_info(*id);
   // A servo action's ID may be left out: a keymap binding acts on the servo under the cursor.
-  const bool id_left_out = info.args == ServoId && args.empty();
+  const bool id_left_out = (info.args == ServoId || info.args == AbortTo) && args.empty();
   if (args.size() != argument_count(info.args) && !id_left_out) {
     error = quoted(info.name) + "takes " +
             (info.args == None ? std::string("no arguments") : std::string(arguments_of(info)));
@@ -288,6 +317,16 @@ std::optional<Command> make_command(std::string_view action, std::span<const std
       if (!fits(info, "TEXT", args[0], error)) return std::nullopt;
       command.set_text(args[0]);
       break;
+    case AbortTo:
+      if (id_left_out) {
+        command.set_text("hold");
+      } else if (args[0] == "hold" || args[0] == "home") {
+        command.set_text(args[0]);
+      } else {
+        error = quoted(info.name) + "takes hold or home, not '" + args[0] + "'";
+        return std::nullopt;
+      }
+      break;
   }
   return command;
 }
@@ -301,6 +340,7 @@ std::string describe_command(const Command& command) {
     case GaitName:
     case Param:
     case Text:
+    case AbortTo:
       if (!command.text_view().empty()) out.append(" ").append(command.text_view());
       break;
     case ParamValue: {

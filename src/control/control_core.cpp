@@ -29,6 +29,7 @@ ControlCore::ControlCore(const RobotModel& robot,
       torque_expected_(robot.module_count(), 0),
       silent_warned_(robot.module_count(), 0),
       present_(robot.module_count(), 0.0) {
+  jog_pose_.resize(robot.module_count());
   if (const ServoModelInfo* model = servo_model_named(robot.servo_model)) {
     shutdown_bits_ = model->factory.shutdown;
   }
@@ -409,6 +410,7 @@ const BusRequests& ControlCore::update(const TickInput& in) {
   }
 
   compute_goals(in);
+  stop_finished_sequence();
   requests_.write_goals = torque_on() && in.connected;
   ++tick_;
   return requests_;

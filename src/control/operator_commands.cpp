@@ -124,6 +124,13 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
       // The press that starts held motion gets the first lease, which covers the keyboard's
       // delay before auto-repeat; the repeats then renew the normal one.
       lease_until_s_ = in.now_s + std::max(config_.input_first_lease_s, config_.input_lease_s);
+      if (restart_on_start_ || selected_source().finished()) {
+        // A sequence abandoned or played to its end begins again: resuming it would hold still.
+        selected_source().restart();
+        restart_on_start_ = false;
+        if (state_ == MotionState::Stopping)
+          setpoints_.blend_from(limiter_.goal_deg(), transition_s());
+      }
       if (state_ == MotionState::Armed) {
         setpoints_.blend_from(limiter_.goal_deg(), transition_s());
       }
@@ -207,6 +214,18 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::ServoTorque:
     case ActionId::ServoInspect:
       handle_servo(c, in);
+      break;
+    case ActionId::ServoJogUp:
+    case ActionId::ServoJogDown:
+      handle_jog(c);
+      break;
+    case ActionId::SequenceNext:
+    case ActionId::SequenceBack:
+    case ActionId::SequencePause:
+      if (!sources_.empty()) handle_gate(c);
+      break;
+    case ActionId::SequenceAbort:
+      if (!sources_.empty()) handle_abort(c);
       break;
     case ActionId::RecordMark:
       events_.add(EventKind::Mark, "%s", c.text.data());

@@ -65,6 +65,7 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
     s.gait_time_s = src.time_s();
     s.gait_phase_deg = src.phase_deg();
     src.param_values(s.param_value, s.param_target);
+    s.sequence = src.sequence_status();
   }
   s.param_count = std::min(params, s.param_value.size());
   s.speed = core.speed();

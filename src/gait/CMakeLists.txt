@@ -1,4 +1,5 @@
 # gait: parametric gaits as pure math (no I/O, no clock).
 add_library(snake_gait gait_spec.cpp gait_params.cpp gait_sampler.cpp preflight.cpp
-                      wave_phase.cpp edit_rate.cpp)
+                      wave_phase.cpp edit_rate.cpp expression.cpp
+                      sequence_mode.cpp)
 target_link_libraries(snake_gait PUBLIC snake_model PRIVATE snake_warnings)

@@ -120,9 +120,14 @@ TEST_CASE("gait.set takes a parameter path and a number", "[control]") {
         "'gait.set' VALUE must be a number, not 'nan'");
   CHECK(bad("gait.set", {"lateral.amplitude_deg", "1e999"}) ==
         "'gait.set' VALUE must be a number, not '1e999'");
-  CHECK(bad("gait.set", {"amplitude_deg", "35"}) ==
-        "'gait.set' AXIS.KEY must be a parameter path such as 'lateral.amplitude_deg', not "
-        "'amplitude_deg'");
+  // One word is a sequence's own parameter; whether the source has it is checked when it runs.
+  CHECK(good("gait.set", {"stair_height_mm", "80"}).text_view() == "stair_height_mm");
+  CHECK(bad("gait.set", {"lateral..amplitude_deg", "35"}) ==
+        "'gait.set' AXIS.KEY must be a parameter path such as 'lateral.amplitude_deg' (or a "
+        "sequence's parameter such as 'stair_height_mm'), not 'lateral..amplitude_deg'");
+  CHECK(bad("gait.set", {"lateral amplitude", "35"}) ==
+        "'gait.set' AXIS.KEY must be a parameter path such as 'lateral.amplitude_deg' (or a "
+        "sequence's parameter such as 'stair_height_mm'), not 'lateral amplitude'");
 }
 
 TEST_CASE("gait.increase and gait.decrease take a parameter path only", "[control]") {
@@ -133,10 +138,23 @@ TEST_CASE("gait.increase and gait.decrease take a parameter path only", "[contro
   CHECK(bad("gait.increase") == "'gait.increase' takes AXIS.KEY");
   CHECK(bad("gait.decrease", {"lateral.amplitude_deg", "5"}) == "'gait.decrease' takes AXIS.KEY");
   CHECK(bad("gait.increase", {"lateral."}) ==
-        "'gait.increase' AXIS.KEY must be a parameter path such as 'lateral.amplitude_deg', not "
-        "'lateral.'");
+        "'gait.increase' AXIS.KEY must be a parameter path such as 'lateral.amplitude_deg' (or a "
+        "sequence's parameter such as 'stair_height_mm'), not 'lateral.'");
   CHECK(bad("gait.increase", {"lateral." + std::string(90, 'k')}) ==
         "'gait.increase' AXIS.KEY is too long (max 95 characters)");
+}
+
+TEST_CASE("The sequence gates take nothing; sequence.abort takes hold or home", "[control]") {
+  CHECK(good("sequence.next", {}).action == ActionId::SequenceNext);
+  CHECK(good("sequence.back", {}).action == ActionId::SequenceBack);
+  CHECK(good("sequence.pause", {}).action == ActionId::SequencePause);
+  CHECK(bad("sequence.next", {"1"}) == "'sequence.next' takes no arguments");
+  const Command abort = good("sequence.abort", {});
+  CHECK(abort.action == ActionId::SequenceAbort);
+  CHECK(abort.text_view() == "hold");
+  CHECK(good("sequence.abort", {"home"}).text_view() == "home");
+  CHECK(describe_command(good("sequence.abort", {"home"})) == "sequence.abort home");
+  CHECK(bad("sequence.abort", {"tail"}) == "'sequence.abort' takes hold or home, not 'tail'");
 }
 
 TEST_CASE("servo.reboot takes a servo id from 0 to 252, or none for the selected servo",
@@ -216,6 +234,9 @@ TEST_CASE("Every action's description reads back through make_command", "[contro
         break;
       case ActionArgs::Text:
         args = {"mark"};
+        break;
+      case ActionArgs::AbortTo:
+        args = {"home"};
         break;
     }
     const Command c = good(row.name, args);

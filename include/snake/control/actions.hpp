@@ -33,11 +33,17 @@ enum class ActionId : std::uint8_t {
   SteerRight,
   SteerCenter,
   BodySwapAxes,
+  SequenceNext,
+  SequenceBack,
+  SequencePause,
+  SequenceAbort,
   ServoReboot,
   ServoPing,
   ServoLed,
   ServoTorque,
   ServoInspect,
+  ServoJogUp,
+  ServoJogDown,
   RecordMark,
   AppQuit,
   // The console's own actions: the console handles them on its own thread (file I/O, what the
@@ -72,6 +78,7 @@ enum class ActionArgs : std::uint8_t {
   Param,       ///< gait.increase AXIS.KEY
   ServoId,     ///< servo.reboot [ID]: without ID (a keymap), the servo under the console's cursor
   Text,        ///< record.mark TEXT
+  AbortTo,     ///< sequence.abort [hold|home]: text "hold" (the default) or "home"
 };
 
 struct ActionInfo {

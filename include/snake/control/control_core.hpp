@@ -155,6 +155,12 @@ class ControlCore {
   void handle_steer(const Command& command);
   void handle_reboot(const Command& command);
   void handle_release(const Command& command, const TickInput& in);
+  // sequence_commands.cpp: the sequence gates, abort, and jogging one joint (teach-in).
+  void handle_gate(const Command& command);
+  void handle_abort(const Command& command);
+  void handle_jog(const Command& command);
+  /// A one-shot sequence that has played its last phase ramps to rest.
+  void stop_finished_sequence();
   // servo_actions.cpp: the one-servo actions.
   /// The module of a servo command's id, or nothing (with a warning: no id, unknown id).
   std::optional<std::size_t> servo_module(const Command& command);
@@ -208,7 +214,11 @@ class ControlCore {
   Orientation orientation_ = Orientation::Upright;
   double motion_scale_ = 0.0;  ///< 1 while running, ramping to 0 while stopping
   bool lease_required_ = false;
-  double lease_until_s_ = -1e9;  ///< held motion stops after this (the input lease)
+  /// The next motion.start begins the selected source from its start (after sequence.abort, or a
+  /// sequence that finished) instead of resuming it.
+  bool restart_on_start_ = false;
+  std::vector<double> jog_pose_;  ///< scratch for servo.jog_*: the held pose with one joint moved
+  double lease_until_s_ = -1e9;   ///< held motion stops after this (the input lease)
   double last_write_ok_s_ = 0.0;
   bool limp_ = false;             ///< torque cut while latched (limp stop policy, disarm, bus loss)
   bool latched_unarmed_ = false;  ///< the latch came while disarmed: clearing it never arms

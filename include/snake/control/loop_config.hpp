@@ -37,6 +37,8 @@ struct LoopConfig {
   /// The servos' own Bus Watchdog while armed: a console that dies or stalls this long stops
   /// them in firmware. 0 leaves it off.
   double bus_watchdog_s = 0.26;
+  /// How far servo.jog_up / servo.jog_down turn a joint, degrees (teach-in shapes a pose so).
+  double jog_step_deg = 2.0;
 };
 
 /// Bounds of the input leases, seconds.
@@ -53,6 +55,11 @@ inline std::string loop_config_problem(const LoopConfig& config) {
   };
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0)) {
     return "rate_hz must be a positive number, not " + std::to_string(config.rate_hz);
+  }
+  if (!(std::isfinite(config.jog_step_deg) && config.jog_step_deg > 0.0 &&
+        config.jog_step_deg <= 30.0)) {
+    return "jog_step_deg must be a number of degrees above 0 and at most 30, not " +
+           std::to_string(config.jog_step_deg);
   }
   std::string problem = lease_problem("input_lease_s", config.input_lease_s);
   if (problem.empty()) problem = lease_problem("input_first_lease_s", config.input_first_lease_s);

@@ -7,6 +7,7 @@
 
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/tick_record.hpp"
+#include "snake/gait/sequence_player.hpp"
 
 namespace snake {
 
@@ -26,6 +27,7 @@ struct LoopState {
   int direction = 1;
   bool on_side = false;
   bool blending = false;
+  SequenceStatus sequence;  ///< the selected source's, when it is a sequence (else inactive)
 
   std::vector<double> param_value;   ///< the selected source's parameters in effect
   std::vector<double> param_target;  ///< where each is ramping to

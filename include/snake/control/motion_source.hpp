@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/sequence_player.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake {
@@ -43,8 +44,8 @@ struct MotionParam {
   ParamRange range;
 };
 
-/// What produces the desired joint angles each tick: a differentiable gait today; keyframe
-/// sequences, replayed recordings and teach-in next. The loop blends between sources, derates,
+/// What produces the desired joint angles each tick: a differentiable gait, a keyframe sequence;
+/// replayed recordings and teach-in next. The loop blends between sources, derates,
 /// limits and supervises whatever this returns, and knows nothing else of its kind.
 ///
 /// Control thread only. step() and sample() run in the tick: allocation-free, no I/O.
@@ -84,6 +85,16 @@ class MotionSource {
   virtual double transition_s() const = 0;
   /// Upper bound of the joint speed its own motion asks for at clock speed 1 (deg/s).
   virtual double peak_joint_speed_deg_s() const = 0;
+
+  // Sequences (keyframes and phases, operator gates). A source without gates refuses them.
+  /// sequence.next / .back / .pause. In the tick: allocation-free.
+  virtual GateOutcome sequence_gate(SequenceGate) {
+    return {false, "the selected motion is not a sequence"};
+  }
+  /// Where a sequence is; inactive for other sources.
+  virtual SequenceStatus sequence_status() const { return {}; }
+  /// A one-shot sequence past its last phase: the loop ramps to rest and holds.
+  virtual bool finished() const { return false; }
 };
 
 }  // namespace snake
