@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <stdlib.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -10,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "../temp_dir.hpp"
 #include "headless_run.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
@@ -25,7 +28,15 @@ struct Shipped {
   std::vector<GaitSpec> gaits;
 };
 
+/// The state folder of these runs (a flight record, should one fault): a temporary one, so the
+/// tests never write into the home folder and run where HOME is unset.
+void use_temporary_state_folder() {
+  static const test::TempDir state("snake-app-state");
+  ::setenv("XDG_STATE_HOME", state.path.c_str(), 1);
+}
+
 Shipped shipped() {
+  use_temporary_state_folder();
   const std::string root = SNAKE_SOURCE_DIR;
   Loaded<RobotModel> robot = load_robot_file(root + "/robots/snake16.toml");
   Loaded<GaitLibrary> gaits = load_gait_dir(root + "/gaits");
