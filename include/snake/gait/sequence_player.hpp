@@ -96,13 +96,17 @@ class SequencePlayer {
   std::size_t param_count() const;
   double param_value(std::size_t index) const;
   double param_target(std::size_t index) const;
-  /// Sets parameter `index`'s target (finite, within range: the caller checked). Applied as
-  /// described above.
-  void set_param(std::size_t index, double value);
+  /// Sets parameter `index`'s target (within range: the caller checked). Applied as described
+  /// above. False, and the old target kept, when `value` is not finite, `index` is out of range,
+  /// or some keyframe angle would not be finite at that value (asin of 2...).
+  bool set_param(std::size_t index, double value);
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  // Samples with the real player and gates it the way an operator would.
+  friend std::vector<std::vector<double>> sample_sequence(const SequenceSpec&, const RobotModel&,
+                                                          double, double);
 };
 
 /// One move the plan had to slow down: the file asked for `asked_s`, the joints need `needed_s`.
