@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "sequence_fixtures.hpp"
@@ -239,4 +240,61 @@ TEST_CASE("sample_sequence plays the real player, gates passed and operator phas
   const std::vector<std::vector<double>> round = sample_sequence(loop, robot, 0.01);
   CHECK(static_cast<double>(round.size()) == Approx(151).margin(2));
   CHECK_THAT(round.back()[0], WithinAbs(0.0, 0.31));  // within one step of the start
+}
+
+TEST_CASE("The pre-flight reports gait phases whose gait fails its own check", "[sequence]") {
+  const RobotModel robot = test_robot(4);
+  SequencePhase unresolved = gait_phase("lost", slow_wave(), GaitPhaseEnd::Time, 1.0);
+  unresolved.gait.reset();  // a gait name the folder did not have
+  const SequenceSpec spec =
+      sequence({keyframe_phase("a", {key(all(0), 1)}),
+                gait_phase("fine", slow_wave(), GaitPhaseEnd::Time, 1.0),
+                gait_phase("wild", slow_wave(120.0), GaitPhaseEnd::Time, 1.0), unresolved});
+  const SequencePreflight report = preflight_sequence(spec, robot);
+  CHECK(report.gait_phases_failing == std::vector<std::size_t>{2, 3});
+  CHECK_FALSE(report.ok());
+  // The unresolved one holds a straight body for its time: still finite, still ends.
+  SequencePlayer player(robot, spec);
+  Driver drive(player);
+  drive.run(10.0, 0.01);
+  CHECK(player.finished());
+  for (double a : drive.pose) CHECK(a == 0.0);
+}
+
+TEST_CASE("Status: phase, keyframe, time left and progress by planned time", "[sequence]") {
+  const RobotModel robot = test_robot(4);
+  const SequenceSpec spec =
+      sequence({keyframe_phase("first", {key(all(0), 1), key(all(10), 1, 1.0), key(all(20), 2)},
+                               Interpolation::Linear),
+                keyframe_phase("a rather long phase name that is truncated", {key(all(0), 4)},
+                               Interpolation::Linear)});
+  SequencePlayer player(robot, spec);
+  CHECK(player.planned_s() == Approx(8.0));
+  Driver drive(player);
+  SequenceStatus s = player.status();
+  CHECK(s.active);
+  CHECK(s.phase_count == 2);
+  CHECK(s.keyframe_count == 3);
+  CHECK(s.phase_left_s == Approx(4.0));
+  CHECK(s.progress == 0.0);
+  drive.run(1.5);
+  s = player.status();
+  CHECK(s.mode == SequenceMode::Holding);
+  CHECK(s.keyframe == 1);
+  CHECK(s.phase_left_s == Approx(2.5));
+  CHECK(s.progress == Approx(1.5 / 8.0));
+  drive.run(3.5);
+  s = player.status();
+  CHECK(s.phase == 1);
+  CHECK(s.keyframe == 0);
+  CHECK(s.phase_left_s == Approx(3.0));
+  CHECK(s.progress == Approx(5.0 / 8.0));
+  CHECK(std::string(s.phase_name.data()) == "a rather long phase name that i");  // 31 + NUL
+  double last = s.progress;
+  for (int i = 0; i < 40; ++i) {
+    drive.step(0.1);
+    CHECK(player.status().progress >= last);
+    last = player.status().progress;
+  }
+  CHECK(last == 1.0);
 }

@@ -60,8 +60,11 @@ struct GateOutcome {
 ///
 /// The constructor and set_param() plan (allocate); step(), gate() and the accessors are
 /// allocation-free, for the control tick. A parameter change is applied (re-planned) at the next
-/// phase boundary, or at once while the sequence waits, is paused or is done; the re-plan then
-/// runs in the tick, so plan storage is sized at construction for every phase.
+/// phase boundary, or at once while the sequence waits, is paused, is done or has not moved yet
+/// (time 0); the re-plan then runs in the tick, so plan storage is sized at construction for
+/// every phase. Applied at once, it never moves the robot by itself: the next move starts from
+/// the pose it holds. Keyframe moves use at most 95 % of the robot's joint speed, so the loop's
+/// limiter never has to cut them.
 class SequencePlayer {
  public:
   SequencePlayer(const RobotModel& robot, SequenceSpec spec);
@@ -71,7 +74,8 @@ class SequencePlayer {
 
   const SequenceSpec& spec() const;
 
-  /// Back to the first keyframe (time 0, first phase), not paused; parameters as they are now.
+  /// Back to the first keyframe (time 0, first phase), not paused; parameters as they are now
+  /// (a change that waited for a phase boundary applies). step(0) then outputs that keyframe.
   void restart();
   /// Advances by `dt_s` of sequence time (>= 0: sequences are driven forward; a negative or
   /// non-finite step counts as 0) and writes one angle per module into `out_deg`, every one
@@ -79,6 +83,12 @@ class SequencePlayer {
   /// scaled).
   void step(double dt_s, Orientation orientation, double amplitude_factor,
             std::span<double> out_deg);
+  /// The operator's gates. Next: at a gate goes on (after a step back: forward again); in an
+  /// operator-ended gait phase ends it; refused otherwise, and while paused. Back: from a keyframe
+  /// or mid-move, back along the same path to the keyframe before (across into the phase before
+  /// when that is a keyframe phase), then waits there; refused in or into a gait phase, at the
+  /// first keyframe, while stepping back; allowed while paused (it un-pauses). Pause toggles;
+  /// refused once done. Allocation-free; `why` is static text.
   GateOutcome gate(SequenceGate gate);
   SequenceStatus status() const;
   /// True once a one-shot sequence has finished its last phase (mode Done).
