@@ -204,9 +204,12 @@ std::vector<std::vector<double>> sample_sequence(const SequenceSpec& spec, const
   SequencePlayer player(robot, spec);
   SequencePlayer::Impl& m = *player.impl_;
   std::vector<double> pose(robot.module_count());
-  // Bounded, whatever the file: at most ten thousand seconds' worth of samples or a million.
-  const double horizon_s =
-      m.plan.total_s() + operator_phase_s * static_cast<double>(spec.phases.size()) + 1.0;
+  operator_phase_s = non_negative(operator_phase_s);
+  // Bounded, whatever the file: twice the planned length (moves out of gait phases are planned
+  // from estimates), at most ten thousand seconds' worth of samples or a million.
+  const double horizon_s = 2.0 * (m.plan.total_s() + m.plan.loop_move_s() +
+                                  operator_phase_s * static_cast<double>(spec.phases.size())) +
+                           10.0;
   const std::size_t cap =
       std::min<std::size_t>(1000000, static_cast<std::size_t>(std::min(horizon_s, 1e4) / dt_s) + 2);
   player.step(0.0, Orientation::Upright, 1.0, pose);

@@ -217,6 +217,7 @@ bool SequencePlan::stretched(std::size_t p, std::size_t k) const {
 bool SequencePlan::loop_stretched() const {
   if (!spec_.loop || spec_.phases.empty()) return false;
   const SequencePhase& first = spec_.phases.front();
+  if (!first.is_gait() && first.keyframes.empty()) return false;
   const double asked = first.is_gait() ? (first.gait ? non_negative(first.gait->transition_s) : 0.0)
                                        : non_negative(first.keyframes.front().move_s);
   return loop_move_s_ > asked + 1e-9;
@@ -256,7 +257,9 @@ void SequencePlan::plan(std::span<const double> params) {
 
   loop_move_s_ = 0.0;
   peak_speed_ = 0.0;
-  if (spec_.loop && phases > 0) {
+  const bool loops = spec_.loop && phases > 0 &&
+                     (spec_.phases.front().is_gait() || !spec_.phases.front().keyframes.empty());
+  if (loops) {
     const SequencePhase& first = spec_.phases.front();
     const std::span<const double> from = end_pose(phases - 1);
     const std::span<const double> to = first.is_gait() ? gait_start_pose(0) : pose(0, 0);

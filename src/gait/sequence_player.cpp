@@ -38,8 +38,8 @@ void SequencePlayer::Impl::start() {
   u = gait_t = hold_left = time = 0.0;
   backing = at_start = paused = stale = move_stretched = false;
   passes = 0;
-  if (spec.phases.empty()) {
-    stage = Stage::Done;
+  if (spec.phases.empty() || (!plan.is_gait(0) && plan.keyframe_count(0) == 0)) {
+    stage = Stage::Done;  // nothing to play (the loader refuses such files)
     return;
   }
   if (plan.is_gait(0)) {
@@ -104,8 +104,8 @@ void SequencePlayer::Impl::enter_phase(std::size_t np) {
   p = np;
   k = 0;
   if (!plan.is_gait(np)) {
-    if (plan.keyframe_count(np) == 0) {  // nothing to play (the loader refuses such files)
-      end_phase();
+    if (plan.keyframe_count(np) == 0) {  // nothing to play (the loader refuses such files): stop
+      stage = Stage::Done;
       return;
     }
     load_move(np, 0, true, -1.0, true);

@@ -244,3 +244,20 @@ TEST_CASE("A one-shot sequence ends Done on its last pose; a looping one starts 
     CHECK(run.peak_speed(1.0) <= 0.95 * 240.0 * (1 + 1e-6));
   }
 }
+
+TEST_CASE("A keyframe phase without keyframes (the loader refuses them) ends the sequence",
+          "[sequence]") {
+  const RobotModel robot = test_robot(4);
+  for (const bool first : {true, false}) {
+    INFO((first ? "first phase empty" : "second phase empty"));
+    std::vector<SequencePhase> phases{keyframe_phase("a", {key(all(10), 1)})};
+    phases.insert(first ? phases.begin() : phases.end(), keyframe_phase("empty", {}));
+    SequencePlayer player(robot, sequence(phases, true));
+    Driver drive(player);
+    drive.run(3.0, 0.01);
+    CHECK(player.finished());
+    for (double a : drive.pose) CHECK(std::isfinite(a));
+    CHECK_FALSE(player.gate(SequenceGate::Back).done);
+    CHECK(player.status().keyframe_count == 0);
+  }
+}
