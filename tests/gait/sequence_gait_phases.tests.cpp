@@ -141,3 +141,26 @@ TEST_CASE("The move into a gait is stretched to the joint speed", "[sequence]") 
   CHECK(peak <= 0.95 * 120.0 * (1 + 1e-6));
   CHECK(peak >= 0.95 * 0.95 * 120.0);
 }
+
+TEST_CASE("A looping sequence that starts with a gait moves back into the gait's start",
+          "[sequence]") {
+  const RobotModel robot = test_robot(4);
+  const GaitSpec gait = slow_wave();
+  const SequenceSpec spec =
+      sequence({gait_phase("crawl", gait, GaitPhaseEnd::Time, 2.0),
+                keyframe_phase("pose", {key(all(30), 1)}, Interpolation::Linear)},
+               true);
+  SequencePlayer player(robot, spec);
+  Driver drive(player);
+  drive.run(3.0, 0.01);
+  check_pose(drive.pose, all(30), 1e-9);
+  drive.run(0.5, 0.01);  // half of the gait's 1 s transition back into its start
+  SequenceStatus s = player.status();
+  CHECK(s.phase == 0);
+  CHECK(s.gait_phase);
+  drive.run(0.5, 0.01);
+  check_pose(drive.pose, gait_pose(robot, gait, 0.0), 1e-6);
+  drive.run(1.0, 0.01);
+  check_pose(drive.pose, gait_pose(robot, gait, 1.0), 1e-6);
+  CHECK_FALSE(player.finished());
+}

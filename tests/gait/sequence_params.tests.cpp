@@ -115,3 +115,28 @@ TEST_CASE("A new parameter value re-plans the moves' stretching", "[sequence]") 
   CHECK(drive.peak_speed(2.0, 0.0002) <= 95.0 * (1 + 1e-6));
   CHECK_THAT(drive.pose[0], WithinAbs(80.0, 1e-9));
 }
+
+TEST_CASE("A parameter set while paused mid-move applies at once and the move rejoins smoothly",
+          "[sequence]") {
+  const RobotModel robot = test_robot(4);
+  SequencePlayer player(robot, stairs());
+  Driver drive(player);
+  drive.run(0.5);
+  REQUIRE(player.gate(SequenceGate::Pause).done);
+  const std::vector<double> frozen = drive.pose;
+  REQUIRE(player.set_param(0, 30.0));
+  CHECK(player.param_value(0) == 30.0);  // at once: paused
+  drive.run(1.0);
+  CHECK(drive.pose == frozen);  // a re-plan does not move a paused robot
+  REQUIRE(player.gate(SequenceGate::Pause).done);
+  std::vector<double> before = drive.pose;
+  for (int i = 0; i < 500; ++i) {
+    drive.step(0.001);
+    for (std::size_t j = 0; j < 4; ++j) CHECK(std::abs(drive.pose[j] - before[j]) < 0.001 * 228.0);
+    before = drive.pose;
+  }
+  CHECK_THAT(drive.pose[0], WithinAbs(30.0, 1e-6));  // on to the re-planned keyframe
+  CHECK_THAT(drive.pose[2], WithinAbs(90.0, 1e-6));
+  drive.run(1.1);
+  CHECK_THAT(drive.pose[0], WithinAbs(60.0, 1e-9));
+}
