@@ -44,27 +44,47 @@ double joint_peak(const Move& m, std::size_t j, double t) {
   return hermite_peak(d, m.v_from[j], m.v_to[j], t);
 }
 
-/// The shortest time >= asked for joint j. Beyond the zero-velocity Hermite's own need (1.5 d / v)
-/// the peak only falls as the move is stretched (with end velocities within the limit), so a
-/// bisection finds it and every longer time is fine too: the slowest joint's time suits all.
-double fit_joint(const Move& m, std::size_t j, double asked, double limit) {
+/// The largest acceleration of a Hermite move (deg/s^2): it is linear in time, so at an end.
+double hermite_peak_accel(double d, double va, double vb, double t) {
+  if (!(t > 0.0)) return d == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  const double a0 = (6.0 * d / t - 4.0 * va - 2.0 * vb) / t;
+  const double a1 = (-6.0 * d / t + 2.0 * va + 4.0 * vb) / t;
+  return std::max(std::abs(a0), std::abs(a1));
+}
+
+/// Whether joint j of `m` stays within both limits over `t` seconds. A linear move's
+/// acceleration is its corners' (a velocity step, the choice of who wrote it): only its speed
+/// counts.
+bool joint_fits(const Move& m, std::size_t j, double t, double limit, double accel_limit) {
+  if (joint_peak(m, j, t) > limit * (1.0 + 1e-12)) return false;
+  if (m.linear) return true;
+  return hermite_peak_accel(m.to[j] - m.from[j], m.v_from[j], m.v_to[j], t) <=
+         accel_limit * (1.0 + 1e-12);
+}
+
+/// The shortest time >= asked for joint j. Beyond the zero-velocity Hermite's own need (1.5 d / v
+/// for the speed, sqrt(6 d / a) for the acceleration) peak speed and acceleration only fall as
+/// the move is stretched (with end velocities within the limit), so a bisection finds it and
+/// every longer time is fine too: the slowest joint's time suits all.
+double fit_joint(const Move& m, std::size_t j, double asked, double limit, double accel_limit) {
   const double d = std::abs(m.to[j] - m.from[j]);
   if (m.linear) return std::max(asked, d / limit);
-  const double lo_start = std::max(asked, 1.5 * d / limit);
-  const double tolerance = limit * (1.0 + 1e-12);
-  if (joint_peak(m, j, lo_start) <= tolerance) return lo_start;
+  const double lo_start =
+      std::max({asked, 1.5 * d / limit,
+                std::isfinite(accel_limit) ? std::sqrt(6.0 * d / accel_limit) : 0.0});
+  if (joint_fits(m, j, lo_start, limit, accel_limit)) return lo_start;
   double lo = lo_start;
   double hi = std::max(lo_start, 1e-3);
   bool found = false;
   for (int i = 0; i < 64 && !found; ++i) {
     hi *= 2.0;
-    found = joint_peak(m, j, hi) <= tolerance;
+    found = joint_fits(m, j, hi, limit, accel_limit);
     if (!found) lo = hi;
   }
   if (!found) return hi;  // unreachable with end velocities within the limit
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (joint_peak(m, j, mid) <= tolerance) {
+    if (joint_fits(m, j, mid, limit, accel_limit)) {
       hi = mid;
     } else {
       lo = mid;
@@ -121,11 +141,16 @@ double move_peak_speed(const Move& m) {
   return peak;
 }
 
-MoveFit fit_move(const Move& m, double asked_s, double limit) {
+double move_accel_limit(const RobotModel& robot) {
+  const double a = robot.max_joint_accel_deg_s2;
+  return kSpeedMargin * (std::isfinite(a) && a > 1e-3 ? a : 1e-3);
+}
+
+MoveFit fit_move(const Move& m, double asked_s, double limit, double accel_limit) {
   const double asked = non_negative(asked_s);
   MoveFit fit{asked, 0};
   for (std::size_t j = 0; j < m.to.size(); ++j) {
-    const double t = fit_joint(m, j, asked, limit);
+    const double t = fit_joint(m, j, asked, limit, accel_limit);
     if (t > fit.duration_s) {
       fit.duration_s = t;
       fit.module = j;
@@ -135,7 +160,11 @@ MoveFit fit_move(const Move& m, double asked_s, double limit) {
 }
 
 SequencePlan::SequencePlan(const RobotModel& robot, const SequenceSpec& spec)
-    : robot_(robot), spec_(spec), modules_(robot.module_count()), limit_(move_speed_limit(robot)) {
+    : robot_(robot),
+      spec_(spec),
+      modules_(robot.module_count()),
+      limit_(move_speed_limit(robot)),
+      accel_limit_(move_accel_limit(robot)) {
   const std::size_t phases = spec.phases.size();
   std::size_t keyframes = 0;
   for (const SequencePhase& ph : spec.phases) {
@@ -270,7 +299,7 @@ void SequencePlan::plan(std::span<const double> params) {
     scratch_.linear = !first.is_gait() && first.interpolation == Interpolation::Linear;
     const double asked = first.is_gait() ? (first.gait ? first.gait->transition_s : 0.0)
                                          : first.keyframes.front().move_s;
-    const MoveFit fit = fit_move(scratch_, asked, limit_);
+    const MoveFit fit = fit_move(scratch_, asked, limit_, accel_limit_);
     loop_move_s_ = fit.duration_s;
     loop_stretch_module_ = fit.module;
     scratch_.duration_s = fit.duration_s;
@@ -303,7 +332,7 @@ void SequencePlan::plan_phase_moves(std::size_t p) {
       std::fill(m.v_to.begin(), m.v_to.end(), 0.0);
       m.linear = false;
       const double asked = ph.gait ? ph.gait->transition_s : 0.0;
-      const MoveFit fit = fit_move(m, asked, limit_);
+      const MoveFit fit = fit_move(m, asked, limit_, accel_limit_);
       gait_move_s_[p] = fit.duration_s;
       m.duration_s = fit.duration_s;
       gait_peak_[p] = std::max(gait_own_peak_[p], move_peak_speed(m));
@@ -370,7 +399,7 @@ void SequencePlan::plan_phase_moves(std::size_t p) {
     m.linear = linear;
     // Each joint's own need is at least its at-rest need, so the file's time is asked here and
     // the joint that sets the time is the one reported.
-    const MoveFit fit = fit_move(m, ph.keyframes[k].move_s, limit_);
+    const MoveFit fit = fit_move(m, ph.keyframes[k].move_s, limit_, accel_limit_);
     move_s_[g] = fit.duration_s;
     m.duration_s = fit.duration_s;
     peak_[g] = move_peak_speed(m);

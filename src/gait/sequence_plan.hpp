@@ -4,6 +4,7 @@
 // player travels.
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -17,6 +18,9 @@ constexpr double kSpeedMargin = 0.95;
 
 /// The speed a plan may use on `robot` (deg/s): its joint speed with the margin, never 0.
 double move_speed_limit(const RobotModel& robot);
+/// The acceleration a smooth move may use (deg/s^2): the robot's with the margin, so the loop's
+/// limiter does not have to cut a smooth move either.
+double move_accel_limit(const RobotModel& robot);
 
 /// One move of every joint from one pose to another: linear (constant speed) or a cubic Hermite
 /// with the given end velocities (deg/s). Storage sized once; set up allocation-free.
@@ -41,8 +45,10 @@ struct MoveFit {
   std::size_t module = 0;  ///< the joint that needs the most time
 };
 /// The shortest duration >= `asked_s` at which `move` (its duration ignored) stays within
-/// `limit_deg_s` on every joint. End velocities must be within the limit. Allocation-free.
-MoveFit fit_move(const Move& move, double asked_s, double limit_deg_s);
+/// `limit_deg_s` on every joint, and a smooth one within `accel_limit_deg_s2` too. End velocities
+/// must be within the limit. Allocation-free.
+MoveFit fit_move(const Move& move, double asked_s, double limit_deg_s,
+                 double accel_limit_deg_s2 = std::numeric_limits<double>::infinity());
 
 /// The plan of a sequence on a robot for some parameter values. Constructed (allocating) once per
 /// sequence; plan() then runs allocation-free, so a re-plan may run in the control tick.
@@ -97,6 +103,7 @@ class SequencePlan {
   double total_s() const { return total_s_; }
   double peak_speed_deg_s() const { return peak_speed_; }
   double limit_deg_s() const { return limit_; }
+  double accel_limit_deg_s2() const { return accel_limit_; }
 
  private:
   std::size_t index(std::size_t p, std::size_t k) const { return first_[p] + k; }
@@ -106,6 +113,7 @@ class SequencePlan {
   const SequenceSpec& spec_;
   std::size_t modules_ = 0;
   double limit_ = 0.0;
+  double accel_limit_ = 0.0;
   std::vector<std::size_t> first_;            ///< per phase: index of its first keyframe
   std::vector<double> raw_, pose_, tangent_;  ///< [keyframe][module]
   std::vector<double> move_s_, base_s_, peak_;

@@ -77,7 +77,8 @@ void SequencePlayer::Impl::load_move(std::size_t pp, std::size_t kk, bool forwar
   move.linear = ph.interpolation == Interpolation::Linear;
   const double file_s = ph.keyframes[kk].move_s;
   if (asked < 0.0) asked = kk > 0 ? plan.move_s(pp, kk) : file_s;
-  const detail::MoveFit fit = detail::fit_move(move, asked, plan.limit_deg_s());
+  const detail::MoveFit fit =
+      detail::fit_move(move, asked, plan.limit_deg_s(), plan.accel_limit_deg_s2());
   move.duration_s = (pp == 0 && kk == 0 && passes == 0) ? 0.0 : fit.duration_s;
   move_stretched = move.duration_s > non_negative(file_s) + 1e-9;
   u = forward ? 0.0 : move.duration_s;
@@ -121,7 +122,8 @@ void SequencePlayer::Impl::enter_phase(std::size_t np) {
   std::fill(move.v_to.begin(), move.v_to.end(), 0.0);
   move.linear = false;
   const double asked = gait_of(np) ? gait_of(np)->transition_s : 0.0;
-  move.duration_s = detail::fit_move(move, asked, plan.limit_deg_s()).duration_s;
+  move.duration_s =
+      detail::fit_move(move, asked, plan.limit_deg_s(), plan.accel_limit_deg_s2()).duration_s;
   move_stretched = false;
   u = 0.0;
   backing = false;

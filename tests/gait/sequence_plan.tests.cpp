@@ -298,3 +298,28 @@ TEST_CASE("Status: phase, keyframe, time left and progress by planned time", "[s
   }
   CHECK(last == 1.0);
 }
+
+TEST_CASE("Smooth moves stay within the robot's joint acceleration too: the limiter never cuts",
+          "[sequence]") {
+  // 20 deg asked in 10 ms: 1.5 d / v needs 0.13 s at 228 deg/s, but the Hermite's acceleration
+  // at its ends, 6 d / T^2, would then be ~7000 deg/s^2 against the robot's 3000.
+  RobotModel robot = test_robot(4, 240.0);
+  robot.max_joint_accel_deg_s2 = 3000.0;
+  const double accel_limit = 0.95 * 3000.0;
+  const SequenceSpec spec = sequence(
+      {keyframe_phase("snap", {key(all(0.0), 1), key(all(20.0), 0.01), key(all(-10.0), 0.01)})});
+  SequencePlayer player(robot, spec);
+  Driver drive(player);
+  const double dt = 0.0005;
+  std::vector<std::vector<double>> poses = drive.run(player.planned_s() + 0.05, dt);
+  double peak_accel = 0.0;
+  for (std::size_t i = 2; i < poses.size(); ++i) {
+    for (std::size_t j = 0; j < 4; ++j) {
+      const double a = (poses[i][j] - 2.0 * poses[i - 1][j] + poses[i - 2][j]) / (dt * dt);
+      peak_accel = std::max(peak_accel, std::abs(a));
+    }
+  }
+  CHECK(peak_accel <= accel_limit * 1.01);  // finite differences of a cubic: ~exact
+  CHECK(peak_accel > 0.8 * accel_limit);    // and stretched no more than needed
+  CHECK(player.finished());
+}
