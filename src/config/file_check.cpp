@@ -17,6 +17,9 @@
 namespace snake {
 namespace {
 
+/// What a sequence is checked for without a robot: the shipped snake16.
+constexpr std::size_t kShippedModules = 16;
+
 /// A keymap's bindings against the run: a key acts on whatever gait is selected when it is
 /// pressed, so gait.select must name a gait of the library, a parameter must be one that some
 /// gait has and a gait.set value must lie within the widest range a gait gives it; a servo id
@@ -83,12 +86,26 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
 
 }  // namespace
 
+Diagnostics check_sequence_against(const SequenceSpec& spec, const RunTarget& target,
+                                   const std::string& path) {
+  Diagnostics out;
+  if (target.gaits != nullptr) {
+    SequenceSpec resolved = spec;
+    out = resolve_sequence_gaits(resolved, target.gaits->gaits);
+    for (Diagnostic& d : out) d.path = path;  // the file checked, whatever spec.source_path says
+    // Seam: the pre-flight of `resolved` on *target.robot (limits, speeds, statics) goes here.
+  }
+  return out;
+}
+
 const char* file_kind_name(FileKind kind) {
   switch (kind) {
     case FileKind::Robot:
       return "robot profile";
     case FileKind::Gait:
       return "gait";
+    case FileKind::Sequence:
+      return "sequence";
     case FileKind::Script:
       return "script";
     case FileKind::Keymap:
@@ -105,7 +122,18 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
   if (!text) return out;
   auto doc = config::parse_toml(*text, path, out.diagnostics);
   if (!doc) return out;
-  if (doc->contains("module")) {
+  if (doc->contains("kind")) {
+    out.kind = FileKind::Sequence;
+    const Loaded<SequenceSpec> sequence =
+        target.robot != nullptr ? load_sequence_text(*text, path, target.robot->module_count(),
+                                                     target.robot->even_module_axis)
+                                : load_sequence_text(*text, path, kShippedModules, Axis::Vertical);
+    out.diagnostics = sequence.diagnostics;
+    if (sequence.value) {
+      const Diagnostics against = check_sequence_against(*sequence.value, target, path);
+      out.diagnostics.insert(out.diagnostics.end(), against.begin(), against.end());
+    }
+  } else if (doc->contains("module")) {
     out.kind = FileKind::Robot;
     out.diagnostics = load_robot_text(*text, path).diagnostics;
   } else if (doc->contains("vertical") || doc->contains("lateral")) {
@@ -129,7 +157,8 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
     }
   } else {
     out.diagnostics.push_back({path, 1, 1,
-                               "cannot tell what kind of file this is: a robot profile has "
+                               "cannot tell what kind of file this is: a sequence has "
+                               "kind = \"sequence\", a robot profile has "
                                "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
                                "script has [[step]] tables, a keymap has [[bind]] tables"});
   }

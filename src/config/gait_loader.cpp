@@ -1,8 +1,8 @@
-// Loads gaits/*.toml into GaitSpecs, every problem reported at path:line:col.
+// Loads gaits/*.toml: gait files into GaitSpecs, a folder into a library of gaits and sequences,
+// every problem reported at path:line:col.
 #include "snake/config/gait_loader.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <map>
 
@@ -21,13 +21,7 @@ constexpr double kAnyValue = 1e6;
 
 constexpr std::array<Axis, 2> kAxes = {Axis::Vertical, Axis::Lateral};
 
-bool is_identifier(const std::string& s) {
-  if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::islower(static_cast<unsigned char>(c)) ||
-           std::isdigit(static_cast<unsigned char>(c)) || c == '_';
-  });
-}
+using config::is_identifier;
 
 /// Loads one gait file; remembers where each parameter was written so that range errors point
 /// at the value.
@@ -268,14 +262,43 @@ const GaitSpec* GaitLibrary::find(std::string_view name) const {
   return nullptr;
 }
 
+const SequenceSpec* GaitLibrary::find_sequence(std::string_view name) const {
+  for (const SequenceSpec& s : sequences) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
 std::vector<std::string> GaitLibrary::names() const {
   std::vector<std::string> out;
   for (const GaitSpec& g : gaits) out.push_back(g.name);
+  for (const SequenceSpec& s : sequences) out.push_back(s.name);
   return out;
 }
 
-Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count) {
-  (void)module_count;  // sequences: next
+Diagnostics resolve_sequence_gaits(SequenceSpec& spec, const std::vector<GaitSpec>& gaits) {
+  Diagnostics out;
+  std::vector<std::string> names;
+  for (const GaitSpec& g : gaits) names.push_back(g.name);
+  for (SequencePhase& phase : spec.phases) {
+    if (!phase.is_gait()) continue;
+    const auto it = std::find_if(gaits.begin(), gaits.end(),
+                                 [&](const GaitSpec& g) { return g.name == phase.gait_name; });
+    if (it != gaits.end()) {
+      phase.gait = *it;
+      continue;
+    }
+    phase.gait.reset();
+    std::string message = "gait phase '" + phase.name + "' runs gait '" + phase.gait_name +
+                          "', which is not a gait of the folder";
+    if (auto s = did_you_mean(phase.gait_name, names)) message += " (did you mean '" + *s + "'?)";
+    out.push_back({spec.source_path, phase.where.line, phase.where.column, std::move(message)});
+  }
+  return out;
+}
+
+Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count,
+                                  Axis even_module_axis) {
   namespace fs = std::filesystem;
   Loaded<GaitLibrary> out;
   std::error_code ec;
@@ -291,21 +314,44 @@ Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_cou
   }
   std::sort(files.begin(), files.end());
   GaitLibrary library;
-  for (const fs::path& file : files) {
-    Loaded<GaitSpec> g = load_gait_file(file.string());
-    out.diagnostics.insert(out.diagnostics.end(), g.diagnostics.begin(), g.diagnostics.end());
-    if (!g.value) continue;
-    if (const GaitSpec* other = library.find(g.value->name)) {
+  std::map<std::string, std::string> taken;  // name -> the file that has it
+  auto claim = [&](const std::string& name, const char* what, const std::string& file) {
+    const auto [it, fresh] = taken.emplace(name, file);
+    if (!fresh) {
       out.diagnostics.push_back(
-          {file.string(), 0, 0,
-           "gait name '" + g.value->name + "' is already used by " + other->source_path});
+          {file, 0, 0,
+           std::string(what) + " name '" + name + "' is already used by " + it->second});
+    }
+    return fresh;
+  };
+  for (const fs::path& file : files) {
+    const std::string path = file.string();
+    auto text = config::read_text_file(path, out.diagnostics);
+    if (!text) continue;
+    auto doc = config::parse_toml(*text, path, out.diagnostics);
+    if (!doc) continue;
+    // A sequence says so; a gait is told by its [vertical]/[lateral] tables, and has no kind.
+    if (doc->contains("kind")) {
+      Loaded<SequenceSpec> s = load_sequence_text(*text, path, module_count, even_module_axis);
+      out.diagnostics.insert(out.diagnostics.end(), s.diagnostics.begin(), s.diagnostics.end());
+      if (s.value && claim(s.value->name, "sequence", path)) {
+        library.sequences.push_back(std::move(*s.value));
+      }
       continue;
     }
-    library.gaits.push_back(std::move(*g.value));
+    Loaded<GaitSpec> g = load_gait_text(*text, path);
+    out.diagnostics.insert(out.diagnostics.end(), g.diagnostics.begin(), g.diagnostics.end());
+    if (g.value && claim(g.value->name, "gait", path)) library.gaits.push_back(std::move(*g.value));
   }
   if (files.empty()) out.diagnostics.push_back({dir, 0, 0, "no gait files (*.toml) here"});
   std::sort(library.gaits.begin(), library.gaits.end(),
             [](const GaitSpec& a, const GaitSpec& b) { return a.name < b.name; });
+  std::sort(library.sequences.begin(), library.sequences.end(),
+            [](const SequenceSpec& a, const SequenceSpec& b) { return a.name < b.name; });
+  for (SequenceSpec& s : library.sequences) {
+    const Diagnostics d = resolve_sequence_gaits(s, library.gaits);
+    out.diagnostics.insert(out.diagnostics.end(), d.begin(), d.end());
+  }
   if (out.diagnostics.empty()) out.value = std::move(library);
   return out;
 }

@@ -10,9 +10,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -93,8 +95,6 @@ Position position_of(const toml::node& node) {
   return {static_cast<int>(begin.line), static_cast<int>(begin.column)};
 }
 
-namespace {
-
 const char* type_name(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::table:
@@ -119,7 +119,135 @@ const char* type_name(const toml::node& node) {
   return "nothing";
 }
 
+bool is_identifier(std::string_view s) {
+  if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::islower(static_cast<unsigned char>(c)) ||
+           std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+std::vector<Entry> in_file_order(const toml::table& table) {
+  std::vector<Entry> out;
+  for (const auto& [key, node] : table) {
+    const auto& kb = key.source().begin;
+    const Position p = kb.line > 0
+                           ? Position{static_cast<int>(kb.line), static_cast<int>(kb.column)}
+                           : position_of(node);
+    out.push_back({key.str(), p, &node});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) {
+    return a.key_position.line != b.key_position.line
+               ? a.key_position.line < b.key_position.line
+               : a.key_position.column < b.key_position.column;
+  });
+  return out;
+}
+
+namespace {
+
+bool is_continuation(char c) {
+  return (static_cast<unsigned char>(c) & 0xC0) == 0x80;
+}
+
+/// The byte offset of a 1-based line and column (toml++ counts columns in code points and does
+/// not count a byte order mark), or nothing when the text has no such place.
+std::optional<std::size_t> offset_of(std::string_view text, Position p) {
+  std::size_t at = 0;
+  for (int line = 1; line < p.line; ++line) {
+    at = text.find('\n', at);
+    if (at == std::string_view::npos) return std::nullopt;
+    ++at;
+  }
+  if (p.line == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") at += 3;
+  for (int col = 1; col < p.column; ++col) {
+    if (at >= text.size() || text[at] == '\n') return std::nullopt;
+    ++at;
+    while (at < text.size() && is_continuation(text[at])) ++at;
+  }
+  return at;
+}
+
+/// Bytes of the UTF-8 form of code point `cp`.
+std::size_t utf8_length(unsigned long cp) {
+  return cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4;
+}
+
 }  // namespace
+
+Position string_char_position(std::string_view source, const toml::node& node, std::size_t offset) {
+  const Position start = position_of(node);
+  const auto begin = offset_of(source, start);
+  if (!node.is_string() || !begin || *begin >= source.size()) return start;
+  const char quote = source[*begin];
+  if (quote != '"' && quote != '\'') return start;
+  const bool multi_line = source.substr(*begin, 3) == std::string_view(std::string(3, quote));
+  const bool literal = quote == '\'';
+  const std::string_view close = multi_line ? source.substr(*begin, 3) : source.substr(*begin, 1);
+
+  std::size_t i = *begin + close.size();
+  Position at{start.line, start.column + static_cast<int>(close.size())};
+  auto newline = [&] {
+    ++at.line;
+    at.column = 1;
+  };
+  // A newline right after the opening delimiter of a multi-line string is not part of it.
+  if (multi_line && source.substr(i, 2) == "\r\n") {
+    i += 2;
+    newline();
+  } else if (multi_line && i < source.size() && source[i] == '\n') {
+    ++i;
+    newline();
+  }
+  std::size_t decoded = 0;
+  while (i < source.size() && decoded < offset) {
+    if (source.substr(i, close.size()) == close) break;
+    const char c = source[i];
+    if (c == '\n') {
+      ++i;
+      ++decoded;
+      newline();
+    } else if (c == '\r') {
+      ++i;  // "\r\n" is one newline in the value
+    } else if (c == '\\' && !literal && i + 1 < source.size()) {
+      const char e = source[i + 1];
+      if (e == 'u' || e == 'U') {
+        const std::size_t digits = e == 'u' ? 4 : 8;
+        const unsigned long cp =
+            std::strtoul(std::string(source.substr(i + 2, digits)).c_str(), nullptr, 16);
+        i += 2 + digits;
+        at.column += static_cast<int>(2 + digits);
+        decoded += utf8_length(cp);
+      } else if (multi_line && (e == ' ' || e == '\t' || e == '\r' || e == '\n')) {
+        // A line-ending backslash: it and the whitespace after it up to the next text vanish.
+        i += 1;
+        ++at.column;
+        while (i < source.size() &&
+               (source[i] == ' ' || source[i] == '\t' || source[i] == '\r' || source[i] == '\n')) {
+          if (source[i] == '\n') {
+            newline();
+          } else if (source[i] != '\r') {
+            ++at.column;
+          }
+          ++i;
+        }
+      } else {
+        i += 2;
+        at.column += 2;
+        ++decoded;
+      }
+    } else {
+      ++i;
+      ++decoded;
+      ++at.column;
+      while (i < source.size() && is_continuation(source[i])) {
+        ++i;
+        ++decoded;
+      }
+    }
+  }
+  return at;
+}
 
 std::string format_number(double value) {
   std::ostringstream ss;

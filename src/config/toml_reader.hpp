@@ -85,6 +85,31 @@ class TableReader {
 /// Formats a number for messages without trailing zeros ("90", "0.5").
 std::string format_number(double value);
 
+/// What a node holds, for messages: "a string", "an integer", "a table"...
+const char* type_name(const toml::node& node);
+
+/// Whether `s` is a name the files use for gaits, sequences, segments and parameters: lower case
+/// letters, digits and '_', starting with a letter.
+bool is_identifier(std::string_view s);
+
+/// One entry of a table, with where its key was written.
+struct Entry {
+  std::string_view key;
+  Position key_position;
+  const toml::node* node = nullptr;
+};
+
+/// The entries of `table` in the order the file wrote them (toml++ keeps keys sorted by name,
+/// but a pose is applied, and parameters are listed, in file order).
+std::vector<Entry> in_file_order(const toml::table& table);
+
+/// Where the character at byte `offset` of the string value `node` was written in `source`, the
+/// text `node` was parsed from: the opening delimiter, escapes ("\u00b0" is six characters for
+/// two bytes) and the lines of a multi-line string are followed, so that an error found in the
+/// string's value points at its character. An offset at or past the end gives the closing
+/// delimiter; a node that is not a string as written gives its own position.
+Position string_char_position(std::string_view source, const toml::node& node, std::size_t offset);
+
 /// The shape every loader shares: parse `text`, let `Reader(path, diagnostics).read(doc)` build
 /// the value, report problems in file order.
 template <class T, class Reader>

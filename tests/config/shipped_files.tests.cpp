@@ -112,7 +112,8 @@ TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]"
       const FileCheck check = check_file(entry.path().string());
       for (const Diagnostic& d : check.diagnostics) INFO(format_diagnostic(d));
       CHECK(check.diagnostics.empty());
-      CHECK(check.kind == kind);
+      // The gait folder holds the sequences too.
+      CHECK((check.kind == kind || (kind == FileKind::Gait && check.kind == FileKind::Sequence)));
     }
     CHECK(in_folder > 0);
   }
@@ -127,6 +128,8 @@ TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]"
 TEST_CASE("The gait library holds the paper's eleven gaits", "[config]") {
   Loaded<GaitLibrary> lib = load_gait_dir(kRoot + "/gaits");
   REQUIRE(lib.ok());
+  std::vector<std::string> gaits;  // names() lists the sequences too
+  for (const GaitSpec& g : lib.value->gaits) gaits.push_back(g.name);
   const std::vector<std::string> expected = {"corner_bend",
                                              "double_linear_progression",
                                              "helix_rolling",
@@ -138,7 +141,7 @@ TEST_CASE("The gait library holds the paper's eleven gaits", "[config]") {
                                              "rotate_in_place",
                                              "sidewinding",
                                              "slithering"};
-  CHECK(lib.value->names() == expected);
+  CHECK(gaits == expected);
 }
 
 TEST_CASE("snake16 is the paper's robot", "[config]") {

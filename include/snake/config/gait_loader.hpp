@@ -16,13 +16,18 @@ Loaded<GaitSpec> load_gait_file(const std::string& path);
 Loaded<GaitSpec> load_gait_text(std::string_view text, const std::string& path);
 
 /// Loads one sequence file (`kind = "sequence"`, gaits/*.toml) strictly, every problem located
-/// (`path:line:col`, expression errors at their character). Keyframes must give an angle for each
-/// of the robot's `module_count` modules (directly or through segments). Gait phases name a gait
-/// of the library: they are resolved (SequencePhase::gait) by load_gait_dir, or by
-/// resolve_sequence_gaits() for a file loaded on its own.
-Loaded<SequenceSpec> load_sequence_file(const std::string& path, std::size_t module_count);
+/// (`path:line:col`, expression errors at their character). Keyframes give an angle for each of
+/// the robot's `module_count` modules (directly or through segments); `even_module_axis` is the
+/// robot's (RobotModel::even_module_axis): which modules a pose's `vertical` and `lateral` mean.
+/// Every expression is checked to be finite at the file's parameter values. Gait phases name a
+/// gait of the library: they are resolved (SequencePhase::gait) by load_gait_dir, or by
+/// resolve_sequence_gaits() for a file loaded on its own. A gait phase's `where` is the position
+/// of its `gait` value, a keyframe phase's that of its [[phase]] header.
+Loaded<SequenceSpec> load_sequence_file(const std::string& path, std::size_t module_count,
+                                        Axis even_module_axis = Axis::Vertical);
 Loaded<SequenceSpec> load_sequence_text(std::string_view text, const std::string& path,
-                                        std::size_t module_count);
+                                        std::size_t module_count,
+                                        Axis even_module_axis = Axis::Vertical);
 
 /// The gaits and sequences of a directory, each sorted by name (names are unique across both).
 struct GaitLibrary {
@@ -34,12 +39,16 @@ struct GaitLibrary {
   std::vector<std::string> names() const;  ///< the gaits', then the sequences'
 };
 
-/// Fills in the gaits `spec`'s gait phases name, from `gaits`; a name that is not there is a
-/// diagnostic at the phase's `gait` key (with a did-you-mean).
+/// Fills in the gaits `spec`'s gait phases name, from `gaits` (a copy each, in
+/// SequencePhase::gait); a name that is not there is a diagnostic at the phase's `gait` value
+/// (with a did-you-mean), and its phase is left unresolved.
 Diagnostics resolve_sequence_gaits(SequenceSpec& spec, const std::vector<GaitSpec>& gaits);
 
-/// Loads every *.toml in `dir` (gaits, and sequences with keyframes for `module_count` modules);
-/// a bad file or two files with the same name are errors.
-Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count = 16);
+/// Loads every *.toml in `dir`: a file with a `kind` key is a sequence (keyframes for
+/// `module_count` modules, `vertical`/`lateral` as `even_module_axis` says), any other a gait.
+/// Each sequence's gait phases are resolved against the folder's gaits. A bad file, a gait
+/// phase naming no gait of the folder, or two files of one name (gait or sequence) are errors.
+Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count = 16,
+                                  Axis even_module_axis = Axis::Vertical);
 
 }  // namespace snake
