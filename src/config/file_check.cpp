@@ -21,8 +21,9 @@ namespace {
 constexpr std::size_t kShippedModules = 16;
 
 /// A keymap's bindings against the run: a key acts on whatever gait is selected when it is
-/// pressed, so gait.select must name a gait of the library, a parameter must be one that some
-/// gait has and a gait.set value must lie within the widest range a gait gives it; a servo id
+/// pressed, so gait.select must name a gait or sequence of the library, a parameter must be one
+/// that some gait or sequence has and a gait.set value must lie within the widest range one
+/// gives it; a servo id
 /// must be the robot's (a servo action without one acts on the console's selected servo).
 /// `doc` is the keymap's TOML, whose [[bind]] tables the bindings follow one to one.
 Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
@@ -34,8 +35,16 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
   std::vector<config::ParamFact> widest;
   std::vector<std::string> paths;
   if (target.gaits != nullptr) {
-    for (const GaitSpec& g : target.gaits->gaits) {
-      for (const config::ParamFact& p : config::param_facts(g)) {
+    // A sequence's own parameters ("stair_height_mm") are set by the same actions.
+    std::vector<std::vector<config::ParamFact>> sources;
+    for (const GaitSpec& g : target.gaits->gaits) sources.push_back(config::param_facts(g));
+    for (const SequenceSpec& s : target.gaits->sequences) {
+      std::vector<config::ParamFact> facts;
+      for (const SequenceParam& p : s.params) facts.push_back({p.name, p.range});
+      sources.push_back(std::move(facts));
+    }
+    for (const std::vector<config::ParamFact>& facts : sources) {
+      for (const config::ParamFact& p : facts) {
         auto it = std::find_if(widest.begin(), widest.end(),
                                [&](const config::ParamFact& k) { return k.path == p.path; });
         if (it == widest.end()) {
@@ -62,7 +71,8 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
     if (auto servo = config::servo_problem(c, target.robot, false)) problem(*servo);
     if (target.gaits == nullptr) continue;
     const std::string text(c.text_view());
-    if (c.action == ActionId::GaitSelect && target.gaits->find(text) == nullptr) {
+    if (c.action == ActionId::GaitSelect && target.gaits->find(text) == nullptr &&
+        target.gaits->find_sequence(text) == nullptr) {
       problem("no gait named '" + text + "' in the gait folder" +
               config::suggestion(text, target.gaits->names()));
     }

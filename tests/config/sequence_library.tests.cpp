@@ -175,3 +175,36 @@ TEST_CASE("--check tells a sequence by its kind and checks it against the run",
   CHECK(relative(check_file(dir.file("roles.toml"), RunTarget{nullptr, &lateral, {}}).diagnostics,
                  dir) == Errors{"roles.toml:35:23: error: segment 'head' has no vertical module"});
 }
+
+TEST_CASE("--check of a keymap knows the folder's sequences and their parameters",
+          "[config][sequence]") {
+  // gait.select selects any motion source of the folder, and gait.set reaches a sequence's own
+  // parameters: a keymap naming them is not wrong.
+  test::TempDir dir("snake-seq-keymap");
+  const Loaded<GaitSpec> wave = load_gait_text(kWaveGait, "wave.toml");
+  REQUIRE(wave.ok());
+  const Loaded<SequenceSpec> steps = load_sequence_text(kSequence, "steps.toml", 6);
+  REQUIRE(steps.ok());
+  const GaitLibrary library{{*wave.value}, {*steps.value}};
+  auto check = [&](const std::string& binding) {
+    const std::string path = dir.file("k.toml");
+    std::ofstream(path) << "schema = 1\nname = \"test\"\n[[bind]]\nkey = \"space\"\n"
+                           "action = \"motion.estop\"\n[[bind]]\nkey = \"q\"\n"
+                           "action = \"app.quit\"\n[[bind]]\nkey = \"g\"\n"
+                        << binding << "\n";
+    const FileCheck c = check_file(path, RunTarget{&library, nullptr, {}});
+    CHECK(c.kind == FileKind::Keymap);
+    return relative(c.diagnostics, dir);
+  };
+  CHECK(check("action = \"gait.select\"\nargs = [\"steps\"]") == Errors{});
+  CHECK(check("action = \"gait.select\"\nargs = [\"step\"]") ==
+        Errors{"k.toml:12:8: error: no gait named 'step' in the gait folder (did you mean "
+               "'steps'?)"});
+  CHECK(check("action = \"gait.set\"\nargs = [\"height_mm\", 100]") == Errors{});
+  CHECK(check("action = \"gait.increase\"\nargs = [\"height_m\"]") ==
+        Errors{"k.toml:12:8: error: no gait has a parameter 'height_m' (did you mean "
+               "'height_mm'?)"});
+  CHECK(check("action = \"gait.set\"\nargs = [\"height_mm\", 200]") ==
+        Errors{"k.toml:12:8: error: 'gait.set height_mm' value 200 is outside [40, 120], the "
+               "widest range a gait gives it"});
+}

@@ -29,8 +29,9 @@ struct FileCheck {
 /// vertical) and its gait phases are resolved against `target`'s gait folder when there is one
 /// (check_sequence_against). A script is also checked against the run `target` describes
 /// (check_script_against: gait names, the parameter paths and ranges of the gait in effect at
-/// each step, servo ids); a keymap's bindings too (gait.select names, parameter paths some gait
-/// has, gait.set values within the widest range a gait gives them, servo ids). What `target`
+/// each step, servo ids); a keymap's bindings too (gait.select names a gait or sequence,
+/// parameter paths some gait or sequence has, gait.set values within the widest range one gives
+/// them, servo ids). What `target`
 /// leaves null is not checked.
 FileCheck check_file(const std::string& path, const RunTarget& target = {});
 
