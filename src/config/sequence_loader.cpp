@@ -17,6 +17,7 @@ using config::TableReader;
 
 // Values outside these are never meaningful; the real checks follow.
 constexpr double kAnyValue = 1e6;
+constexpr double kMaxAngleDeg = 360.0;
 
 /// Words an expression reads as constants or functions: a parameter of that name could never be
 /// used (pi) or would read like a call.
@@ -403,7 +404,10 @@ class SequenceReader {
       }
       if (is_bad_segment(key)) continue;  // reported where the segment is
       std::vector<std::string> candidates = segment_names(spec);
-      for (std::size_t m = 0; m < modules_; ++m) candidates.push_back("m" + std::to_string(m));
+      for (std::size_t m = 0; m < modules_; ++m) {
+        // Appended, not "m" + ...: that trips a false -Wrestrict in g++ 12 (PR 105329).
+        candidates.push_back(std::string(1, 'm').append(std::to_string(m)));
+      }
       std::string message = "unknown segment or module " + quoted(key) +
                             " in the pose (the robot's modules are m0 to m" +
                             std::to_string(modules_ - 1) + ")";
@@ -435,15 +439,31 @@ class SequenceReader {
     r.finish();
   }
 
-  /// A number, or an expression string of the parameters that is finite at the file's values.
+  /// A joint angle of a turn at most either way: anything beyond is no pose, only a risk of
+  /// overflowing the interpolation.
+  bool within_a_turn(const toml::node& node, const std::string& what, double deg) {
+    if (std::fabs(deg) <= kMaxAngleDeg) return true;
+    error_at(node, what + " is " + config::format_number(deg) + " degrees, outside [-" +
+                       config::format_number(kMaxAngleDeg) + ", " +
+                       config::format_number(kMaxAngleDeg) + "]");
+    return false;
+  }
+
+  /// A number, or an expression string of the parameters that is finite (and within a turn) at
+  /// the file's values.
   std::optional<Expression> expression(const toml::node& node, const std::string& what) {
     if (auto i = node.value_exact<std::int64_t>()) {
-      return Expression::constant(static_cast<double>(*i));
+      const auto deg = static_cast<double>(*i);
+      if (!within_a_turn(node, what, deg)) return std::nullopt;
+      return Expression::constant(deg);
     }
     if (auto f = node.value_exact<double>()) {
-      if (std::isfinite(*f)) return Expression::constant(*f);
-      error_at(node, what + " is " + config::format_number(*f) + ", not a finite number");
-      return std::nullopt;
+      if (!std::isfinite(*f)) {
+        error_at(node, what + " is " + config::format_number(*f) + ", not a finite number");
+        return std::nullopt;
+      }
+      if (!within_a_turn(node, what, *f)) return std::nullopt;
+      return Expression::constant(*f);
     }
     auto text = node.value_exact<std::string>();
     if (!text) {
@@ -466,7 +486,8 @@ class SequenceReader {
     for (std::size_t p : bad_params_) {
       if (e->uses(p)) return e;  // its parameter is reported; its value means nothing yet
     }
-    if (!std::isfinite(e->evaluate(values_))) {
+    const double value = e->evaluate(values_);
+    if (!std::isfinite(value)) {
       std::string at_values;
       for (std::size_t p = 0; p < names_.size(); ++p) {
         if (!e->uses(p)) continue;
@@ -478,6 +499,7 @@ class SequenceReader {
                          "parameter values" + at_values);
       return std::nullopt;
     }
+    if (!within_a_turn(node, what + " " + quoted(*text), value)) return std::nullopt;
     return e;
   }
 

@@ -56,6 +56,7 @@ const std::vector<Reader>& readers() {
   static const std::vector<Reader> all = {
       {"robot", [](const std::string& p) { return load_robot_file(p).diagnostics; }},
       {"gait", [](const std::string& p) { return load_gait_file(p).diagnostics; }},
+      {"sequence", [](const std::string& p) { return load_sequence_file(p, 16).diagnostics; }},
       {"keymap", [](const std::string& p) { return load_keymap_file(p).diagnostics; }},
       {"script", [](const std::string& p) { return load_script_file(p).diagnostics; }},
       {"--check", [](const std::string& p) { return check_file(p).diagnostics; }},

@@ -315,3 +315,40 @@ TEST_CASE("A sequence without phases or with a non-table phase is an error", "[c
         Errors{"s.toml:1:9: error: 'phase' in the top level must be an array of tables "
                "([[phase]]), not an integer"});
 }
+
+TEST_CASE("No sequence number is NaN, infinite or out of range", "[config][sequence]") {
+  // Each place once per hostile value; the one diagnostic points at the value.
+  struct Place {
+    std::string from;
+    std::string to;  // with V for the value
+    int line;
+    int column;
+  };
+  const std::vector<Place> places = {
+      {"transition_s = 1.5", "transition_s = V", 4, 16},
+      {"value = 80.0", "value = V", 7, 9},
+      {"step = 5.0", "step = V", 10, 8},
+      {"cycles = 2.0", "cycles = V", 19, 10},
+      {"move_s = 1.5", "move_s = V", 31, 12},
+      {"hold_s = 0.5", "hold_s = V", 32, 12},
+      {"[0, 0, 0, 0, 0, 0]", "[0, V, 0, 0, 0, 0]", 28, 16},
+      {"m2 = -20", "m2 = V", 36, 8},
+      {"lateral = 0 }", "lateral = V }", 35, 56},
+  };
+  for (const Place& p : places) {
+    for (const std::string v : {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "1e308", "-1e308"}) {
+      const std::string text = edit(kSequence, p.from, edit(p.to, "V", v));
+      INFO(text);
+      const Errors errors = sequence_errors(text);
+      REQUIRE(errors.size() == 1);
+      CHECK(errors[0].starts_with("s.toml:" + std::to_string(p.line) + ":" +
+                                  std::to_string(p.column) + ": error: "));
+    }
+  }
+  // An angle beyond a turn, written or computed.
+  CHECK(sequence_errors(edit(kSequence, "m2 = -20", "m2 = 400")) ==
+        Errors{"s.toml:36:8: error: 'm2' in the pose is 400 degrees, outside [-360, 360]"});
+  CHECK(sequence_errors(edit(kSequence, "m2 = -20", "m2 = \"height_mm * 5\"")) ==
+        Errors{"s.toml:36:8: error: 'm2' in the pose 'height_mm * 5' is 400 degrees, outside "
+               "[-360, 360]"});
+}
