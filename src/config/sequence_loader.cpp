@@ -1,10 +1,10 @@
 // Loads sequence files (gaits/*.toml with kind = "sequence") into SequenceSpecs, every problem
 // reported at path:line:col, an expression's at its character.
 #include <algorithm>
-#include <cmath>
 #include <string>
 #include <vector>
 
+#include "angle_reader.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/core/did_you_mean.hpp"
 #include "toml_reader.hpp"
@@ -17,7 +17,6 @@ using config::TableReader;
 
 // Values outside these are never meaningful; the real checks follow.
 constexpr double kAnyValue = 1e6;
-constexpr double kMaxAngleDeg = 360.0;
 
 /// Words an expression reads as constants or functions: a parameter of that name could never be
 /// used (pi) or would read like a call.
@@ -58,11 +57,11 @@ class SequenceReader {
  public:
   SequenceReader(std::string_view text, const std::string& path, std::size_t module_count,
                  Axis even_axis, Diagnostics& diags)
-      : text_(text),
-        path_(path),
+      : path_(path),
         modules_(module_count),
         even_axis_(even_axis),
         diags_(diags),
+        angles_(text, path, diags),
         pose_(module_count) {}
 
   std::optional<SequenceSpec> read(const toml::table& doc) {
@@ -158,10 +157,7 @@ class SequenceReader {
         param.range = {min.value_or(0.0), max.value_or(0.0), 0.0};
         if (min && max) param.range.step = step.value_or((*max - *min) / 20.0);
       }
-      // A broken parameter keeps its name, so expressions using it are not also reported.
-      if (!ok) bad_params_.push_back(spec.params.size());
-      names_.push_back(name);
-      values_.push_back(param.value);
+      angles_.add_param(name, param.value, ok);
       spec.params.push_back(std::move(param));
     }
   }
@@ -348,7 +344,7 @@ class SequenceReader {
                                 " modules (one angle each, head first)");
       } else {
         for (std::size_t m = 0; m < modules_; ++m) {
-          if (auto e = expression((*angles)[m], "angle " + std::to_string(m) + " of 'angles'")) {
+          if (auto e = angles_.read((*angles)[m], "angle " + std::to_string(m) + " of 'angles'")) {
             pose_[m] = *e;
           }
         }
@@ -393,13 +389,13 @@ class SequenceReader {
       if (seg != spec.segments.end()) {
         if (const toml::table* roles = e.node->as_table()) {
           read_roles(*roles, *seg);
-        } else if (auto x = expression(*e.node, quoted(key) + " in the pose")) {
+        } else if (auto x = angles_.read(*e.node, quoted(key) + " in the pose")) {
           for (std::size_t m = seg->first; m <= seg->last; ++m) pose_[m] = *x;
         }
         continue;
       }
       if (auto m = module_key(key); m && *m < modules_) {
-        if (auto x = expression(*e.node, quoted(key) + " in the pose")) pose_[*m] = *x;
+        if (auto x = angles_.read(*e.node, quoted(key) + " in the pose")) pose_[*m] = *x;
         continue;
       }
       if (is_bad_segment(key)) continue;  // reported where the segment is
@@ -423,7 +419,7 @@ class SequenceReader {
       r.allow(axis_name(a));
       const toml::node* n = roles.get(axis_name(a));
       if (n == nullptr) continue;
-      auto x = expression(*n, quoted(axis_name(a)) + " of " + quoted(seg.name));
+      auto x = angles_.read(*n, quoted(axis_name(a)) + " of " + quoted(seg.name));
       if (!x) continue;
       bool any = false;
       for (std::size_t m = seg.first; m <= seg.last; ++m) {
@@ -439,70 +435,6 @@ class SequenceReader {
     r.finish();
   }
 
-  /// A joint angle of a turn at most either way: anything beyond is no pose, only a risk of
-  /// overflowing the interpolation.
-  bool within_a_turn(const toml::node& node, const std::string& what, double deg) {
-    if (std::fabs(deg) <= kMaxAngleDeg) return true;
-    error_at(node, what + " is " + config::format_number(deg) + " degrees, outside [-" +
-                       config::format_number(kMaxAngleDeg) + ", " +
-                       config::format_number(kMaxAngleDeg) + "]");
-    return false;
-  }
-
-  /// A number, or an expression string of the parameters that is finite (and within a turn) at
-  /// the file's values.
-  std::optional<Expression> expression(const toml::node& node, const std::string& what) {
-    if (auto i = node.value_exact<std::int64_t>()) {
-      const auto deg = static_cast<double>(*i);
-      if (!within_a_turn(node, what, deg)) return std::nullopt;
-      return Expression::constant(deg);
-    }
-    if (auto f = node.value_exact<double>()) {
-      if (!std::isfinite(*f)) {
-        error_at(node, what + " is " + config::format_number(*f) + ", not a finite number");
-        return std::nullopt;
-      }
-      if (!within_a_turn(node, what, *f)) return std::nullopt;
-      return Expression::constant(*f);
-    }
-    auto text = node.value_exact<std::string>();
-    if (!text) {
-      error_at(node,
-               what + " must be a number or an expression string, not " + config::type_name(node));
-      return std::nullopt;
-    }
-    std::string error;
-    std::size_t offset = 0;
-    auto e = Expression::parse(*text, names_, error, offset);
-    if (!e) {
-      constexpr std::string_view kUnknown = "unknown parameter '";
-      if (error.starts_with(kUnknown)) {
-        const std::string word = error.substr(kUnknown.size(), error.size() - kUnknown.size() - 1);
-        if (auto s = did_you_mean(word, names_)) error += " (did you mean '" + *s + "'?)";
-      }
-      error_at(config::string_char_position(text_, node, offset), what + ": " + error);
-      return std::nullopt;
-    }
-    for (std::size_t p : bad_params_) {
-      if (e->uses(p)) return e;  // its parameter is reported; its value means nothing yet
-    }
-    const double value = e->evaluate(values_);
-    if (!std::isfinite(value)) {
-      std::string at_values;
-      for (std::size_t p = 0; p < names_.size(); ++p) {
-        if (!e->uses(p)) continue;
-        at_values += (at_values.empty() ? " (" : ", ") + names_[p] + " = " +
-                     config::format_number(values_[p]);
-      }
-      if (!at_values.empty()) at_values += ")";
-      error_at(node, what + " " + quoted(*text) + " is not a finite number at the file's " +
-                         "parameter values" + at_values);
-      return std::nullopt;
-    }
-    if (!within_a_turn(node, what + " " + quoted(*text), value)) return std::nullopt;
-    return e;
-  }
-
   bool is_bad_segment(const std::string& name) const {
     return std::find(bad_segments_.begin(), bad_segments_.end(), name) != bad_segments_.end();
   }
@@ -513,14 +445,11 @@ class SequenceReader {
     return out;
   }
 
-  std::string_view text_;
   const std::string& path_;
   std::size_t modules_;
   Axis even_axis_;
   Diagnostics& diags_;
-  std::vector<std::string> names_;  ///< the parameters, as expressions see them
-  std::vector<double> values_;
-  std::vector<std::size_t> bad_params_;
+  config::AngleReader angles_;  ///< knows the parameters, as expressions see them
   std::vector<std::string> bad_segments_;
   std::vector<Expression> pose_;  ///< the pose so far: the file's first keyframe starts at zeros
 };
