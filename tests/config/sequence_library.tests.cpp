@@ -138,7 +138,7 @@ TEST_CASE("A bad sequence file is reported with the folder", "[config][sequence]
                "file has no 'kind', but [vertical] and [lateral] tables)"});
 }
 
-TEST_CASE("--check tells a sequence by its kind and checks it against the run",
+TEST_CASE("check_file (--check) tells a sequence by its kind and checks it against the run",
           "[config][sequence]") {
   test::TempDir dir("snake-seq-check");
   write(dir.file("wave.toml"), kWaveGait);
@@ -176,7 +176,7 @@ TEST_CASE("--check tells a sequence by its kind and checks it against the run",
                  dir) == Errors{"roles.toml:35:23: error: segment 'head' has no vertical module"});
 }
 
-TEST_CASE("--check of a keymap knows the folder's sequences and their parameters",
+TEST_CASE("check_file (--check) of a keymap knows the folder's sequences and their parameters",
           "[config][sequence]") {
   // gait.select selects any motion source of the folder, and gait.set reaches a sequence's own
   // parameters: a keymap naming them is not wrong.
