@@ -209,17 +209,29 @@ std::string angles_text(const Keyframe& k, const SequenceSpec& spec) {
     items.push_back(angle_text(e));
     width += items.back().size() + 2;
   }
-  // Sixteen plain numbers fit a line; expressions get a line of their own each.
-  const bool wrap = width > 80;
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (wrap) {
-      out += "\n    " + items[i] + ",";
-    } else {
-      out += (i == 0 ? "" : ", ") + items[i];
-    }
+  if (width <= 80) {  // sixteen small numbers fit a line
+    std::string out = "[";
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i == 0 ? "" : ", ") + items[i];
+    return out + "]";
   }
-  return out + (wrap ? "\n  ]" : "]");
+  // Else lines of at most eight angles (a lone long expression gets a line of its own), so that
+  // a module is found by counting.
+  std::string out = "[";
+  std::size_t on_line = 0;
+  std::size_t line_width = 0;
+  for (const std::string& item : items) {
+    if (on_line == 0 || on_line == 8 || line_width + item.size() > 88) {
+      out += "\n    ";
+      on_line = 0;
+      line_width = 4;
+    } else {
+      out += ' ';
+    }
+    out += item + ",";
+    ++on_line;
+    line_width += item.size() + 2;
+  }
+  return out + "\n  ]";
 }
 
 /// The interpolation the file states: gait phases get it (they have no setting of their own).

@@ -352,3 +352,14 @@ TEST_CASE("No sequence number is NaN, infinite or out of range", "[config][seque
         Errors{"s.toml:36:8: error: 'm2' in the pose 'height_mm * 5' is 400 degrees, outside "
                "[-360, 360]"});
 }
+
+TEST_CASE("A file with CRLF line ends is located the same", "[config][sequence]") {
+  std::string crlf;
+  for (char c : edit(kSequence, "30 + height_mm", "30 + heigth_mm")) {
+    if (c == '\n') crlf += '\r';
+    crlf += c;
+  }
+  CHECK(sequence_errors(crlf) ==
+        Errors{"s.toml:35:29: error: 'vertical' of 'head': unknown parameter 'heigth_mm' (did "
+               "you mean 'height_mm'?)"});
+}
