@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "../temp_dir.hpp"
 #include "diagnostic_text.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
@@ -155,8 +156,8 @@ TEST_CASE("Segment mistakes are located", "[config]") {
 }
 
 TEST_CASE("A gait directory with two gaits of one name is an error", "[config]") {
-  const std::string dir = std::string(SNAKE_BINARY_DIR) + "/test-gaits-duplicate";
-  std::filesystem::create_directories(dir);
+  const test::TempDir folder("snake-gaits-duplicate");
+  const std::string dir = folder.path.string();
   for (const char* f : {"/a.toml", "/b.toml"}) {
     std::FILE* file = std::fopen((dir + f).c_str(), "w");
     std::fputs(kGait.c_str(), file);
