@@ -17,9 +17,13 @@
 namespace snake {
 namespace {
 
+/// What a sequence is checked for without a robot: the shipped snake16.
+constexpr std::size_t kShippedModules = 16;
+
 /// A keymap's bindings against the run: a key acts on whatever gait is selected when it is
-/// pressed, so gait.select must name a gait of the library, a parameter must be one that some
-/// gait has and a gait.set value must lie within the widest range a gait gives it; a servo id
+/// pressed, so gait.select must name a gait or sequence of the library, a parameter must be one
+/// that some gait or sequence has and a gait.set value must lie within the widest range one
+/// gives it; a servo id
 /// must be the robot's (a servo action without one acts on the console's selected servo).
 /// `doc` is the keymap's TOML, whose [[bind]] tables the bindings follow one to one.
 Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
@@ -31,8 +35,16 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
   std::vector<config::ParamFact> widest;
   std::vector<std::string> paths;
   if (target.gaits != nullptr) {
-    for (const GaitSpec& g : target.gaits->gaits) {
-      for (const config::ParamFact& p : config::param_facts(g)) {
+    // A sequence's own parameters ("stair_height_mm") are set by the same actions.
+    std::vector<std::vector<config::ParamFact>> sources;
+    for (const GaitSpec& g : target.gaits->gaits) sources.push_back(config::param_facts(g));
+    for (const SequenceSpec& s : target.gaits->sequences) {
+      std::vector<config::ParamFact> facts;
+      for (const SequenceParam& p : s.params) facts.push_back({p.name, p.range});
+      sources.push_back(std::move(facts));
+    }
+    for (const std::vector<config::ParamFact>& facts : sources) {
+      for (const config::ParamFact& p : facts) {
         auto it = std::find_if(widest.begin(), widest.end(),
                                [&](const config::ParamFact& k) { return k.path == p.path; });
         if (it == widest.end()) {
@@ -59,7 +71,8 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
     if (auto servo = config::servo_problem(c, target.robot, false)) problem(*servo);
     if (target.gaits == nullptr) continue;
     const std::string text(c.text_view());
-    if (c.action == ActionId::GaitSelect && target.gaits->find(text) == nullptr) {
+    if (c.action == ActionId::GaitSelect && target.gaits->find(text) == nullptr &&
+        target.gaits->find_sequence(text) == nullptr) {
       problem("no gait named '" + text + "' in the gait folder" +
               config::suggestion(text, target.gaits->names()));
     }
@@ -83,12 +96,26 @@ Diagnostics check_keymap_against(const Keymap& keymap, const toml::table& doc,
 
 }  // namespace
 
+Diagnostics check_sequence_against(const SequenceSpec& spec, const RunTarget& target,
+                                   const std::string& path) {
+  Diagnostics out;
+  if (target.gaits != nullptr) {
+    SequenceSpec resolved = spec;
+    out = resolve_sequence_gaits(resolved, target.gaits->gaits);
+    for (Diagnostic& d : out) d.path = path;  // the file checked, whatever spec.source_path says
+    // Seam: the pre-flight of `resolved` on *target.robot (limits, speeds, statics) goes here.
+  }
+  return out;
+}
+
 const char* file_kind_name(FileKind kind) {
   switch (kind) {
     case FileKind::Robot:
       return "robot profile";
     case FileKind::Gait:
       return "gait";
+    case FileKind::Sequence:
+      return "sequence";
     case FileKind::Script:
       return "script";
     case FileKind::Keymap:
@@ -105,7 +132,18 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
   if (!text) return out;
   auto doc = config::parse_toml(*text, path, out.diagnostics);
   if (!doc) return out;
-  if (doc->contains("module")) {
+  if (doc->contains("kind")) {
+    out.kind = FileKind::Sequence;
+    const Loaded<SequenceSpec> sequence =
+        target.robot != nullptr ? load_sequence_text(*text, path, target.robot->module_count(),
+                                                     target.robot->even_module_axis)
+                                : load_sequence_text(*text, path, kShippedModules, Axis::Vertical);
+    out.diagnostics = sequence.diagnostics;
+    if (sequence.value) {
+      const Diagnostics against = check_sequence_against(*sequence.value, target, path);
+      out.diagnostics.insert(out.diagnostics.end(), against.begin(), against.end());
+    }
+  } else if (doc->contains("module")) {
     out.kind = FileKind::Robot;
     out.diagnostics = load_robot_text(*text, path).diagnostics;
   } else if (doc->contains("vertical") || doc->contains("lateral")) {
@@ -129,7 +167,8 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
     }
   } else {
     out.diagnostics.push_back({path, 1, 1,
-                               "cannot tell what kind of file this is: a robot profile has "
+                               "cannot tell what kind of file this is: a sequence has "
+                               "kind = \"sequence\", a robot profile has "
                                "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
                                "script has [[step]] tables, a keymap has [[bind]] tables"});
   }
