@@ -1,6 +1,8 @@
-# kinematics: forward kinematics of the chain and the body shape (the only user of Eigen).
+# kinematics: forward kinematics of the chain, the body shape, the statics of a pose and the
+# sine fit of trajectories (the only user of Eigen).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(snake_kinematics backbone.cpp)
+add_library(snake_kinematics backbone.cpp statics.cpp)
 # Eigen3::Eigen is an imported target, so its headers come in as -isystem and its own
 # -Wconversion warnings stay out of the build.
-target_link_libraries(snake_kinematics PUBLIC snake_model PRIVATE Eigen3::Eigen snake_warnings)
+# snake_gait for GaitSpec, the sine fit's output.
+target_link_libraries(snake_kinematics PUBLIC snake_model snake_gait PRIVATE Eigen3::Eigen snake_warnings)

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "chain.hpp"
 #include "snake/core/angles.hpp"
 
 namespace snake {
@@ -27,40 +28,50 @@ bool orthonormalise(const Vector3d& x, Vector3d v, Vector3d& out) {
 
 }  // namespace
 
-std::vector<Point3> backbone(const RobotModel& robot, std::span<const double> angles_deg,
-                             Orientation orientation) {
-  const std::size_t links = robot.module_count();
-  const std::size_t count = links + 1;
-  const double length = robot.module_length_m;
+namespace kinematics_detail {
 
-  std::vector<Vector3d> points;
-  points.reserve(count);
+Chain chain(const RobotModel& robot, std::span<const double> angles_deg, Orientation orientation) {
+  const std::size_t links = robot.module_count();
+  const double length = robot.module_length_m;
+  Chain c;
+  c.points.reserve(links + 1);
+  c.frames.reserve(links);
   Matrix3d frame = Matrix3d::Identity();
   Vector3d position = Vector3d::Zero();
-  Vector3d up_sum = Vector3d::Zero();
-  Vector3d left_sum = Vector3d::Zero();
-  points.push_back(position);
+  c.points.push_back(position);
   for (std::size_t n = 0; n < links; ++n) {
-    up_sum += frame.col(2);
-    left_sum += frame.col(1);
+    c.frames.push_back(frame);
     position -= length * frame.col(0);
-    points.push_back(position);
+    c.points.push_back(position);
     const double deg = n < angles_deg.size() ? angles_deg[n] : 0.0;
     const double angle = std::isfinite(deg) ? deg_to_rad(deg) : 0.0;
     const Vector3d axis =
         robot.axis_of(n, orientation) == Axis::Vertical ? Vector3d::UnitY() : Vector3d::UnitZ();
     frame = frame * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
   }
+  return c;
+}
 
-  Vector3d centroid = Vector3d::Zero();
-  for (const Vector3d& p : points) centroid += p;
-  centroid /= static_cast<double>(count);
+BodyFrame body_frame(const Chain& c, double length) {
+  const std::vector<Vector3d>& points = c.points;
+  const std::size_t count = points.size();
+  const std::size_t links = count - 1;
+  Vector3d up_sum = Vector3d::Zero();
+  Vector3d left_sum = Vector3d::Zero();
+  for (const Matrix3d& f : c.frames) {
+    up_sum += f.col(2);
+    left_sum += f.col(1);
+  }
+
+  BodyFrame b;
+  for (const Vector3d& p : points) b.origin += p;
+  b.origin /= static_cast<double>(count);
 
   // The slope of position against index, pointing toward the head (index 0).
   const double middle = static_cast<double>(links) / 2.0;
   Vector3d slope = Vector3d::Zero();
   for (std::size_t i = 0; i < count; ++i) {
-    slope += (middle - static_cast<double>(i)) * (points[i] - centroid);
+    slope += (middle - static_cast<double>(i)) * (points[i] - b.origin);
   }
   // Thresholds scale with the module length so that a tiny robot is not "degenerate".
   const double scale = length > 0.0 ? length : 1.0;
@@ -84,12 +95,23 @@ std::vector<Point3> backbone(const RobotModel& robot, std::span<const double> an
     orthonormalise(x, any, z);
     y = z.cross(x);
   }
+  b.x = x;
+  b.y = y;
+  b.z = z;
+  return b;
+}
 
+}  // namespace kinematics_detail
+
+std::vector<Point3> backbone(const RobotModel& robot, std::span<const double> angles_deg,
+                             Orientation orientation) {
+  const kinematics_detail::Chain c = kinematics_detail::chain(robot, angles_deg, orientation);
+  const kinematics_detail::BodyFrame b = kinematics_detail::body_frame(c, robot.module_length_m);
   std::vector<Point3> result;
-  result.reserve(count);
-  for (const Vector3d& p : points) {
-    const Vector3d r = p - centroid;
-    result.push_back(Point3{r.dot(x), r.dot(y), r.dot(z)});
+  result.reserve(c.points.size());
+  for (const Vector3d& p : c.points) {
+    const Vector3d r = p - b.origin;
+    result.push_back(Point3{r.dot(b.x), r.dot(b.y), r.dot(b.z)});
   }
   return result;
 }
