@@ -1,7 +1,7 @@
 # kinematics: forward kinematics of the chain, the body shape, the statics of a pose and the
 # sine fit of trajectories (the only user of Eigen).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(snake_kinematics backbone.cpp statics.cpp)
+add_library(snake_kinematics backbone.cpp statics.cpp sine_fit.cpp)
 # Eigen3::Eigen is an imported target, so its headers come in as -isystem and its own
 # -Wconversion warnings stay out of the build.
 # snake_gait for GaitSpec, the sine fit's output.
