@@ -9,7 +9,6 @@
 #include "session.hpp"
 #include "snake/config/gait_writer.hpp"
 #include "snake/core/process_clock.hpp"
-#include "snake/gait/gait_params.hpp"
 #include "snake/tui/console_app.hpp"
 
 namespace snake::app {
@@ -64,13 +63,10 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
                          const Keymap& keymap, const ConsoleRunConfig& config) {
   ConsoleInfo info;
   info.robot = &robot;
+  // The loop's motion sources in its order: its gaits, then (at integration) its sequences,
+  // `for (const SequenceSpec& q : loop.sequences()) info.sources.push_back(sequence_source(q));`
   for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
-    info.gaits.push_back(&loop.gaits()[g]);
-    info.param_paths.push_back(loop.param_paths(g));
-    GaitSpec copy = loop.gaits()[g];
-    std::vector<ParamRange> ranges;
-    for (const ParamRef& p : gait_params(copy)) ranges.push_back(p.range);
-    info.param_ranges.push_back(std::move(ranges));
+    info.sources.push_back(gait_source(loop.gaits()[g], loop.param_paths(g)));
   }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();

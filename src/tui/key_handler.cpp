@@ -211,7 +211,7 @@ bool KeyHandler::guarded(ActionId a, const std::string& chord, const LoopSnapsho
 
 void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
   const std::vector<std::string>* paths =
-      s.gait < info_.param_paths.size() ? &info_.param_paths[s.gait] : nullptr;
+      s.gait < info_.sources.size() ? &info_.sources[s.gait].param_paths : nullptr;
   const std::size_t count = paths != nullptr ? paths->size() : 0;
   switch (id) {
     case ActionId::UiHelp:
@@ -293,7 +293,7 @@ void KeyHandler::help_key(const Binding* b, const KeyEvent& key, const LoopSnaps
 
 void KeyHandler::picker_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
                             double now_s) {
-  const std::size_t count = info_.gaits.size();
+  const std::size_t count = info_.sources.size();
   if (key.chord == "enter") {
     choose_picked();
     ui_.overlay = Overlay::None;
@@ -413,7 +413,11 @@ void KeyHandler::save_gait(const std::string& chord, const LoopSnapshot& s, doub
     notice("saving is not available", now_s, kNoticeS);
     return;
   }
-  if (s.gait >= info_.gaits.size()) return;
+  if (s.gait >= info_.sources.size()) return;
+  if (info_.sources[s.gait].is_sequence()) {
+    notice("gait.save saves gaits: a sequence is saved from teach-in", now_s, kNoticeS);
+    return;
+  }
   const bool overwrite = guard_.asking(kSave, now_s);
   clear_question();
   const std::size_t n = std::min(s.param_count, s.param_value.size());
@@ -426,7 +430,7 @@ void KeyHandler::save_gait(const std::string& chord, const LoopSnapshot& s, doub
     r.status = GaitSaveResult::Status::Failed;
     r.message = e.what();
   }
-  const std::string file = r.path.empty() ? info_.gaits[s.gait]->name + "-tuned.toml"
+  const std::string file = r.path.empty() ? info_.sources[s.gait].name + "-tuned.toml"
                                           : std::filesystem::path(r.path).filename().string();
   ControlEvent line;
   line.t_s = s.t_s;
@@ -484,8 +488,8 @@ void KeyHandler::inspect(double now_s) {
 }
 
 void KeyHandler::choose_picked() {
-  if (ui_.picker_cursor < info_.gaits.size()) {
-    submit(action(ActionId::GaitSelect, info_.gaits[ui_.picker_cursor]->name));
+  if (ui_.picker_cursor < info_.sources.size()) {
+    submit(action(ActionId::GaitSelect, info_.sources[ui_.picker_cursor].name));
   }
 }
 

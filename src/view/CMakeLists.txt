@@ -16,6 +16,8 @@ add_library(snake_view
   log_view.cpp
   servo_detail.cpp
   overlays.cpp
+  sequence_panel.cpp
+  sources.cpp
   pad_inputs.cpp
   input_tester.cpp)
 target_link_libraries(snake_view PUBLIC snake_control snake_model snake_gait snake_bus snake_input

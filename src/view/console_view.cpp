@@ -61,10 +61,11 @@ Rect help_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
 
 Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
   int want = 40;
-  for (const GaitSpec* g : info.gaits) {
-    if (g != nullptr) want = std::max(want, 8 + text_width(g->name) + text_width(g->description));
+  for (const SourceInfo& s : info.sources) {
+    const int kind = s.is_sequence() ? view::kKindWidth : 0;
+    want = std::max(want, 8 + kind + text_width(s.name) + text_width(s.description));
   }
-  const int n = static_cast<int>(info.gaits.size());
+  const int n = static_cast<int>(info.sources.size());
   return centred(std::min(screen_w - 8, want), std::min(screen_h - 4, std::max(n, 1) + 3), screen_w,
                  screen_h);
 }
@@ -110,14 +111,17 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
     extra -= more;
   };
   const int table_full = static_cast<int>(snapshot.feedback.size()) + 1;
-  const int panels_full = static_cast<int>(snapshot.param_count) + 3;
+  const int gait_w = view::gait_panel_width(info, snapshot, w);
+  // A sequence's status rows come before its parameters.
+  const int panels_full =
+      static_cast<int>(snapshot.param_count) +
+      (snapshot.sequence.active ? 2 + view::sequence_status_rows(info, snapshot, gait_w - 2) : 3);
   grow(table, table_full);
   grow(log, kLogComfortable);
   grow(panels, std::max(kPanelsMin, std::min(panels_full, avail / 2)));
   grow(log, static_cast<int>(LoopSnapshot::kEvents));
   grow(table, table + extra);
 
-  const int gait_w = view::gait_panel_width(info, snapshot, w);
   draw_gait_panel(canvas, 0, y, gait_w, panels, info, snapshot, ui);
   draw_shape_view(canvas, gait_w, y, w - gait_w, panels, info, snapshot);
   y += panels;

@@ -54,11 +54,10 @@ struct Columns {
 Columns columns_of(const ConsoleInfo& info, const LoopSnapshot& snapshot, const view::Glyphs& g) {
   Columns c;
   c.arrow_w = text_width(g.arrow) + 2;  // " → "
-  const std::size_t gi = snapshot.gait;
-  if (gi >= info.param_paths.size()) return c;
-  const auto& paths = info.param_paths[gi];
-  static const std::vector<ParamRange> kNoRanges;
-  const auto& ranges = gi < info.param_ranges.size() ? info.param_ranges[gi] : kNoRanges;
+  const SourceInfo* source = view::selected_source(info, snapshot);
+  if (source == nullptr) return c;
+  const auto& paths = source->param_paths;
+  const auto& ranges = source->param_ranges;
   const std::size_t count = std::min({snapshot.param_count, paths.size(),
                                       snapshot.param_value.size(), snapshot.param_target.size()});
   c.values.resize(count);
@@ -90,25 +89,41 @@ int view::gait_panel_width(const ConsoleInfo& info, const LoopSnapshot& snapshot
 
 void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const UiState& ui) {
-  const view::Glyphs& g = view::glyphs(info.ascii);
   view::Area area(canvas, x, y, w, h);
   area.fill(0, 0, w, h);
-  const std::size_t gi = snapshot.gait;
-  const GaitSpec* gait = gi < info.gaits.size() ? info.gaits[gi] : nullptr;
-  std::string title = view::cat({"gait: ", gait != nullptr ? gait->name : "none"});
+  const SourceInfo* source = view::selected_source(info, snapshot);
+  if (snapshot.sequence.active) {
+    std::string title = view::cat({"SEQUENCE ", source != nullptr ? source->name : "?"});
+    if (snapshot.blending) title += " (blending)";
+    area.box(title, info.ascii, Role::Title);
+    const int used = view::draw_sequence_status(canvas, x + 1, y + 1, w - 2, h - 2, info, snapshot);
+    if (h - 2 - used > 0) {
+      view::draw_param_rows(canvas, x, y, w, h, 1 + used, info, snapshot, ui, false);
+    }
+    return;
+  }
+  std::string title = view::cat({"gait: ", source != nullptr ? source->name : "none"});
   if (snapshot.blending) title += " (blending)";
   area.box(title, info.ascii);
-  view::Area inner(canvas, x + 1, y + 1, w - 2, h - 2);
-  if (inner.width() <= 0 || inner.height() <= 0) return;
+  view::draw_param_rows(canvas, x, y, w, h, 1, info, snapshot, ui, true);
+}
 
-  static const std::vector<std::string> kNoPaths;
-  static const std::vector<ParamRange> kNoRanges;
-  const auto& paths = gi < info.param_paths.size() ? info.param_paths[gi] : kNoPaths;
-  const auto& ranges = gi < info.param_ranges.size() ? info.param_ranges[gi] : kNoRanges;
+void view::draw_param_rows(TextCanvas& canvas, int x, int y, int w, int h, int top,
+                           const ConsoleInfo& info, const LoopSnapshot& snapshot, const UiState& ui,
+                           bool with_hint) {
+  const view::Glyphs& g = view::glyphs(info.ascii);
+  view::Area area(canvas, x, y, w, h);
+  view::Area inner(canvas, x + 1, y + top, w - 2, h - 1 - top);
+  if (inner.width() <= 0 || inner.height() <= 0) return;
+  const SourceInfo* source = view::selected_source(info, snapshot);
+
+  static const SourceInfo kNone;
+  const auto& paths = (source != nullptr ? *source : kNone).param_paths;
+  const auto& ranges = (source != nullptr ? *source : kNone).param_ranges;
   const std::size_t count = std::min({snapshot.param_count, paths.size(),
                                       snapshot.param_value.size(), snapshot.param_target.size()});
   if (count == 0) {
-    inner.put(1, 0, "no tunable parameters", Role::Dim);
+    if (with_hint) inner.put(1, 0, "no tunable parameters", Role::Dim);
     return;
   }
 
@@ -133,7 +148,7 @@ void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const Conso
   }
   path_w = std::max(path_w, 1);
 
-  const int hint_rows = inner.height() >= 2 ? 1 : 0;
+  const int hint_rows = with_hint && inner.height() >= 2 ? 1 : 0;
   const auto rows = static_cast<std::size_t>(inner.height() - hint_rows);
   const std::size_t cursor = std::min(ui.param_cursor, count - 1);
   // The cursor sits mid-panel where it can, so the rows on both sides of it stay in view.
@@ -166,8 +181,10 @@ void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const Conso
   }
 
   // Scroll marks on the right border say there is more above or below.
-  if (first > 0) area.put(w - 1, 1, g.up, Role::Dim);
-  if (first + rows < count) area.put(w - 1, static_cast<int>(rows), g.down, Role::Dim);
+  if (first > 0) area.put(w - 1, top, g.up, Role::Dim);
+  if (first + rows < count) {
+    area.put(w - 1, top - 1 + static_cast<int>(rows), g.down, Role::Dim);
+  }
 
   if (hint_rows > 0) {
     const ParamRange r = range_of(cursor);

@@ -200,11 +200,14 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
   const view::Glyphs& g = view::glyphs(info.ascii);
   view::Area area(canvas, x, y, w, h);
   area.fill(0, 0, w, h);
-  area.box(view::cat({"gaits (", g.current, " in use)"}), info.ascii, Role::Title);
+  const bool sequences = std::any_of(info.sources.begin(), info.sources.end(),
+                                     [](const SourceInfo& s) { return s.is_sequence(); });
+  area.box(view::cat({sequences ? "gaits and sequences (" : "gaits (", g.current, " in use)"}),
+           info.ascii, Role::Title);
   view::Area inner(canvas, x + 1, y + 1, w - 2, h - 2);
   const int iw = inner.width();
   if (iw <= 0 || inner.height() <= 0) return;
-  const std::size_t n = info.gaits.size();
+  const std::size_t n = info.sources.size();
   if (n == 0) {
     inner.put(1, 0, "no gaits loaded", Role::Dim);
     return;
@@ -219,14 +222,12 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
     first = std::min(first, n - rows);
   }
   int name_w = 0;
-  for (const GaitSpec* gait : info.gaits) {
-    if (gait != nullptr) name_w = std::max(name_w, text_width(gait->name));
-  }
+  for (const SourceInfo& s : info.sources) name_w = std::max(name_w, text_width(s.name));
   name_w = std::min(name_w, std::max(8, iw / 3));
 
   for (std::size_t r = 0; r < rows && first + r < n; ++r) {
     const std::size_t i = first + r;
-    const GaitSpec* gait = info.gaits[i];
+    const SourceInfo& source = info.sources[i];
     const int row = static_cast<int>(r);
     const bool here = i == cursor;
     const Role base = here ? Role::Highlight : Role::Normal;
@@ -235,13 +236,15 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
       inner.put(0, row, g.cursor, Role::Highlight);
     }
     if (i == snapshot.gait) inner.put(2, row, g.current, here ? base : Role::Ok);
-    const std::string name = gait != nullptr ? gait->name : std::string("?");
-    inner.put(4, row, view::truncate(name, name_w, g.ellipsis), base);
-    if (gait != nullptr) {
-      const int dx = 4 + name_w + 2;
-      inner.put(dx, row, view::truncate(gait->description, iw - dx, g.ellipsis),
-                here ? base : Role::Dim);
+    inner.put(4, row, view::truncate(source.name, name_w, g.ellipsis), base);
+    int dx = 4 + name_w + 2;
+    // Sequences are marked: they run their phases and wait at gates, a gait runs on.
+    if (sequences) {
+      if (source.is_sequence()) inner.put(dx, row, "sequence", here ? base : Role::Title);
+      dx += view::kKindWidth;
     }
+    inner.put(dx, row, view::truncate(source.description, iw - dx, g.ellipsis),
+              here ? base : Role::Dim);
   }
   if (first > 0) area.put(w - 1, 1, g.up, Role::Dim);
   if (first + rows < n) area.put(w - 1, static_cast<int>(rows), g.down, Role::Dim);

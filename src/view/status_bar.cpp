@@ -30,10 +30,16 @@ const char* state_word(MotionState state) {
   return "?";
 }
 
+/// A running sequence at a gate: the operator's turn.
+bool sequence_waits(const LoopSnapshot& snapshot) {
+  return snapshot.state == MotionState::Running && snapshot.sequence.active &&
+         snapshot.sequence.mode == SequenceMode::Waiting;
+}
+
 bool wants_banner(const LoopSnapshot& snapshot, const UiState& ui) {
   return ui.loop_silent_s > kStalledAfterS || snapshot.state == MotionState::Fault ||
          snapshot.state == MotionState::EStop || snapshot.recording_failed ||
-         snapshot.commands_refused != 0 ||
+         snapshot.commands_refused != 0 || sequence_waits(snapshot) ||
          (snapshot.state == MotionState::Disarmed && snapshot.arm_block[0] != '\0');
 }
 
@@ -112,6 +118,32 @@ std::vector<std::string> banner_lines(const ConsoleInfo& info, const LoopSnapsho
       lines.resize(std::min(lines.size(), kBannerMaxRows));
     }
     return lines;
+  }
+  // The operator's turn: in the banner too, the widest row of the screen (the panel may be
+  // narrow, or covered by an overlay).
+  if (sequence_waits(snapshot)) {
+    const SequenceStatus& q = snapshot.sequence;
+    const std::string_view next = chord_for(info, "sequence.next");
+    const std::string_view back = chord_for(info, "sequence.back");
+    std::string keys =
+        next.empty() ? std::string("sequence.next goes on") : cat({"press ", next, " to go on"});
+    if (q.can_back) {
+      keys += back.empty() ? std::string(", sequence.back steps back")
+                           : cat({", ", back, " to step back"});
+    }
+    const std::string name(q.phase_name.data());
+    const std::string count = cat({integer(static_cast<long long>(q.phase) + 1), "/",
+                                   integer(static_cast<long long>(q.phase_count))});
+    std::string brief = cat({"WAITING FOR YOU: ", next.empty() ? "sequence.next" : next, " next"});
+    if (q.can_back) brief += cat({", ", back.empty() ? "sequence.back" : back, " back"});
+    // The keys matter most, then where it waits.
+    for (const std::string& text : {cat({"SEQUENCE WAITING FOR YOU at phase ", count,
+                                         name.empty() ? "" : " ", name, ": ", keys}),
+                                    cat({"SEQUENCE WAITING FOR YOU at phase ", count, ": ", keys}),
+                                    cat({"WAITING FOR YOU: ", keys})}) {
+      if (text_width(text) <= room) return {text};
+    }
+    return {truncate(brief, room, g.ellipsis)};
   }
   std::string text;
   if (snapshot.recording_failed) {
@@ -217,9 +249,8 @@ BusText bus_text(const ConsoleInfo& info, const LoopSnapshot& s) {
 
 void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s) {
   const view::Glyphs& g = view::glyphs(info.ascii);
-  const std::string gait = s.gait < info.gaits.size() && info.gaits[s.gait] != nullptr
-                               ? info.gaits[s.gait]->name
-                               : std::string("no gait");
+  const SourceInfo* source = view::selected_source(info, s);
+  const std::string gait = source != nullptr ? source->name : std::string("no gait");
   BusText bus = bus_text(info, s);
   bus.tail = tail_of(bus.brief, kBusTail, g.ellipsis);
   const std::string phase = integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +

@@ -158,6 +158,10 @@ const Glyphs& glyphs(bool ascii) {
   return ascii ? kAscii : kUnicode;
 }
 
+const SourceInfo* selected_source(const ConsoleInfo& info, const LoopSnapshot& snapshot) {
+  return snapshot.gait < info.sources.size() ? &info.sources[snapshot.gait] : nullptr;
+}
+
 std::string_view chord_for(const ConsoleInfo& info, std::string_view action) {
   for (const KeyHelp& k : info.keys) {
     const std::string_view name = std::string_view(k.action).substr(0, k.action.find(' '));

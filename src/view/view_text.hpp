@@ -57,6 +57,12 @@ struct Glyphs {
 };
 const Glyphs& glyphs(bool ascii);
 
+/// The picker's column that marks a sequence ("sequence" and a gap).
+inline constexpr int kKindWidth = 10;
+
+/// The selected motion source (LoopState::gait), or nullptr when the index is out of range.
+const SourceInfo* selected_source(const ConsoleInfo& info, const LoopSnapshot& snapshot);
+
 /// The first chord the keymap binds to `action` ("" when unbound); arguments are ignored.
 std::string_view chord_for(const ConsoleInfo& info, std::string_view action);
 
@@ -135,6 +141,21 @@ void draw_banner(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& inf
 /// stop key, then ui.notice (prominent) or the prompt with its cursor.
 void draw_status_line(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
                       const LoopSnapshot& snapshot, const UiState& ui);
+
+/// The gait panel's parameter rows (cursor, value, target, range) inside the panel box at
+/// (x, y, w, h), from box row `top` down; with `with_hint`, the last row says the range, the step
+/// and the keys that adjust.
+void draw_param_rows(TextCanvas& canvas, int x, int y, int w, int h, int top,
+                     const ConsoleInfo& info, const LoopSnapshot& snapshot, const UiState& ui,
+                     bool with_hint);
+/// The running sequence's status (phase, keyframe or gait phase, mode, time left, progress, the
+/// gate keys) from (x, y) in a `w` x `h` area; returns the rows used.
+int draw_sequence_status(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                         const LoopSnapshot& snapshot);
+/// Rows draw_sequence_status wants at inner width `w` (the layout grows the panel for them).
+int sequence_status_rows(const ConsoleInfo& info, const LoopSnapshot& snapshot, int w);
+/// The keys for the gates as the keymap binds them: "enter next  backspace back  ...".
+std::string gate_keys(const ConsoleInfo& info);
 
 /// The gait panel's width on a `screen_w`-wide screen: enough for the gait's parameter paths in
 /// full where the screen allows, the rest to the shape view.

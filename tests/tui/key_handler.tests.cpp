@@ -82,8 +82,7 @@ struct Rig {
     gaits[2].name = "rolling";
     info.robot = &robot;
     for (const GaitSpec& g : gaits) {
-      info.gaits.push_back(&g);
-      info.param_paths.push_back({"lateral.amplitude_deg", "lateral.offset_deg"});
+      info.sources.push_back(gait_source(g, {"lateral.amplitude_deg", "lateral.offset_deg"}));
     }
     snapshot.state = MotionState::Armed;
     snapshot.torque_on = true;

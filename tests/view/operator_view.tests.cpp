@@ -436,8 +436,8 @@ TEST_CASE("parameter names are not cut at 120 columns", "[view][gait]") {
   g.axis(Axis::Vertical).base.temporal_freq_deg_s = -180.0;
   g.axis(Axis::Lateral).base.temporal_freq_deg_s = -90.0;
   g.tuning.push_back({"lateral.amplitude_scale_head", {0.0, 1.0, 0.05}});
-  rig.info.param_ranges[0].clear();
-  for (const ParamRef& p : gait_params(g)) rig.info.param_ranges[0].push_back(p.range);
+  rig.info.sources[0].param_ranges.clear();
+  for (const ParamRef& p : gait_params(g)) rig.info.sources[0].param_ranges.push_back(p.range);
   LoopSnapshot s = sidewinding_snapshot(rig);
   for (const std::size_t cursor : {3, 9, 13}) {
     UiState ui;
@@ -447,7 +447,7 @@ TEST_CASE("parameter names are not cut at 120 columns", "[view][gait]") {
       INFO(c.row_text(y));
       CHECK_THAT(c.row_text(y), !Contains("…"));
     }
-    const std::string& path = rig.info.param_paths[0][cursor];
+    const std::string& path = rig.info.sources[0].param_paths[cursor];
     INFO(path);
     CHECK_THAT(c.to_text(), Contains(path));
   }
@@ -488,7 +488,7 @@ TEST_CASE("every binding's chord, action and description can be read in the help
 TEST_CASE("with ASCII every screen and overlay draws ASCII only", "[view][ascii]") {
   ViewRig rig;
   rig.info.ascii = true;
-  rig.gaits[1].description = "inchworm — a vertical wave at 30° amplitude → forward";
+  rig.info.sources[1].description = "inchworm — a vertical wave at 30° amplitude → forward";
   LoopSnapshot s = overheated(rig);
   s.feedback[15].stale = true;
   s.details.module = 6;

@@ -119,15 +119,9 @@ struct ViewRig {
       : robot(view_robot(modules)), gaits{sidewinding(), linear_progression(), rolling()} {
     info.robot = &robot;
     for (GaitSpec& g : gaits) {
-      info.gaits.push_back(&g);
       std::vector<std::string> paths;
-      std::vector<ParamRange> ranges;
-      for (const ParamRef& p : gait_params(g)) {
-        paths.push_back(p.path);
-        ranges.push_back(p.range);
-      }
-      info.param_paths.push_back(std::move(paths));
-      info.param_ranges.push_back(std::move(ranges));
+      for (const ParamRef& p : gait_params(g)) paths.push_back(p.path);
+      info.sources.push_back(gait_source(g, std::move(paths)));
     }
     info.bus = "DRY RUN: " + std::to_string(modules) + " simulated servos";
     info.dry_run = true;
@@ -138,7 +132,7 @@ struct ViewRig {
         "r reverse  left/right steer  m mark  q quit";
   }
 
-  std::size_t param_count() const { return info.param_paths[0].size(); }
+  std::size_t param_count() const { return info.sources[0].param_paths.size(); }
 };
 
 /// A snapshot sized for `modules` modules and `params` parameters, as the loop sizes it.

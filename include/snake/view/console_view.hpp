@@ -8,6 +8,7 @@
 
 #include "snake/control/control_loop.hpp"
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/sequence_spec.hpp"
 #include "snake/input/gamepad.hpp"
 #include "snake/model/robot_model.hpp"
 #include "snake/view/log_book.hpp"
@@ -23,12 +24,32 @@ struct KeyHelp {
   bool hold = false;        ///< a momentary binding (renews the input lease)
 };
 
+/// One motion source the loop can select (a differentiable gait or a keyframe sequence), as the
+/// console shows it: in the picker, the gait panel, the status bar.
+struct SourceInfo {
+  std::string name;
+  std::string kind;  ///< "gait" or "sequence"
+  std::string description;
+  std::string path;                      ///< the file it was loaded from ("" when none)
+  std::vector<std::string> param_paths;  ///< its live parameters, in the snapshot's order
+  std::vector<ParamRange> param_ranges;  ///< same order
+  /// A sequence's phases: the gait each gait phase runs, "" for a keyframe phase.
+  std::vector<std::string> phase_gaits;
+
+  bool is_sequence() const { return kind == "sequence"; }
+};
+
+/// A gait as a motion source; `param_paths` in the loop's order (ControlLoop::param_paths), the
+/// ranges looked up in the gait by path.
+SourceInfo gait_source(const GaitSpec& gait, std::vector<std::string> param_paths);
+/// A keyframe sequence as a motion source: its file's named parameters, in file order.
+SourceInfo sequence_source(const SequenceSpec& sequence);
+
 /// What does not change while the console runs: built once at start-up.
 struct ConsoleInfo {
   const RobotModel* robot = nullptr;
-  std::vector<const GaitSpec*> gaits;                 ///< the loop's gaits, in its order
-  std::vector<std::vector<std::string>> param_paths;  ///< per gait, in snapshot order
-  std::vector<std::vector<ParamRange>> param_ranges;  ///< per gait, same order
+  /// The loop's motion sources in its order (LoopState::gait indexes them): gaits, then sequences.
+  std::vector<SourceInfo> sources;
   std::string bus;  ///< "DRY RUN: 16 simulated servos" or "/dev/ttyUSB0 at 1000000 baud"
   /// The serial port asked for (--port), empty for the dry run: the header names it once the
   /// link is up even when `bus` was built before it was ("no bus"). Whether the bus is up
