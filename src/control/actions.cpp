@@ -115,6 +115,8 @@ constexpr std::array kActions = {
                "type a mark for the recording and the log (enter drops it, esc cancels)"},
     ActionInfo{ActionId::UiInputTester, "ui.input_tester", None, "ui.input_tester",
                "show the gamepad tester: live axes and buttons, and what each does now"},
+    ActionInfo{ActionId::UiTeach, "ui.teach", None, "ui.teach",
+               "enter or leave teach-in: capture poses as keyframes, time them, play, save"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -122,7 +124,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::UiInputTester;
+  return kActions.back().id == ActionId::UiTeach;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 

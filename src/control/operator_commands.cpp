@@ -248,6 +248,7 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::UiLog:
     case ActionId::UiMark:
     case ActionId::UiInputTester:
+    case ActionId::UiTeach:
     case ActionId::GaitSave:
       break;  // the console's own: nothing for the robot
   }

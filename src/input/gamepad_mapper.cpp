@@ -153,6 +153,10 @@ void GamepadMapper::act_on_button(const PadButtonBinding& b, bool deadman, doubl
       return;  // sent first, from any pad (update())
     case ActionId::MotionStart:
     case ActionId::MotionHome:
+    // A sequence's gates that set it moving again (on, back, resume) are starts too.
+    case ActionId::SequenceNext:
+    case ActionId::SequenceBack:
+    case ActionId::SequencePause:
       if (!deadman) {
         warn(std::string(action_info(c.action).name) + " ignored: hold the deadman", now_s);
         return;

@@ -153,6 +153,9 @@ bool KeyHandler::repeats(const Binding& b) const {
     case ActionId::GaitSlower:
     case ActionId::SteerLeft:
     case ActionId::SteerRight:
+    // A held jog key walks the joint on step by step (the limiter keeps it at the joint's speed).
+    case ActionId::ServoJogUp:
+    case ActionId::ServoJogDown:
       return true;
     default:
       return false;
@@ -176,6 +179,8 @@ void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& 
     case ActionId::ServoLed:
     case ActionId::ServoTorque:
     case ActionId::ServoInspect:
+    case ActionId::ServoJogUp:
+    case ActionId::ServoJogDown:
       if (c.servo_id < 0) c.servo_id = selected_servo_id();
       if (c.servo_id < 0) {
         notice("no servo selected", now_s, kNoticeS);

@@ -350,6 +350,13 @@ TEST_CASE("The default keymap binds what the help and footer promise", "[config]
       {"L", "ui.log"},
       {"J", "ui.input_tester"},
       {"S", "gait.save"},
+      {"enter", "sequence.next"},
+      {"backspace", "sequence.back"},
+      {"f", "sequence.pause"},
+      {"X", "sequence.abort hold"},
+      {"}", "servo.jog_up"},
+      {"{", "servo.jog_down"},
+      {"T", "ui.teach"},
   };
   CHECK(table_of(shipped("default")) == expected);
 }
@@ -690,7 +697,11 @@ TEST_CASE("The default keymap's gamepad part is the common layout", "[config][ga
                                                     {"dpleft (modifier)", "gait.slower"},
                                                     {"dpright (modifier)", "gait.faster"},
                                                     {"x (modifier)", "gait.reverse"},
-                                                    {"a (modifier)", "motion.home"}});
+                                                    {"a (modifier)", "motion.home"},
+                                                    {"y (modifier)", "sequence.next"},
+                                                    {"back (modifier)", "sequence.back"},
+                                                    {"rightstick", "sequence.pause"},
+                                                    {"rightstick (modifier)", "sequence.abort"}});
   REQUIRE(g.axes.size() == 3);
   CHECK(g.axes[0].control == AxisControl::Steer);
   CHECK(g.axes[1].control == AxisControl::Speed);

@@ -494,3 +494,41 @@ TEST_CASE("Without a deadman no pad leads, but the stop still acts", "[input][ga
   hold(p, PadButton::B);
   CHECK(actions(d.update({p})) == std::vector<ActionId>{ActionId::MotionEstop});
 }
+
+TEST_CASE("The sequence gates that set the robot moving need the deadman; abort never does",
+          "[input][gamepad]") {
+  GamepadMapping m = layout();
+  m.buttons.push_back(bind(button(PadButton::Y), ActionId::SequenceNext, PadLayer::Modifier));
+  m.buttons.push_back(bind(button(PadButton::Back), ActionId::SequenceBack, PadLayer::Modifier));
+  m.buttons.push_back(bind(button(PadButton::RightStick), ActionId::SequencePause));
+  m.buttons.push_back(
+      bind(button(PadButton::RightStick), ActionId::SequenceAbort, PadLayer::Modifier));
+  Driver d(m);
+  PadState p = pad(1);
+  lead(d, p);
+  hold(p, PadButton::LeftShoulder, false);
+  d.update({p});
+  // Without the deadman: next, back and pause are refused and said; abort goes out.
+  const auto press = [&](PadButton b, bool modifier) {
+    hold(p, PadButton::RightShoulder, modifier);
+    d.update({p});
+    hold(p, b);
+    std::vector<Command> out = d.update({p});
+    hold(p, b, false);
+    d.update({p});
+    return actions(out);
+  };
+  using Ids = std::vector<ActionId>;
+  CHECK(press(PadButton::Y, true).empty());
+  CHECK(d.status().warning == "sequence.next ignored: hold the deadman");
+  CHECK(press(PadButton::Back, true).empty());
+  CHECK(press(PadButton::RightStick, false).empty());
+  CHECK(press(PadButton::RightStick, true) == Ids{ActionId::SequenceAbort});
+  // With it: all four.
+  hold(p, PadButton::LeftShoulder);
+  d.update({p});
+  CHECK(press(PadButton::Y, true) == Ids{ActionId::SequenceNext});
+  CHECK(press(PadButton::Back, true) == Ids{ActionId::SequenceBack});
+  CHECK(press(PadButton::RightStick, false) == Ids{ActionId::SequencePause});
+  CHECK(press(PadButton::RightStick, true) == Ids{ActionId::SequenceAbort});
+}

@@ -49,6 +49,12 @@ Keymap default_like() {
                 bind("]", "ui.servo_next"),
                 bind("i", "ui.servo_detail"),
                 bind("b", "servo.reboot"),
+                bind("}", "servo.jog_up"),
+                bind("{", "servo.jog_down"),
+                bind("enter", "sequence.next"),
+                bind("backspace", "sequence.back"),
+                bind("f", "sequence.pause"),
+                bind("X", "sequence.abort", BindingMode::Toggle, {"hold"}),
                 bind("t", "servo.torque"),
                 bind("m", "ui.mark"),
                 bind("M", "record.mark", BindingMode::Toggle, {"mark"}),
@@ -444,4 +450,32 @@ TEST_CASE("a released hold key ends its lease at once; other releases do nothing
   // A release with no press (the press came before the console started) does nothing.
   rig.press("w", 3.0, KeyEventType::Release, 119);
   CHECK(rig.sent.size() == 6);
+}
+
+TEST_CASE("The jog keys turn the joint under the servo cursor, and repeat while held", "[tui]") {
+  Rig rig;
+  rig.press("]");
+  rig.press("]");
+  rig.press("}");
+  rig.press("}", 0.1, KeyEventType::Repeat);
+  rig.press("{");
+  REQUIRE(rig.actions() ==
+          Actions{ActionId::ServoJogUp, ActionId::ServoJogUp, ActionId::ServoJogDown});
+  for (const Command& c : rig.sent) CHECK(c.servo_id == 12);  // module 2
+}
+
+TEST_CASE("The gate keys go to the loop as they are; the help only closes on them", "[tui]") {
+  Rig rig;
+  rig.press("enter");
+  rig.press("backspace");
+  rig.press("f");
+  rig.press("X");
+  REQUIRE(rig.actions() == Actions{ActionId::SequenceNext, ActionId::SequenceBack,
+                                   ActionId::SequencePause, ActionId::SequenceAbort});
+  CHECK(rig.sent[3].text_view() == "hold");
+  // A key pressed to dismiss the help must not set the sequence going.
+  rig.press("?");
+  rig.press("enter");
+  CHECK(rig.ui.overlay == Overlay::None);
+  CHECK(rig.sent.size() == 4);
 }

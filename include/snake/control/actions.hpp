@@ -63,6 +63,7 @@ enum class ActionId : std::uint8_t {
   UiLog,
   UiMark,
   UiInputTester,
+  UiTeach,
 };
 
 /// True for the actions only the console handles (ui.*, gait.save): never the control loop's.

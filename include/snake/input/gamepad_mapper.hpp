@@ -48,12 +48,13 @@ const PadAxisBinding* find_pad_axis(const GamepadMapping& mapping, const PadInpu
 ///   alongside (the console submits both).
 /// - Presses are rising edges; a button already down when a pad is first seen (a reconnect with
 ///   the deadman held) counts only after it is let go and pressed again.
-/// - The deadman: motion.start (and motion.home) from the pad act only while the deadman is
-///   held; the start is sent held (Command::held), so the gait depends on the input lease. While
-///   the deadman stays held, a held motion.start renews the lease every kDeadmanRenewS; letting
-///   go sends motion.start with released = true in the same update (the loop ramps down at once).
-///   A deadman press alone never starts motion: after a release, motion needs deadman + start
-///   again. A stop or disarm from the pad ends the renewals too.
+/// - The deadman: motion.start (and motion.home, and the sequence gates that set the robot moving:
+///   sequence.next, .back, .pause) from the pad act only while the deadman is held; the start is
+///   sent held (Command::held), so the gait depends on the input lease. While the deadman stays
+///   held, a held motion.start renews the lease every kDeadmanRenewS; letting go sends motion.start
+///   with released = true in the same update (the loop ramps down at once). A deadman press alone
+///   never starts motion: after a release, motion needs deadman + start again. A stop or disarm
+///   from the pad ends the renewals too.
 /// - A disconnect of the leading pad while its motion runs sends the release at once (the gait
 ///   stops well within 200 ms) and shows "pad disconnected: gait stopping".
 /// - Axes act only on the leading pad while its deadman is held, each in its layer: shaped by
