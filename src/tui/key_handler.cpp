@@ -29,7 +29,7 @@ bool acts_everywhere(ActionId a) {
 /// Keys that only switch the view: from the help they open theirs.
 bool opens_a_view(ActionId a) {
   return a == ActionId::UiLog || a == ActionId::UiGaitPicker || a == ActionId::UiServoDetail ||
-         a == ActionId::UiMark;
+         a == ActionId::UiMark || a == ActionId::UiTeach;
 }
 
 LogFilter next_filter(LogFilter f) {
@@ -79,7 +79,7 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
     return;
   }
   if (ui_.prompt_active) {
-    prompt_key(key);
+    prompt_key(key, s, now_s);
     return;
   }
   if (key.type == KeyEventType::Repeat) {
@@ -107,6 +107,9 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
     case Overlay::ServoDetail:
     case Overlay::InputTester:  // a page like the detail view: esc closes, the keys act
       detail_key(b, key, s, now_s);
+      return;
+    case Overlay::Teach:
+      teach_key(b, key, s, now_s);
       return;
     case Overlay::None:
       break;
@@ -275,14 +278,20 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       }
       break;
     case ActionId::UiMark: {
-      ui_.prompt_active = true;
-      ui_.prompt_text.clear();
       // The stop key still stops while typing: a printable one cannot be typed, and says so.
       const std::string stop = keymap_.chord_for(ActionId::MotionEstop);
       const bool printable_stop = stop == "space" || stop.size() == 1;
-      ui_.prompt_label = printable_stop ? "mark (" + stop + " = STOP): " : "mark: ";
+      open_prompt(PromptFor::Mark, printable_stop ? "mark (" + stop + " = STOP): " : "mark: ");
       break;
     }
+    case ActionId::UiTeach:
+      if (ui_.overlay == Overlay::Teach) {
+        ui_.overlay = Overlay::None;  // the keyframes stay for the next visit
+      } else {
+        ui_.overlay = Overlay::Teach;
+        sync_teach();
+      }
+      break;
     default:
       break;
   }
@@ -394,20 +403,33 @@ void KeyHandler::detail_key(const Binding* b, const KeyEvent& key, const LoopSna
   if (b != nullptr) act(*b, key, s, now_s);
 }
 
-void KeyHandler::prompt_key(const KeyEvent& key) {
+void KeyHandler::open_prompt(PromptFor what, std::string label, std::string text) {
+  ui_.prompt_active = true;
+  ui_.prompt_for = what;
+  ui_.prompt_label = std::move(label);
+  ui_.prompt_text = std::move(text);
+}
+
+void KeyHandler::prompt_key(const KeyEvent& key, const LoopSnapshot& s, double now_s) {
   const std::string& k = key.chord;
   if (k == "esc") {
     ui_.prompt_active = false;
     ui_.prompt_text.clear();
   } else if (k == "enter") {
-    if (!ui_.prompt_text.empty()) submit(action(ActionId::RecordMark, ui_.prompt_text));
+    const PromptFor what = ui_.prompt_for;
+    const std::string text = std::move(ui_.prompt_text);
     ui_.prompt_active = false;
     ui_.prompt_text.clear();
+    if (what == PromptFor::Mark) {
+      if (!text.empty()) submit(action(ActionId::RecordMark, text));
+    } else {
+      teach_prompted(what, text, s, now_s);
+    }
   } else if (k == "backspace") {
     if (!ui_.prompt_text.empty()) ui_.prompt_text.pop_back();
   } else if (ui_.prompt_text.size() + 1 < Command::kTextCapacity) {
-    // Marks are ASCII: the recording is a CSV read by many tools.
-    if (k == "space") ui_.prompt_text += ' ';
+    // Marks are ASCII: the recording is a CSV read by many tools. Names and times have no spaces.
+    if (k == "space" && ui_.prompt_for == PromptFor::Mark) ui_.prompt_text += ' ';
     if (k.size() == 1) ui_.prompt_text += k;
   }
 }

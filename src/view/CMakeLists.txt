@@ -17,6 +17,7 @@ add_library(snake_view
   servo_detail.cpp
   overlays.cpp
   sequence_panel.cpp
+  teach_view.cpp
   sources.cpp
   pad_inputs.cpp
   input_tester.cpp)

@@ -150,6 +150,16 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   } else if (ui.overlay == Overlay::ServoDetail) {
     draw_servo_detail(canvas, 0, below_banner, w, footer_y - below_banner, info, snapshot, history,
                       log_book, ui);
+  } else if (ui.overlay == Overlay::Teach) {
+    // The servo table stays under it: the joints being shaped, the one selected to jog.
+    const int area = footer_y - below_banner;
+    const int table_rows = std::min(static_cast<int>(snapshot.feedback.size()) + 2, area / 2);
+    const int teach = view::teach_rows(info, ui, w, area, table_rows);
+    draw_teach(canvas, 0, below_banner, w, teach, info, snapshot, ui);
+    if (area - teach > 1) {
+      draw_servo_table(canvas, 0, below_banner + teach, w, area - teach, info, snapshot, history,
+                       ui);
+    }
   } else if (ui.overlay == Overlay::InputTester) {
     draw_input_tester(canvas, 0, below_banner, w, footer_y - below_banner, info, ui);
   }

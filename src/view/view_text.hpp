@@ -157,6 +157,11 @@ int sequence_status_rows(const ConsoleInfo& info, const LoopSnapshot& snapshot, 
 /// The keys for the gates as the keymap binds them: "enter next  backspace back  ...".
 std::string gate_keys(const ConsoleInfo& info);
 
+/// Rows the teach-in screen takes of `h` at width `w`: all its keyframes where it can, leaving
+/// `table_rows` for the servo table under it (the joints the operator shapes), never fewer rows
+/// than one keyframe needs.
+int teach_rows(const ConsoleInfo& info, const UiState& ui, int w, int h, int table_rows);
+
 /// The gait panel's width on a `screen_w`-wide screen: enough for the gait's parameter paths in
 /// full where the screen allows, the rest to the shape view.
 int gait_panel_width(const ConsoleInfo& info, const LoopSnapshot& snapshot, int screen_w);

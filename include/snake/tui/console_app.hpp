@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "snake/control/control_loop.hpp"
+#include "snake/gait/sequence_spec.hpp"
 #include "snake/input/keymap.hpp"
 #include "snake/view/console_view.hpp"
 
@@ -21,6 +22,14 @@ struct GaitSaveResult {
   std::string path;                  ///< the file written (or found, for Exists)
   std::string message;               ///< for the log: what went wrong, or what was saved
   std::vector<std::string> changes;  ///< "lateral.amplitude_deg 30 -> 35"
+};
+
+/// What saving a taught sequence did.
+struct SequenceSaveResult {
+  enum class Status { Saved, Exists, Failed };
+  Status status = Status::Failed;
+  std::string path;     ///< the file written (or found, for Exists)
+  std::string message;  ///< for the log: what went wrong, or what was saved
 };
 
 /// Commands and status from an input device with a thread of its own (the gamepad), handed to
@@ -51,6 +60,13 @@ struct ConsoleHooks {
   /// its param_paths order) as NAME-tuned.toml in its folder; Exists without `overwrite`.
   std::function<GaitSaveResult(std::size_t gait, std::span<const double> values, bool overwrite)>
       save_gait;
+  /// Teach-in's playback: runs `spec` (a taught one-shot sequence) at clock speed `speed` (< 1:
+  /// slowly), blending into it from where the robot is. "" when it starts, else why not (the
+  /// console shows it).
+  std::function<std::string(SequenceSpec spec, double speed)> play_sequence;
+  /// Teach-in's save: writes `spec` as a sequence file (SPEC.name.toml in the gait folder) that
+  /// loads cleanly; Exists without `overwrite` when that file is there.
+  std::function<SequenceSaveResult(const SequenceSpec&, bool overwrite)> save_sequence;
   /// Another input device's commands and status (null: keyboard only).
   ExternalInput* external = nullptr;
 };

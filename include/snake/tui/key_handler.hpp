@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -11,6 +12,7 @@
 #include "snake/input/kitty_keys.hpp"
 #include "snake/input/press_guard.hpp"
 #include "snake/tui/console_app.hpp"
+#include "snake/tui/teach_session.hpp"
 #include "snake/view/console_view.hpp"
 #include "snake/view/log_book.hpp"
 
@@ -63,7 +65,18 @@ class KeyHandler {
   void picker_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s, double now_s);
   void log_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s, double now_s);
   void detail_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s, double now_s);
-  void prompt_key(const KeyEvent& key);
+  void prompt_key(const KeyEvent& key, const LoopSnapshot& s, double now_s);
+  void open_prompt(PromptFor what, std::string label, std::string text = {});
+  // Teach-in (teach_keys.cpp).
+  void teach_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s, double now_s);
+  void teach_capture(const LoopSnapshot& s, double now_s);
+  void teach_play(const Binding& b, const LoopSnapshot& s, double now_s);
+  void teach_save_key(const std::string& chord, const LoopSnapshot& s, double now_s);
+  void teach_prompted(PromptFor what, const std::string& text, const LoopSnapshot& s, double now_s);
+  void teach_save(const SequenceSpec& spec, bool overwrite, const std::string& chord,
+                  const LoopSnapshot& s, double now_s);
+  void teach_log(EventKind kind, const std::string& text, const LoopSnapshot& s);
+  void sync_teach();
   void save_gait(const std::string& chord, const LoopSnapshot& s, double now_s);
   void move_servo_cursor(int step, double now_s);
   void inspect(double now_s);
@@ -80,6 +93,9 @@ class KeyHandler {
   LogBook& log_;
   ConsoleHooks hooks_;
   PressGuard guard_;
+  TeachSession teach_;
+  /// The sequence a save found existing: the next press of the save key overwrites it.
+  std::optional<SequenceSpec> pending_save_;
   double notice_until_s_ = 0.0;
   bool notice_is_question_ = false;
   double next_inspect_s_ = 0.0;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,7 +85,30 @@ class ServoHistory {
 };
 
 /// Which overlay covers the screen.
-enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail, InputTester };
+enum class Overlay : std::uint8_t { None, Help, GaitPicker, Log, ServoDetail, InputTester, Teach };
+
+/// What the status line's text entry is for.
+enum class PromptFor : std::uint8_t {
+  Mark,       ///< a mark for the recording (record.mark)
+  TeachMove,  ///< teach-in: seconds to reach the selected keyframe
+  TeachHold,  ///< teach-in: seconds to hold it
+  TeachName,  ///< teach-in: the name to save the sequence under
+};
+
+/// One whole-body pose taught in the console (teach-in): joint angles, 0 = head.
+struct TeachKeyframe {
+  std::string name;  ///< optional label, "" for none
+  std::vector<double> angles_deg;
+  double move_s = 2.0;  ///< seconds from the keyframe before (unused for the first)
+  double hold_s = 0.0;  ///< seconds held once reached
+};
+
+/// What the teach-in screen shows: the key handler's session as of its last change.
+struct TeachScreen {
+  std::vector<TeachKeyframe> keyframes;
+  std::size_t cursor = 0;  ///< the selected keyframe
+  std::string saved_as;    ///< the name it was last saved under ("" before)
+};
 
 /// Which lines the full-screen log shows. Warnings shows faults too (everything that went
 /// wrong); Faults only faults; Actions the operator's and the script's commands; Marks marks.
@@ -110,8 +134,10 @@ struct UiState {
   /// The start-up findings (warnings and faults before the first tick) stay pinned above the
   /// log pane until the operator acknowledges them.
   bool findings_acknowledged = false;
-  // The status line's text entry (a typed mark): shown while prompt_active.
+  // The status line's text entry (a typed mark, a teach-in time or name): shown while
+  // prompt_active.
   bool prompt_active = false;
+  PromptFor prompt_for = PromptFor::Mark;
   std::string prompt_label;  ///< "mark: "
   std::string prompt_text;   ///< what has been typed so far
   /// A question or notice in the status line, e.g. "gait running: press A again within 1 s to
@@ -120,6 +146,8 @@ struct UiState {
   /// Seconds since the control loop last finished a tick (the UI measures it): above
   /// kStalledAfterS the screen says the loop has stalled, whatever the last snapshot says.
   double loop_silent_s = 0.0;
+  /// Teach-in (Overlay::Teach): the keyframes taught so far, kept while the overlay is closed.
+  TeachScreen teach;
   /// The gamepads as the gamepad thread last published them (the UI copies the newest each
   /// frame): the status bar names the input that leads, the input tester shows every pad.
   GamepadStatus gamepad;
@@ -172,6 +200,20 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
 /// one touched) in full when several do not fit; larger terminals show more side by side.
 void draw_input_tester(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                        const UiState& ui);
+
+/// The teach-in screen (Overlay::Teach): what the robot does now and what capture would take,
+/// the keyframes with their times and angles, and the keys.
+void draw_teach(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                const LoopSnapshot& snapshot, const UiState& ui);
+
+/// The pose teach-in captures now, one joint angle per module: where a servo holds with torque,
+/// the commanded pose (after jogging, exactly what was asked); where it is limp, what it reads
+/// (shaped by hand). Each clamped to its joint's limits (`note` names the ones clamped). Nothing,
+/// with `why`, while the robot moves or when a limp servo's reading is missing, stale or not
+/// plausible.
+std::optional<std::vector<double>> present_pose(const RobotModel& robot,
+                                                const LoopSnapshot& snapshot, std::string& why,
+                                                std::string* note = nullptr);
 
 // For the console's keys: how far each scrolling view can go at a terminal size, so a scroll
 // past the end is clamped where it is made (the views clamp too).
