@@ -237,6 +237,9 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       break;
     case ActionId::UiParamIncrease:
     case ActionId::UiParamDecrease:
+      // The view draws a cursor past the end (left by a source with more parameters) on the
+      // last row: that is the one the operator sees selected.
+      if (count > 0) ui_.param_cursor = std::min(ui_.param_cursor, count - 1);
       if (ui_.param_cursor < count) {
         submit(action(
             id == ActionId::UiParamIncrease ? ActionId::GaitIncrease : ActionId::GaitDecrease,

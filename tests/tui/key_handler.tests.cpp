@@ -479,3 +479,15 @@ TEST_CASE("The gate keys go to the loop as they are; the help only closes on the
   CHECK(rig.ui.overlay == Overlay::None);
   CHECK(rig.sent.size() == 4);
 }
+
+TEST_CASE("A parameter cursor past the selected source's parameters adjusts the last one shown",
+          "[tui]") {
+  // The view clamps the cursor to the last row (a gait with many parameters, then one with few,
+  // such as a sequence with one): + must adjust the row the cursor is drawn on, not nothing.
+  Rig rig;
+  rig.ui.param_cursor = 9;
+  rig.press("+");
+  REQUIRE(rig.sent.size() == 1);
+  CHECK(rig.sent[0].action == ActionId::GaitIncrease);
+  CHECK(rig.sent[0].text_view() == "lateral.offset_deg");
+}
