@@ -29,8 +29,6 @@ std::string footer(const Keymap& keymap) {
       {ActionId::MotionArm, {}, "arm"},
       {ActionId::MotionStart, {}, "start"},
       {ActionId::MotionStop, {}, "stop"},
-      // A sequence's gates: the panel lists them all while one runs.
-      {ActionId::SequenceNext, {}, "next"},
       {ActionId::UiLog, {}, "log"},
       // Before arming with a pad, the operator checks it here: it must be findable.
       {ActionId::UiInputTester, {}, "pad test"},
@@ -39,12 +37,14 @@ std::string footer(const Keymap& keymap) {
       {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
       {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
       {ActionId::UiServoDetail, {}, "detail"},
-      {ActionId::ServoJogDown, ActionId::ServoJogUp, "jog"},
-      {ActionId::UiTeach, {}, "teach"},
       {ActionId::MotionClearFault, {}, "clear"},
       {ActionId::UiMark, {}, "mark"},
       {ActionId::GaitReverse, {}, "reverse"},
       {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
+      // A sequence's gates: the gait panel lists them all while one runs.
+      {ActionId::SequenceNext, {}, "next"},
+      {ActionId::ServoJogDown, ActionId::ServoJogUp, "jog"},
+      {ActionId::UiTeach, {}, "teach"},
       {ActionId::AppQuit, {}, "quit"},
   };
   std::string out;

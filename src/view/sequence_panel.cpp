@@ -113,7 +113,12 @@ int view::draw_sequence_status(TextCanvas& canvas, int x, int y, int w, int h,
   const std::string slowed = "slowed to the joint speed";
   bool slowed_shown = !s.stretched;
   if (row < h) {
-    if (s.mode == SequenceMode::Waiting) {
+    // Stopped (or stopping) the sequence keeps its place, but no gate acts until it runs again.
+    if (snapshot.state == MotionState::Stopping) {
+      line("stopping: coming to rest", Role::Warn);
+    } else if (snapshot.state != MotionState::Running && s.mode != SequenceMode::Done) {
+      line(cat({"not running: ", key_or_action(info, "motion.start"), " starts it"}), Role::Warn);
+    } else if (s.mode == SequenceMode::Waiting) {
       const std::string text = fitting(room, [&](bool brief) {
         std::string t =
             cat({"WAITING FOR YOU: ", key_or_action(info, "sequence.next", brief), " next"});

@@ -253,8 +253,12 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   const std::string gait = source != nullptr ? source->name : std::string("no gait");
   BusText bus = bus_text(info, s);
   bus.tail = tail_of(bus.brief, kBusTail, g.ellipsis);
-  const std::string phase = integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +
-                            std::string(info.ascii ? "" : g.degree);
+  // A sequence's phase is one of its phases, not an angle of a cycle.
+  const std::string phase =
+      s.sequence.active ? view::cat({integer(static_cast<long long>(s.sequence.phase) + 1), "/",
+                                     integer(static_cast<long long>(s.sequence.phase_count))})
+                        : integer(static_cast<long long>(std::floor(s.gait_phase_deg))) +
+                              std::string(info.ascii ? "" : g.degree);
   std::string rate = s.measured_rate_hz > 0.0
                          ? integer(static_cast<long long>(std::lround(s.measured_rate_hz)))
                          : std::string("--");

@@ -3,8 +3,8 @@
 # an amplitude, stop with the stop key, quit; assert on the captured screen and the recording.
 # Then a resize storm, a tiny terminal and a terminal without colour; then the operator's day:
 # overlays that let the stop and `c` through, the picker that only selects, the two-press
-# guards, the servo cursor, the log view, typed marks, saving a tuned gait, ASCII on a vt100, and
-# a held `w` with a keyboard's repeat delay.
+# guards, the servo cursor, the log view, typed marks, saving a tuned gait, ASCII on a vt100 (and
+# teach-in's capture), and a held `w` with a keyboard's repeat delay.
 # Usage: tui.tests.sh BINARY
 set -u
 bin="$1"
@@ -318,6 +318,14 @@ rm -f "$work/status"
 TERM_FOR_TEST=vt100 ENV_FOR_TEST="LC_ALL=C.UTF-8" start 100 30
 check "vt100: opens" wait_for "DISARMED"
 check "vt100: no byte >= 0x80 on screen" test "$(screen | LC_ALL=C grep -c $'[\x80-\xff]')" -eq 0
+# Teach-in on the limp dry run: T opens it, enter captures the pose the servos read.
+keys T
+check "teach: T opens teach-in [view]" wait_for "teach-in: 0 keyframes"
+keys Enter
+check "teach: enter captures the present pose" wait_for "teach-in: 1 keyframe "
+check "teach: ASCII only" test "$(screen | LC_ALL=C grep -c $'[\x80-\xff]')" -eq 0
+keys T
+sleep 0.2
 keys q
 exited
 

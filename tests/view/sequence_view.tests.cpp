@@ -167,6 +167,13 @@ TEST_CASE("paused and done sequences say so; unbound gates are named by their ac
   draw_gait_panel(c, 0, 0, 44, 9, rig.info, s, UiState{});
   CHECK_THAT(c.to_text(), Contains("done: holding the last pose"));
   CHECK_THAT(c.to_text(), Contains("100%"));
+  // Stopped at a gate: the gates do nothing until it runs again, and the panel says so.
+  s.sequence.mode = SequenceMode::Waiting;
+  s.state = MotionState::Armed;
+  draw_gait_panel(c, 0, 0, 44, 9, rig.info, s, UiState{});
+  CHECK_THAT(c.to_text(), Contains("not running: s starts it"));
+  CHECK_THAT(c.to_text(), !Contains("WAITING"));
+  s.state = MotionState::Running;
   // A keymap without the gate keys: the screen still says how to go on.
   SequenceRig bare;
   bare.info.keys = view_keys();
