@@ -5,8 +5,8 @@ set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(snake_tui console_app.cpp key_handler.cpp teach_keys.cpp teach_session.cpp
-                      external_input.cpp)
+add_library(snake_tui console_app.cpp key_handler.cpp gait_save_key.cpp teach_keys.cpp
+                      teach_session.cpp external_input.cpp)
 target_link_libraries(snake_tui PUBLIC snake_view snake_input snake_control
                                 PRIVATE ${CURSES_LIBRARIES} Threads::Threads snake_warnings)
 target_include_directories(snake_tui PRIVATE ${CURSES_INCLUDE_DIRS})
