@@ -9,7 +9,6 @@
 #include "session.hpp"
 #include "snake/config/gait_writer.hpp"
 #include "snake/core/process_clock.hpp"
-#include "snake/gait/gait_params.hpp"
 #include "snake/tui/console_app.hpp"
 
 namespace snake::app {
@@ -42,6 +41,10 @@ std::string footer(const Keymap& keymap) {
       {ActionId::UiMark, {}, "mark"},
       {ActionId::GaitReverse, {}, "reverse"},
       {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
+      // A sequence's gates: the gait panel lists them all while one runs.
+      {ActionId::SequenceNext, {}, "next"},
+      {ActionId::ServoJogDown, ActionId::ServoJogUp, "jog"},
+      {ActionId::UiTeach, {}, "teach"},
       {ActionId::AppQuit, {}, "quit"},
   };
   std::string out;
@@ -64,13 +67,10 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
                          const Keymap& keymap, const ConsoleRunConfig& config) {
   ConsoleInfo info;
   info.robot = &robot;
+  // The loop's motion sources in its order: its gaits, then (at integration) its sequences,
+  // `for (const SequenceSpec& q : loop.sequences()) info.sources.push_back(sequence_source(q));`
   for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
-    info.gaits.push_back(&loop.gaits()[g]);
-    info.param_paths.push_back(loop.param_paths(g));
-    GaitSpec copy = loop.gaits()[g];
-    std::vector<ParamRange> ranges;
-    for (const ParamRef& p : gait_params(copy)) ranges.push_back(p.range);
-    info.param_ranges.push_back(std::move(ranges));
+    info.sources.push_back(gait_source(loop.gaits()[g], loop.param_paths(g)));
   }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();

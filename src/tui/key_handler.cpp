@@ -2,8 +2,6 @@
 #include "snake/tui/key_handler.hpp"
 
 #include <algorithm>
-#include <exception>
-#include <filesystem>
 #include <string_view>
 #include <utility>
 
@@ -29,7 +27,7 @@ bool acts_everywhere(ActionId a) {
 /// Keys that only switch the view: from the help they open theirs.
 bool opens_a_view(ActionId a) {
   return a == ActionId::UiLog || a == ActionId::UiGaitPicker || a == ActionId::UiServoDetail ||
-         a == ActionId::UiMark;
+         a == ActionId::UiMark || a == ActionId::UiTeach;
 }
 
 LogFilter next_filter(LogFilter f) {
@@ -46,13 +44,6 @@ LogFilter next_filter(LogFilter f) {
       return LogFilter::All;
   }
   return LogFilter::All;
-}
-
-/// `text` cut to fit a Command's text (record.mark), marked as cut.
-std::string fit_command_text(std::string text) {
-  constexpr std::size_t kMax = Command::kTextCapacity - 1;
-  if (text.size() > kMax) text = text.substr(0, kMax - 3) + "...";
-  return text;
 }
 
 }  // namespace
@@ -79,7 +70,7 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
     return;
   }
   if (ui_.prompt_active) {
-    prompt_key(key);
+    prompt_key(key, s, now_s);
     return;
   }
   if (key.type == KeyEventType::Repeat) {
@@ -107,6 +98,9 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
     case Overlay::ServoDetail:
     case Overlay::InputTester:  // a page like the detail view: esc closes, the keys act
       detail_key(b, key, s, now_s);
+      return;
+    case Overlay::Teach:
+      teach_key(b, key, s, now_s);
       return;
     case Overlay::None:
       break;
@@ -153,6 +147,9 @@ bool KeyHandler::repeats(const Binding& b) const {
     case ActionId::GaitSlower:
     case ActionId::SteerLeft:
     case ActionId::SteerRight:
+    // A held jog key walks the joint on step by step (the limiter keeps it at the joint's speed).
+    case ActionId::ServoJogUp:
+    case ActionId::ServoJogDown:
       return true;
     default:
       return false;
@@ -176,6 +173,8 @@ void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& 
     case ActionId::ServoLed:
     case ActionId::ServoTorque:
     case ActionId::ServoInspect:
+    case ActionId::ServoJogUp:
+    case ActionId::ServoJogDown:
       if (c.servo_id < 0) c.servo_id = selected_servo_id();
       if (c.servo_id < 0) {
         notice("no servo selected", now_s, kNoticeS);
@@ -211,7 +210,7 @@ bool KeyHandler::guarded(ActionId a, const std::string& chord, const LoopSnapsho
 
 void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
   const std::vector<std::string>* paths =
-      s.gait < info_.param_paths.size() ? &info_.param_paths[s.gait] : nullptr;
+      s.gait < info_.sources.size() ? &info_.sources[s.gait].param_paths : nullptr;
   const std::size_t count = paths != nullptr ? paths->size() : 0;
   switch (id) {
     case ActionId::UiHelp:
@@ -229,6 +228,9 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       break;
     case ActionId::UiParamIncrease:
     case ActionId::UiParamDecrease:
+      // The view draws a cursor past the end (left by a source with more parameters) on the
+      // last row: that is the one the operator sees selected.
+      if (count > 0) ui_.param_cursor = std::min(ui_.param_cursor, count - 1);
       if (ui_.param_cursor < count) {
         submit(action(
             id == ActionId::UiParamIncrease ? ActionId::GaitIncrease : ActionId::GaitDecrease,
@@ -270,14 +272,20 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       }
       break;
     case ActionId::UiMark: {
-      ui_.prompt_active = true;
-      ui_.prompt_text.clear();
       // The stop key still stops while typing: a printable one cannot be typed, and says so.
       const std::string stop = keymap_.chord_for(ActionId::MotionEstop);
       const bool printable_stop = stop == "space" || stop.size() == 1;
-      ui_.prompt_label = printable_stop ? "mark (" + stop + " = STOP): " : "mark: ";
+      open_prompt(PromptFor::Mark, printable_stop ? "mark (" + stop + " = STOP): " : "mark: ");
       break;
     }
+    case ActionId::UiTeach:
+      if (ui_.overlay == Overlay::Teach) {
+        ui_.overlay = Overlay::None;  // the keyframes stay for the next visit
+      } else {
+        ui_.overlay = Overlay::Teach;
+        sync_teach();
+      }
+      break;
     default:
       break;
   }
@@ -293,7 +301,7 @@ void KeyHandler::help_key(const Binding* b, const KeyEvent& key, const LoopSnaps
 
 void KeyHandler::picker_key(const Binding* b, const KeyEvent& key, const LoopSnapshot& s,
                             double now_s) {
-  const std::size_t count = info_.gaits.size();
+  const std::size_t count = info_.sources.size();
   if (key.chord == "enter") {
     choose_picked();
     ui_.overlay = Overlay::None;
@@ -389,77 +397,34 @@ void KeyHandler::detail_key(const Binding* b, const KeyEvent& key, const LoopSna
   if (b != nullptr) act(*b, key, s, now_s);
 }
 
-void KeyHandler::prompt_key(const KeyEvent& key) {
+void KeyHandler::open_prompt(PromptFor what, std::string label, std::string text) {
+  ui_.prompt_active = true;
+  ui_.prompt_for = what;
+  ui_.prompt_label = std::move(label);
+  ui_.prompt_text = std::move(text);
+}
+
+void KeyHandler::prompt_key(const KeyEvent& key, const LoopSnapshot& s, double now_s) {
   const std::string& k = key.chord;
   if (k == "esc") {
     ui_.prompt_active = false;
     ui_.prompt_text.clear();
   } else if (k == "enter") {
-    if (!ui_.prompt_text.empty()) submit(action(ActionId::RecordMark, ui_.prompt_text));
+    const PromptFor what = ui_.prompt_for;
+    const std::string text = std::move(ui_.prompt_text);
     ui_.prompt_active = false;
     ui_.prompt_text.clear();
+    if (what == PromptFor::Mark) {
+      if (!text.empty()) submit(action(ActionId::RecordMark, text));
+    } else {
+      teach_prompted(what, text, s, now_s);
+    }
   } else if (k == "backspace") {
     if (!ui_.prompt_text.empty()) ui_.prompt_text.pop_back();
   } else if (ui_.prompt_text.size() + 1 < Command::kTextCapacity) {
-    // Marks are ASCII: the recording is a CSV read by many tools.
-    if (k == "space") ui_.prompt_text += ' ';
+    // Marks are ASCII: the recording is a CSV read by many tools. Names and times have no spaces.
+    if (k == "space" && ui_.prompt_for == PromptFor::Mark) ui_.prompt_text += ' ';
     if (k.size() == 1) ui_.prompt_text += k;
-  }
-}
-
-void KeyHandler::save_gait(const std::string& chord, const LoopSnapshot& s, double now_s) {
-  constexpr int kSave = static_cast<int>(ActionId::GaitSave);
-  if (!hooks_.save_gait) {
-    notice("saving is not available", now_s, kNoticeS);
-    return;
-  }
-  if (s.gait >= info_.gaits.size()) return;
-  const bool overwrite = guard_.asking(kSave, now_s);
-  clear_question();
-  const std::size_t n = std::min(s.param_count, s.param_value.size());
-  const std::vector<double> values(s.param_value.begin(),
-                                   s.param_value.begin() + static_cast<std::ptrdiff_t>(n));
-  GaitSaveResult r;
-  try {
-    r = hooks_.save_gait(s.gait, values, overwrite);
-  } catch (const std::exception& e) {
-    r.status = GaitSaveResult::Status::Failed;
-    r.message = e.what();
-  }
-  const std::string file = r.path.empty() ? info_.gaits[s.gait]->name + "-tuned.toml"
-                                          : std::filesystem::path(r.path).filename().string();
-  ControlEvent line;
-  line.t_s = s.t_s;
-  line.tick = s.tick;
-  switch (r.status) {
-    case GaitSaveResult::Status::Exists:
-      guard_.ask(kSave, now_s);
-      notice(file + " exists: press " + chord + " again within 1 s to overwrite", now_s,
-             guard_.window_s());
-      notice_is_question_ = true;
-      return;
-    case GaitSaveResult::Status::Saved: {
-      std::string changes;
-      for (const std::string& c : r.changes) changes += (changes.empty() ? "" : ", ") + c;
-      if (changes.empty()) changes = "no changes";
-      // The recording gets the short form (a command's text is short), the log everything.
-      const std::string where = r.path.size() <= 48 ? r.path : file;
-      submit(action(ActionId::RecordMark,
-                    fit_command_text("saved tuned gait to " + where + ": " + changes)));
-      line.kind = EventKind::Action;
-      line.set_text("gait.save: saved tuned gait to " + r.path + ": " + changes +
-                    (r.message.empty() ? "" : " (" + r.message + ")"));
-      log_.add(line);
-      notice("saved " + file, now_s, kNoticeS);
-      return;
-    }
-    case GaitSaveResult::Status::Failed:
-      submit(action(ActionId::RecordMark, fit_command_text("gait.save failed: " + r.message)));
-      line.kind = EventKind::Warning;
-      line.set_text("gait.save failed: " + r.message);
-      log_.add(line);
-      notice("saving failed: see the log", now_s, kNoticeS);
-      return;
   }
 }
 
@@ -484,8 +449,8 @@ void KeyHandler::inspect(double now_s) {
 }
 
 void KeyHandler::choose_picked() {
-  if (ui_.picker_cursor < info_.gaits.size()) {
-    submit(action(ActionId::GaitSelect, info_.gaits[ui_.picker_cursor]->name));
+  if (ui_.picker_cursor < info_.sources.size()) {
+    submit(action(ActionId::GaitSelect, info_.sources[ui_.picker_cursor].name));
   }
 }
 

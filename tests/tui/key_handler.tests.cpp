@@ -49,6 +49,12 @@ Keymap default_like() {
                 bind("]", "ui.servo_next"),
                 bind("i", "ui.servo_detail"),
                 bind("b", "servo.reboot"),
+                bind("}", "servo.jog_up"),
+                bind("{", "servo.jog_down"),
+                bind("enter", "sequence.next"),
+                bind("backspace", "sequence.back"),
+                bind("f", "sequence.pause"),
+                bind("X", "sequence.abort", BindingMode::Toggle, {"hold"}),
                 bind("t", "servo.torque"),
                 bind("m", "ui.mark"),
                 bind("M", "record.mark", BindingMode::Toggle, {"mark"}),
@@ -82,8 +88,7 @@ struct Rig {
     gaits[2].name = "rolling";
     info.robot = &robot;
     for (const GaitSpec& g : gaits) {
-      info.gaits.push_back(&g);
-      info.param_paths.push_back({"lateral.amplitude_deg", "lateral.offset_deg"});
+      info.sources.push_back(gait_source(g, {"lateral.amplitude_deg", "lateral.offset_deg"}));
     }
     snapshot.state = MotionState::Armed;
     snapshot.torque_on = true;
@@ -445,4 +450,44 @@ TEST_CASE("a released hold key ends its lease at once; other releases do nothing
   // A release with no press (the press came before the console started) does nothing.
   rig.press("w", 3.0, KeyEventType::Release, 119);
   CHECK(rig.sent.size() == 6);
+}
+
+TEST_CASE("The jog keys turn the joint under the servo cursor, and repeat while held", "[tui]") {
+  Rig rig;
+  rig.press("]");
+  rig.press("]");
+  rig.press("}");
+  rig.press("}", 0.1, KeyEventType::Repeat);
+  rig.press("{");
+  REQUIRE(rig.actions() ==
+          Actions{ActionId::ServoJogUp, ActionId::ServoJogUp, ActionId::ServoJogDown});
+  for (const Command& c : rig.sent) CHECK(c.servo_id == 12);  // module 2
+}
+
+TEST_CASE("The gate keys go to the loop as they are; the help only closes on them", "[tui]") {
+  Rig rig;
+  rig.press("enter");
+  rig.press("backspace");
+  rig.press("f");
+  rig.press("X");
+  REQUIRE(rig.actions() == Actions{ActionId::SequenceNext, ActionId::SequenceBack,
+                                   ActionId::SequencePause, ActionId::SequenceAbort});
+  CHECK(rig.sent[3].text_view() == "hold");
+  // A key pressed to dismiss the help must not set the sequence going.
+  rig.press("?");
+  rig.press("enter");
+  CHECK(rig.ui.overlay == Overlay::None);
+  CHECK(rig.sent.size() == 4);
+}
+
+TEST_CASE("A parameter cursor past the selected source's parameters adjusts the last one shown",
+          "[tui]") {
+  // The view clamps the cursor to the last row (a gait with many parameters, then one with few,
+  // such as a sequence with one): + must adjust the row the cursor is drawn on, not nothing.
+  Rig rig;
+  rig.ui.param_cursor = 9;
+  rig.press("+");
+  REQUIRE(rig.sent.size() == 1);
+  CHECK(rig.sent[0].action == ActionId::GaitIncrease);
+  CHECK(rig.sent[0].text_view() == "lateral.offset_deg");
 }
