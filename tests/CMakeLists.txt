@@ -26,7 +26,8 @@ snake_add_tests(config LIBS snake_config snake_sim)
 # control: the gamepad mapper drives the real loop in gamepad_loop.tests.cpp.
 snake_add_tests(control LIBS snake_control snake_sim snake_input)
 snake_add_tests(view LIBS snake_view)
-snake_add_tests(kinematics LIBS snake_kinematics)
+# kinematics: the shipped sequences are loaded through config.
+snake_add_tests(kinematics LIBS snake_kinematics snake_config)
 snake_add_tests(input LIBS snake_input)
 # gamepad: SDL's virtual joysticks stand in for pads, so the tests drive SDL directly too.
 find_package(SDL2 REQUIRED CONFIG)

@@ -115,6 +115,12 @@ GaitRewrite rewrite(const std::string& text, const std::vector<std::string>& pat
 }
 
 /// Files of `dir` whose names are not in `keep`: what a save left behind.
+/// Whether the text is a sequence file (a top-level `kind` key), which the gait writer does not
+/// rewrite.
+bool is_sequence_text(const std::string& text) {
+  return text.starts_with("kind") || text.find("\nkind") != std::string::npos;
+}
+
 std::vector<std::string> other_files(const fs::path& dir, const std::vector<std::string>& keep) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -295,10 +301,11 @@ TEST_CASE("every parameter of every shipped gait can be changed and reloads", "[
   int files = 0;
   for (const auto& entry : fs::directory_iterator(kRoot + "/gaits")) {
     if (entry.path().extension() != ".toml") continue;
-    ++files;
     const std::string path = entry.path().string();
     INFO(path);
     const std::string text = read_file(entry.path());
+    if (is_sequence_text(text)) continue;
+    ++files;
     GaitSpec original = load_text(text, path);
     std::vector<std::string> paths;
     std::vector<double> values;
@@ -342,11 +349,12 @@ TEST_CASE("every parameter of every shipped gait can be changed and reloads", "[
 
 namespace {
 
-/// A copy of the shipped gaits folder to save into.
+/// A copy of the shipped gaits folder to save into (its gaits: the counts below are of gaits).
 struct GaitFolder {
   test::TempDir dir{"snake-gait-save"};
   GaitFolder() {
     for (const auto& e : fs::directory_iterator(kRoot + "/gaits")) {
+      if (is_sequence_text(read_file(e.path()))) continue;
       fs::copy_file(e.path(), dir.path / e.path().filename());
     }
   }
