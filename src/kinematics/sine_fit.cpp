@@ -98,6 +98,14 @@ class AxisFit {
     if (!(best_power > 1e-12 * total)) return false;
     waves_.push_back(best);
     refit();
+    if (!plausible()) {
+      // A wave nearly in the span of the others (with a few modules per axis, still waves of
+      // close spatial frequencies are): least squares then balances huge amplitudes against
+      // each other, a gait no servo should be asked to evaluate. Stop at the waves before it.
+      waves_.pop_back();
+      refit();
+      return false;
+    }
     return true;
   }
 
@@ -177,6 +185,21 @@ class AxisFit {
       }
     }
     return 0.5 * (a + b);
+  }
+
+  /// Whether no wave and not the offset is larger than twice the largest angle fitted (plus a
+  /// degree): amplitudes beyond the data only cancel each other.
+  bool plausible() const {
+    double peak = 0.0;
+    for (const std::vector<double>& row : s_.values) {
+      for (double v : row) peak = std::max(peak, std::abs(v));
+    }
+    const double bound = 2.0 * peak + 1.0;
+    if (!(std::abs(offset_) <= bound)) return false;
+    for (const Wave& w : waves_) {
+      if (!(std::hypot(w.a, w.b) <= bound)) return false;
+    }
+    return true;
   }
 
   /// The offset and every wave's a, b by linear least squares; the residual from them.

@@ -2,13 +2,18 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "../gait/test_robot.hpp"
+#include "snake/config/gait_loader.hpp"
+#include "snake/config/robot_loader.hpp"
 #include "snake/gait/gait_sampler.hpp"
+#include "snake/gait/sequence_player.hpp"
 #include "snake/gait/wave_phase.hpp"
 
 using namespace snake;
@@ -199,4 +204,34 @@ TEST_CASE("fit_sines refuses samples it cannot fit", "[sine_fit]") {
   CHECK_THROWS_AS(fit_sines(robot, rows, kDt), std::invalid_argument);
   rows[3].push_back(std::numeric_limits<double>::infinity());
   CHECK_THROWS_AS(fit_sines(robot, rows, kDt), std::invalid_argument);
+}
+
+TEST_CASE("A fit of a shipped sequence has no amplitude beyond its data (no cancelling waves)",
+          "[kinematics][fit]") {
+  // With 8 modules per axis, still waves of close spatial frequencies are nearly dependent: the
+  // least squares used to balance amplitudes of 1e12 degrees against each other.
+  const std::string root = SNAKE_SOURCE_DIR;
+  const Loaded<RobotModel> robot = load_robot_file(root + "/robots/snake16.toml");
+  const Loaded<GaitLibrary> lib = load_gait_dir(root + "/gaits", 16);
+  REQUIRE(robot.ok());
+  REQUIRE(lib.ok());
+  for (const char* name : {"head_camera_scan", "stairs", "gap_crossing"}) {
+    INFO(name);
+    const SequenceSpec* spec = lib.value->find_sequence(name);
+    REQUIRE(spec != nullptr);
+    const double dt = 0.02;
+    const std::vector<std::vector<double>> rows = sample_sequence(*spec, *robot.value, dt);
+    double peak = 0.0;
+    for (const auto& r : rows) {
+      for (double v : r) peak = std::max(peak, std::abs(v));
+    }
+    const SineFit fit = fit_sines(*robot.value, rows, dt);
+    for (Axis axis : {Axis::Vertical, Axis::Lateral}) {
+      const AxisWave& w = fit.gait.axis(axis);
+      CHECK(std::abs(w.offset_deg) <= 2.0 * peak + 1.0);
+      CHECK(w.base.amplitude_deg <= 2.0 * peak + 1.0);
+      for (const SineComponent& c : w.extra) CHECK(c.amplitude_deg <= 2.0 * peak + 1.0);
+    }
+    CHECK(std::isfinite(fit.max_rms_error_deg));
+  }
 }
