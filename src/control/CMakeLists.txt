@@ -13,6 +13,7 @@ add_library(snake_control
   loop_runner.cpp
   operator_commands.cpp
   sequence_commands.cpp
+  sequence_motion.cpp
   recorder.cpp
   recording_metadata.cpp
   servo_actions.cpp

@@ -410,7 +410,7 @@ const BusRequests& ControlCore::update(const TickInput& in) {
   }
 
   compute_goals(in);
-  stop_finished_sequence();
+  watch_sequence();
   requests_.write_goals = torque_on() && in.connected;
   ++tick_;
   return requests_;

@@ -3,20 +3,46 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include "snake/control/gait_motion.hpp"
 #include "snake/control/recorder.hpp"
+#include "snake/control/sequence_motion.hpp"
 #include "snake/gait/gait_params.hpp"
 
 namespace snake {
 namespace {
 
-std::vector<std::unique_ptr<MotionSource>> gait_sources(const RobotModel& robot,
-                                                        const std::vector<GaitSpec>& gaits) {
+constexpr std::string_view kTeachName = "teach-in";
+
+/// What the teach-in slot plays before the console hands it a taught sequence: the straight
+/// pose, held.
+SequenceSpec straight_pose(const RobotModel& robot) {
+  SequenceSpec spec;
+  spec.name = kTeachName;
+  spec.description = "poses taught in the console (ui.teach): capture, order, time, play";
+  spec.module_count = robot.module_count();
+  SequencePhase phase;
+  phase.name = "straight";
+  Keyframe k;
+  k.name = "straight";
+  k.angles_deg.resize(robot.module_count());
+  phase.keyframes.push_back(std::move(k));
+  spec.phases.push_back(std::move(phase));
+  return spec;
+}
+
+std::vector<std::unique_ptr<MotionSource>> motion_sources(
+    const RobotModel& robot, const std::vector<GaitSpec>& gaits,
+    const std::vector<SequenceSpec>& sequences, bool teach_slot) {
   std::vector<std::unique_ptr<MotionSource>> sources;
   for (const GaitSpec& g : gaits) sources.push_back(std::make_unique<GaitMotion>(robot, g));
+  for (const SequenceSpec& q : sequences) {
+    sources.push_back(std::make_unique<SequenceMotion>(robot, q));
+  }
+  if (teach_slot) sources.push_back(std::make_unique<SequenceMotion>(robot, straight_pose(robot)));
   return sources;
 }
 
@@ -26,9 +52,11 @@ const LoopConfig& checked(const LoopConfig& config) {
   return config;
 }
 
-std::size_t max_param_count(const std::vector<GaitSpec>& gaits) {
+std::size_t max_param_count(const std::vector<GaitSpec>& gaits,
+                            const std::vector<SequenceSpec>& sequences) {
   std::size_t n = 0;
   for (GaitSpec g : gaits) n = std::max(n, gait_params(g).size());
+  for (const SequenceSpec& q : sequences) n = std::max(n, q.params.size());
   return n;
 }
 
@@ -36,12 +64,18 @@ std::size_t max_param_count(const std::vector<GaitSpec>& gaits) {
 
 ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                          LoopConfig config)
+    : ControlLoop(robot, std::move(gaits), {}, bus, config) {}
+
+ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits,
+                         std::vector<SequenceSpec> sequences, ServoBus& bus, LoopConfig config,
+                         bool teach_slot)
     : robot_(robot),
       file_gaits_(std::move(gaits)),
+      file_sequences_(std::move(sequences)),
       bus_(bus),
       config_(checked(config)),
-      core_(robot, gait_sources(robot, file_gaits_), config_),
-      telemetry_(robot.module_count(), max_param_count(file_gaits_)),
+      core_(robot, motion_sources(robot, file_gaits_, file_sequences_, teach_slot), config_),
+      telemetry_(robot.module_count(), max_param_count(file_gaits_, file_sequences_)),
       snapshots_(telemetry_.snapshot()) {
   for (std::size_t i = 0; i < core_.source_count(); ++i) {
     std::vector<std::string> paths;
@@ -50,16 +84,97 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
     }
     param_paths_.push_back(std::move(paths));
   }
-  record_.resize(robot.module_count(), max_param_count(file_gaits_));
+  teach_slot_ = teach_slot ? core_.source_count() - 1 : core_.source_count();
+  record_.resize(robot.module_count(), max_param_count(file_gaits_, file_sequences_));
 }
 
-ControlLoop::~ControlLoop() = default;
+ControlLoop::~ControlLoop() {
+  delete pending_teach_.exchange(nullptr);
+  delete retired_teach_.exchange(nullptr);
+}
 
 std::size_t ControlLoop::gait_index(std::string_view name) const {
-  for (std::size_t i = 0; i < file_gaits_.size(); ++i) {
-    if (file_gaits_[i].name == name) return i;
+  for (std::size_t i = 0; i < source_count(); ++i) {
+    if (source_name(i) == name) return i;
   }
-  return file_gaits_.size();
+  return source_count();
+}
+
+std::string_view ControlLoop::source_name(std::size_t i) const {
+  if (i < file_gaits_.size()) return file_gaits_[i].name;
+  if (i - file_gaits_.size() < file_sequences_.size()) {
+    return file_sequences_[i - file_gaits_.size()].name;
+  }
+  return i == teach_slot_ ? kTeachName : std::string_view();
+}
+
+std::string_view ControlLoop::source_kind(std::size_t i) const {
+  return i < file_gaits_.size() ? "gait" : "sequence";
+}
+
+std::string_view ControlLoop::source_description(std::size_t i) const {
+  if (i < file_gaits_.size()) return file_gaits_[i].description;
+  if (i - file_gaits_.size() < file_sequences_.size()) {
+    return file_sequences_[i - file_gaits_.size()].description;
+  }
+  return i == teach_slot_ ? "poses taught in the console (ui.teach)" : "";
+}
+
+std::string_view ControlLoop::source_path(std::size_t i) const {
+  if (i < file_gaits_.size()) return file_gaits_[i].source_path;
+  if (i - file_gaits_.size() < file_sequences_.size()) {
+    return file_sequences_[i - file_gaits_.size()].source_path;
+  }
+  return "";
+}
+
+std::string ControlLoop::load_teach_sequence(SequenceSpec spec) {
+  if (teach_slot_ >= source_count()) return "this console has no teach-in slot";
+  if (spec.module_count != robot_.module_count()) {
+    return "the poses are for " + std::to_string(spec.module_count) + " modules, the robot has " +
+           std::to_string(robot_.module_count());
+  }
+  bool any = false;
+  for (const SequencePhase& phase : spec.phases) {
+    if (phase.is_gait()) return "a taught sequence has keyframes only";
+    for (const Keyframe& k : phase.keyframes) {
+      any = true;
+      const bool times_ok =
+          std::isfinite(k.move_s) && k.move_s > 0.0 && std::isfinite(k.hold_s) && k.hold_s >= 0.0;
+      if (!times_ok || k.angles_deg.size() != robot_.module_count()) {
+        return "keyframe " + k.name + " has a time or an angle count that cannot be played";
+      }
+      for (const Expression& e : k.angles_deg) {
+        if (!std::isfinite(e.evaluate({})))
+          return "keyframe " + k.name + " has an angle that is not finite";
+      }
+    }
+  }
+  if (!any) return "nothing to play: capture a pose first";
+  spec.name = kTeachName;
+  delete retired_teach_.exchange(nullptr);  // the one the tick swapped out last time
+  delete pending_teach_.exchange(new SequenceMotion(robot_, std::move(spec)));
+  return "";
+}
+
+void ControlLoop::take_teach_sequence(double now_s) {
+  if (pending_teach_.load(std::memory_order_acquire) == nullptr) return;
+  const MotionState state = core_.state();
+  const bool moving = state == MotionState::Running || state == MotionState::Stopping;
+  if (moving && core_.selected() == teach_slot_) return;  // after it stops
+  std::unique_ptr<MotionSource> next(pending_teach_.exchange(nullptr));
+  if (!next) return;
+  std::unique_ptr<MotionSource> old = core_.replace_source(teach_slot_, std::move(next));
+  // The one replaced is deleted off the tick (load_teach_sequence() or the destructor); a
+  // second swap before that deletes nothing here: it waits in the slot's place.
+  MotionSource* previous = retired_teach_.exchange(old.release());
+  if (previous != nullptr) {
+    // Never happens while the console deletes each retired one before handing a new one; if
+    // it did, keeping the pointer would leak and deleting here is a rare free, not a malloc.
+    delete previous;
+  }
+  core_.note(EventKind::Info, "teach-in: the taught poses are loaded (select teach-in, start)",
+             now_s);
 }
 
 void ControlLoop::set_script(std::vector<TimedCommand> steps) {
@@ -161,6 +276,7 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
     tick_commands_[n++] = *c;
   }
   in.commands = std::span<const Command>(tick_commands_.data(), n);
+  take_teach_sequence(now_s);
 
   // Read.
   if (!in.estop) {

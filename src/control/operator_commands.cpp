@@ -44,8 +44,23 @@ void ControlCore::handle_edit(const Command& c) {
     events_.add(EventKind::Warning, "%s %.3g is outside [%g, %g]: %g", c.text.data(), wanted,
                 p.range.min, p.range.max, clamped);
   }
-  events_.add(EventKind::Action, "%s %g -> %g", c.text.data(), p.target, clamped);
   src.set_param_target(i, clamped);
+  if (src.param(i).target != clamped) {
+    // A sequence refuses a value at which one of its keyframe expressions is not finite.
+    events_.add(EventKind::Warning,
+                "%s %g refused: a keyframe of %.*s is not defined there; %g kept", c.text.data(),
+                clamped, static_cast<int>(src.name().size()), src.name().data(),
+                src.param(i).target);
+    return;
+  }
+  events_.add(EventKind::Action, "%s %g -> %g", c.text.data(), p.target, clamped);
+  if (src.sequence_status().active) {
+    const SequenceStatus s = src.sequence_status();
+    if (s.mode != SequenceMode::Waiting && s.mode != SequenceMode::Paused &&
+        s.mode != SequenceMode::Done && src.param(i).value != clamped) {
+      events_.add(EventKind::Info, "%s: takes effect at the next phase", c.text.data());
+    }
+  }
 }
 
 void ControlCore::handle_steer(const Command& c) {
@@ -169,10 +184,19 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     }
     case ActionId::GaitNext:
     case ActionId::GaitPrev: {
-      const std::size_t count = sources_.size();
-      if (count == 0) break;
-      select_source(c.action == ActionId::GaitNext ? (selected_ + 1) % count
-                                                   : (selected_ + count - 1) % count);
+      // Within the selected source's kind: stepping through gaits (the pad's d-pad while one
+      // runs) never lands on a sequence's first keyframe, nor a sequence on a gait. Sources of
+      // one kind are consecutive (gaits, then sequences).
+      if (sources_.empty()) break;
+      const std::string_view kind = selected_source().kind();
+      std::size_t first = selected_;
+      while (first > 0 && sources_[first - 1]->kind() == kind) --first;
+      std::size_t end = selected_ + 1;
+      while (end < sources_.size() && sources_[end]->kind() == kind) ++end;
+      const std::size_t count = end - first;
+      const std::size_t at = selected_ - first;
+      select_source(first +
+                    (c.action == ActionId::GaitNext ? (at + 1) % count : (at + count - 1) % count));
       break;
     }
     case ActionId::GaitSet:

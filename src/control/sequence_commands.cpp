@@ -26,10 +26,8 @@ void ControlCore::handle_gate(const Command& c) {
     events_.add(EventKind::Warning, "%s refused: %s", name, outcome.why);
     return;
   }
-  const SequenceStatus s = src.sequence_status();
-  events_.add(EventKind::Action, "%s: phase %u/%u %s, %s", name, s.phase + 1U,
-              static_cast<unsigned>(s.phase_count), s.phase_name.data(),
-              sequence_mode_name(s.mode));
+  // The phase it goes on to is logged by watch_sequence().
+  events_.add(EventKind::Action, "%s: %s", name, sequence_mode_name(src.sequence_status().mode));
 }
 
 void ControlCore::handle_abort(const Command& c) {
@@ -94,10 +92,39 @@ void ControlCore::handle_jog(const Command& c) {
   events_.add(EventKind::Action, "%s: %s to %g deg", name, who(*m, w), wanted);
 }
 
-void ControlCore::stop_finished_sequence() {
-  if (state_ != MotionState::Running || !selected_source().finished()) return;
-  restart_on_start_ = true;
-  begin_stop("sequence done");
+std::unique_ptr<MotionSource> ControlCore::replace_source(std::size_t index,
+                                                          std::unique_ptr<MotionSource> next) {
+  next->restart();
+  sources_[index].swap(next);
+  if (index == selected_) restart_on_start_ = false;  // already at its beginning
+  return next;
+}
+
+void ControlCore::watch_sequence() {
+  if (state_ != MotionState::Running && state_ != MotionState::Stopping) {
+    seen_phase_ = -1;
+    seen_waiting_ = false;
+    return;
+  }
+  const SequenceStatus s = selected_source().sequence_status();
+  if (!s.active) return;
+  const bool waiting = s.mode == SequenceMode::Waiting;
+  if (static_cast<int>(s.phase) != seen_phase_ && s.mode != SequenceMode::Done) {
+    events_.add(EventKind::Info, "%.*s: phase %u/%u %s",
+                static_cast<int>(selected_source().name().size()), selected_source().name().data(),
+                s.phase + 1U, static_cast<unsigned>(s.phase_count), s.phase_name.data());
+  }
+  if (waiting && !seen_waiting_) {
+    events_.add(EventKind::Info, "%.*s: waiting for you at phase %u/%u %s (sequence.next)",
+                static_cast<int>(selected_source().name().size()), selected_source().name().data(),
+                s.phase + 1U, static_cast<unsigned>(s.phase_count), s.phase_name.data());
+  }
+  seen_phase_ = s.phase;
+  seen_waiting_ = waiting;
+  if (state_ == MotionState::Running && selected_source().finished()) {
+    restart_on_start_ = true;
+    begin_stop("sequence done");
+  }
 }
 
 }  // namespace snake

@@ -41,7 +41,9 @@ std::span<const double> Setpoints::compute(MotionSource* source, bool moving, do
     return target_;
   }
   if (moving && source != nullptr) {
-    source->step(step, target_);
+    MotionStep source_step = step;
+    source_step.blending_in = blend_duration_s_ > 0.0 && !homing_;
+    source->step(source_step, target_);
   } else if (homing_) {
     std::fill(target_.begin(), target_.end(), 0.0);
   } else {

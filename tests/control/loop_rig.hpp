@@ -25,6 +25,13 @@ struct LoopRig {
       : model(std::move(robot)), bus(model), loop(model, std::move(gaits), bus) {
     loop.start(t);
   }
+  LoopRig(RobotModel robot, std::vector<GaitSpec> gaits, std::vector<SequenceSpec> sequences,
+          bool teach_slot = false)
+      : model(std::move(robot)),
+        bus(model),
+        loop(model, std::move(gaits), std::move(sequences), bus, LoopConfig{}, teach_slot) {
+    loop.start(t);
+  }
 
   void tick(int n = 1) {
     for (int i = 0; i < n; ++i) {

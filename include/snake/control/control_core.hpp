@@ -129,6 +129,10 @@ class ControlCore {
   std::size_t source_count() const { return sources_.size(); }
   const MotionSource& source(std::size_t i) const { return *sources_[i]; }
   std::size_t source_index(std::string_view name) const;  ///< source_count() when unknown
+  /// Puts `next` in place of source `index` and returns the one it replaced. The caller makes
+  /// sure that source is not moving (ControlLoop's teach-in slot). It starts from its beginning.
+  std::unique_ptr<MotionSource> replace_source(std::size_t index,
+                                               std::unique_ptr<MotionSource> next);
   double speed() const { return speed_; }
   int direction() const { return direction_; }
   Orientation orientation() const { return orientation_; }
@@ -159,8 +163,9 @@ class ControlCore {
   void handle_gate(const Command& command);
   void handle_abort(const Command& command);
   void handle_jog(const Command& command);
-  /// A one-shot sequence that has played its last phase ramps to rest.
-  void stop_finished_sequence();
+  /// Logs a running sequence's new phase and its gates; a one-shot sequence that has played its
+  /// last phase ramps to rest.
+  void watch_sequence();
   // servo_actions.cpp: the one-servo actions.
   /// The module of a servo command's id, or nothing (with a warning: no id, unknown id).
   std::optional<std::size_t> servo_module(const Command& command);
@@ -217,7 +222,10 @@ class ControlCore {
   /// The next motion.start begins the selected source from its start (after sequence.abort, or a
   /// sequence that finished) instead of resuming it.
   bool restart_on_start_ = false;
-  std::vector<double> jog_pose_;  ///< scratch for servo.jog_*: the held pose with one joint moved
+  std::vector<double> jog_pose_;
+  /// What watch_sequence() saw last tick: phase index and whether it waited (phase -1: none).
+  int seen_phase_ = -1;
+  bool seen_waiting_ = false;  ///< scratch for servo.jog_*: the held pose with one joint moved
   double lease_until_s_ = -1e9;   ///< held motion stops after this (the input lease)
   double last_write_ok_s_ = 0.0;
   bool limp_ = false;             ///< torque cut while latched (limp stop policy, disarm, bus loss)

@@ -22,6 +22,7 @@
 #include "snake/core/latest_value.hpp"
 #include "snake/core/spsc_queue.hpp"
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/sequence_spec.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake {
@@ -49,6 +50,11 @@ class ControlLoop {
   /// Throws std::invalid_argument when `config` has a problem (loop_config_problem()).
   ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
               LoopConfig config = {});
+  /// The motion sources: the gaits, then the sequences, then (with `teach_slot`) the teach-in
+  /// slot "teach-in", a sequence that load_teach_sequence() replaces while the console runs.
+  ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits,
+              std::vector<SequenceSpec> sequences, ServoBus& bus, LoopConfig config = {},
+              bool teach_slot = false);
   ~ControlLoop();
 
   /// Operator commands. False (and counted in the snapshot) when that producer's queue is full.
@@ -130,10 +136,27 @@ class ControlLoop {
   const ControlCore& core() const { return core_; }
   double rate_hz() const { return config_.rate_hz; }
 
-  /// Immutable after construction: any thread.
+  /// Immutable after construction: any thread. Source i is gait i for i < gaits().size(), then
+  /// sequence i - gaits().size(), then the teach-in slot.
   const std::vector<GaitSpec>& gaits() const { return file_gaits_; }
-  const std::vector<std::string>& param_paths(std::size_t gait) const { return param_paths_[gait]; }
-  std::size_t gait_index(std::string_view name) const;  ///< gaits().size() when unknown
+  const std::vector<SequenceSpec>& sequences() const { return file_sequences_; }
+  std::size_t source_count() const { return param_paths_.size(); }
+  /// The teach-in slot's index, source_count() when there is none.
+  std::size_t teach_slot() const { return teach_slot_; }
+  std::string_view source_name(std::size_t i) const;
+  std::string_view source_kind(std::size_t i) const;  ///< "gait", "sequence"
+  std::string_view source_description(std::size_t i) const;
+  std::string_view source_path(std::size_t i) const;  ///< the file, "" for the teach-in slot
+  const std::vector<std::string>& param_paths(std::size_t source) const {
+    return param_paths_[source];
+  }
+  std::size_t gait_index(std::string_view name) const;  ///< source_count() when unknown
+
+  /// Any thread but the control thread (the console's): plays `spec` in the teach-in slot from
+  /// the next tick at which that slot is not moving (a running teach-in finishes or is stopped
+  /// first). Built here, so the tick only swaps a pointer. "" when handed over, else why not
+  /// (no slot, keyframes for another robot, not finite).
+  std::string load_teach_sequence(SequenceSpec spec);
 
  private:
   void carry_out(const BusRequests& requests, double now_s);
@@ -148,7 +171,15 @@ class ControlLoop {
 
   const RobotModel& robot_;
   std::vector<GaitSpec> file_gaits_;
+  std::vector<SequenceSpec> file_sequences_;
   std::vector<std::vector<std::string>> param_paths_;
+  std::size_t teach_slot_ = 0;
+  /// Hand-over of a teach-in source: the console's thread puts one in, the tick swaps it into
+  /// the slot and puts the one it replaced into `retired_teach_`, deleted by the next caller of
+  /// load_teach_sequence() or the destructor (never in the tick).
+  std::atomic<MotionSource*> pending_teach_{nullptr};
+  std::atomic<MotionSource*> retired_teach_{nullptr};
+  void take_teach_sequence(double now_s);
   ServoBus& bus_;
   LoopConfig config_;
   ControlCore core_;

@@ -25,6 +25,10 @@ struct MotionStep {
   double joint_speed_limit_deg_s = 0.0;
   double clock_speed = 1.0;
   double min_edit_share = 0.1;
+  /// The loop is blending into the source this tick (starting, resuming, switching). A sequence
+  /// holds still meanwhile: the blend takes the body to its pose, then it plays, so the two
+  /// motions never add up beyond what the joints can.
+  bool blending_in = false;
 };
 
 /// The edit budget of `step` for a source whose own peak joint speed is `own_peak_deg_s` at clock
