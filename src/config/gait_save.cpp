@@ -1,4 +1,4 @@
-// Saves a tuned gait beside its original: written atomically and proved to load first.
+// Saves gait and sequence files into the gait folder: written atomically, proved to load first.
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/stat.h>
@@ -9,9 +9,11 @@
 #include <ctime>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/gait_writer.hpp"
+#include "snake/config/sequence_writer.hpp"
 #include "toml_reader.hpp"
 
 namespace snake {
@@ -64,16 +66,18 @@ std::optional<std::string> write_all(int fd, std::string_view text) {
   return std::nullopt;
 }
 
-/// Another gait file of `folder` (not `target`) whose gait is named `name`, if any: the folder
-/// loader refuses two gaits of one name, so saving would stop the whole folder from loading.
+/// Another file of `folder` (not `target`) whose gait or sequence is named `name`, if any: the
+/// folder loader refuses two of one name, so saving would stop the whole folder from loading.
 std::optional<std::string> name_taken(const fs::path& folder, const fs::path& target,
-                                      const std::string& name) {
+                                      const std::string& name, std::size_t module_count = 16) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     if (!entry.is_regular_file() || entry.path().extension() != ".toml") continue;
     if (fs::equivalent(entry.path(), target, ec)) continue;
     const Loaded<GaitSpec> g = load_gait_file(entry.path().string());
     if (g.value && g.value->name == name) return entry.path().string();
+    const Loaded<SequenceSpec> q = load_sequence_file(entry.path().string(), module_count);
+    if (q.value && q.value->name == name) return entry.path().string();
   }
   return std::nullopt;
 }
@@ -103,6 +107,49 @@ void sync_folder(const fs::path& folder) {
   if (fd < 0) return;
   ::fsync(fd);
   ::close(fd);
+}
+
+/// Writes `text` to `target` in `folder` atomically: to a temporary file beside it (whose name
+/// does not end in .toml, so a crash before the rename leaves nothing the folder loader reads),
+/// proved to load by `prove` (its diagnostics of the file on the disk, empty when it loads),
+/// then renamed into place (never over an existing file unless `overwrite`). Nothing when it is
+/// in place, else the outcome to report.
+template <class Prove>
+std::optional<SaveGaitOutcome> write_proved(const fs::path& folder, const std::string& target,
+                                            std::string_view text, mode_t mode, bool overwrite,
+                                            Prove prove) {
+  std::string hidden(".");  // built by appends: g++ 12 warns (-Wrestrict) on "." + string
+  hidden.append(fs::path(target).filename().string()).append(".XXXXXX");
+  std::string temp = (folder / hidden).string();
+  const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
+  if (fd < 0) {
+    return failed(target, "cannot write in " + folder.string() + ": " + std::strerror(errno));
+  }
+  auto discard = [&](std::string message) {
+    ::unlink(temp.c_str());
+    return failed(target, std::move(message));
+  };
+  const std::optional<std::string> write_error = write_all(fd, text);
+  ::fchmod(fd, mode);  // mkostemp makes the file 0600
+  const bool closed = ::close(fd) == 0;
+  if (write_error) return discard("cannot write " + temp + ": " + *write_error);
+  if (!closed) return discard("cannot write " + temp + ": " + std::strerror(errno));
+  // What is on the disk is what gets proved, not the text in memory.
+  const Diagnostics proof = prove(temp);
+  if (!proof.empty()) {
+    return discard("not saved: the written file does not load: " + first_problem(proof));
+  }
+  switch (place(temp, target, overwrite)) {
+    case Placed::Yes:
+      break;
+    case Placed::Exists:
+      ::unlink(temp.c_str());
+      return exists(target);
+    case Placed::Failed:
+      return discard("cannot rename into " + target + ": " + std::strerror(errno));
+  }
+  sync_folder(folder);
+  return std::nullopt;
 }
 
 }  // namespace
@@ -137,39 +184,12 @@ SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::s
                               *other + " (rename or remove that file)");
   }
 
-  // A temporary file beside the target (so the rename is atomic) whose name does not end in
-  // .toml, so a crash before the rename leaves nothing the gait folder loader would read.
-  std::string temp = (folder / ("." + base + "-tuned.toml.XXXXXX")).string();
-  const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
-  if (fd < 0) {
-    return failed(target, "cannot write in " + folder.string() + ": " + std::strerror(errno));
-  }
-  auto discard = [&](std::string message) {
-    ::unlink(temp.c_str());
-    return failed(target, std::move(message));
-  };
-  const std::optional<std::string> write_error = write_all(fd, rewrite.text);
-  // mkostemp makes the file 0600; a gait file is as readable as the original.
   struct stat st {};
   const mode_t mode = ::stat(original.source_path.c_str(), &st) == 0 ? st.st_mode & 0666 : 0644;
-  ::fchmod(fd, mode);
-  const bool closed = ::close(fd) == 0;
-  if (write_error) return discard("cannot write " + temp + ": " + *write_error);
-  if (!closed) return discard("cannot write " + temp + ": " + std::strerror(errno));
-  // What is on the disk is what gets proved, not the text in memory.
-  const Loaded<GaitSpec> proof = load_gait_file(temp);
-  if (!proof.ok()) {
-    return discard("not saved: the written file does not load: " +
-                   first_problem(proof.diagnostics));
-  }
-  switch (place(temp, target, overwrite)) {
-    case Placed::Yes:
-      break;
-    case Placed::Exists:
-      ::unlink(temp.c_str());
-      return exists(target);
-    case Placed::Failed:
-      return discard("cannot rename into " + target + ": " + std::strerror(errno));
+  if (std::optional<SaveGaitOutcome> problem =
+          write_proved(folder, target, rewrite.text, mode, overwrite,
+                       [](const std::string& path) { return load_gait_file(path).diagnostics; })) {
+    return *problem;
   }
   sync_folder(folder);
   const std::size_t n = rewrite.changes.size();
@@ -181,6 +201,40 @@ SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::s
                   " from " + source.filename().string() + ")");
   out.changes = rewrite.changes;
   return out;
+}
+
+SaveGaitOutcome save_sequence_file(const SequenceSpec& spec, const std::string& folder_path,
+                                   bool overwrite, std::string_view original_text) {
+  if (!config::is_identifier(spec.name)) {
+    return failed("", "not saved: '" + spec.name + "' is not a name (letters, digits, _)");
+  }
+  const fs::path folder = folder_path.empty() ? fs::path(".") : fs::path(folder_path);
+  const std::string target = (folder / (spec.name + ".toml")).string();
+  std::error_code ec;
+  if (!overwrite && fs::exists(fs::symlink_status(target, ec))) return exists(target);
+  std::string text;
+  try {
+    text =
+        original_text.empty() ? sequence_file_text(spec) : sequence_file_text(spec, original_text);
+  } catch (const std::invalid_argument& e) {
+    return failed(target, std::string("not saved: ") + e.what());
+  }
+  if (auto other = name_taken(folder, target, spec.name, spec.module_count)) {
+    return failed(target, "not saved: the name '" + spec.name + "' is already used by " + *other +
+                              " (choose another)");
+  }
+  const std::size_t modules = spec.module_count;
+  if (std::optional<SaveGaitOutcome> problem =
+          write_proved(folder, target, text, 0644, overwrite, [modules](const std::string& path) {
+            return load_sequence_file(path, modules).diagnostics;
+          })) {
+    return *problem;
+  }
+  std::size_t keyframes = 0;
+  for (const SequencePhase& p : spec.phases) keyframes += p.keyframes.size();
+  return outcome(SaveGaitOutcome::Status::Saved, target,
+                 "saved sequence '" + spec.name + "' to " + target + " (" +
+                     std::to_string(keyframes) + " keyframes)");
 }
 
 }  // namespace snake

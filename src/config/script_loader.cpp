@@ -161,23 +161,36 @@ std::optional<std::string> servo_problem(const Command& command, const RobotMode
 
 namespace {
 
-/// The gait in effect while a script's steps are checked, and how it came to be.
+/// The motion source in effect while a script's steps are checked, and how it came to be.
+/// Sources are numbered as the control loop numbers them: the gaits, then the sequences.
 struct GaitInEffect {
-  std::optional<std::size_t> index;  ///< none: unknown (a gait.select that named no gait)
+  std::optional<std::size_t> index;  ///< none: unknown (a gait.select that named nothing)
   std::string how;                   ///< "selected at line 7", "selected by --gait"
 };
+
+std::size_t source_count(const GaitLibrary& gaits) {
+  return gaits.gaits.size() + gaits.sequences.size();
+}
+
+std::optional<std::size_t> source_index(const GaitLibrary& gaits, std::string_view name) {
+  if (const GaitSpec* g = gaits.find(name)) return static_cast<std::size_t>(g - gaits.gaits.data());
+  if (const SequenceSpec* q = gaits.find_sequence(name)) {
+    return gaits.gaits.size() + static_cast<std::size_t>(q - gaits.sequences.data());
+  }
+  return std::nullopt;
+}
+
+const std::string& source_name(const GaitLibrary& gaits, std::size_t i) {
+  return i < gaits.gaits.size() ? gaits.gaits[i].name
+                                : gaits.sequences[i - gaits.gaits.size()].name;
+}
 
 /// The gait a run starts with. ControlCore picks the same: 'sidewinding' when the library has
 /// it, else the first.
 GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted, Diagnostics& out,
                         const std::string& path) {
-  const auto index_of = [&](std::string_view name) -> std::optional<std::size_t> {
-    const GaitSpec* g = gaits.find(name);
-    if (g == nullptr) return std::nullopt;
-    return static_cast<std::size_t>(g - gaits.gaits.data());
-  };
   if (!wanted.empty()) {
-    const std::optional<std::size_t> i = index_of(wanted);
+    const std::optional<std::size_t> i = source_index(gaits, wanted);
     if (!i) {
       out.push_back({path, 0, 0,
                      "the run's first gait '" + wanted + "' (--gait) is not in the gait folder" +
@@ -185,8 +198,8 @@ GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted, Dia
     }
     return {i, "selected by --gait"};
   }
-  if (gaits.gaits.empty()) return {std::nullopt, ""};
-  return {index_of("sidewinding").value_or(0), "the run's first gait"};
+  if (source_count(gaits) == 0) return {std::nullopt, ""};
+  return {source_index(gaits, "sidewinding").value_or(0), "the run's first gait"};
 }
 
 }  // namespace
@@ -201,6 +214,10 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
   GaitInEffect gait;
   if (target.gaits != nullptr) {
     for (const GaitSpec& g : target.gaits->gaits) params.push_back(config::param_facts(g));
+    for (const SequenceSpec& q : target.gaits->sequences) {
+      std::vector<config::ParamFact>& own = params.emplace_back();
+      for (const SequenceParam& p : q.params) own.push_back({p.name, p.range});
+    }
     gait = first_gait(*target.gaits, target.first_gait, out, path);
   }
 
@@ -213,8 +230,8 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
     const std::string line = std::to_string(step.line);
     switch (c.action) {
       case ActionId::GaitSelect:
-        if (const GaitSpec* g = gaits.find(text)) {
-          gait = {static_cast<std::size_t>(g - gaits.gaits.data()), "selected at line " + line};
+        if (const std::optional<std::size_t> i = source_index(gaits, text)) {
+          gait = {*i, "selected at line " + line};
         } else {
           problem(step, "no gait named '" + text + "'" + config::suggestion(text, gaits.names()));
           gait = {};
@@ -223,11 +240,25 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       case ActionId::GaitNext:
       case ActionId::GaitPrev:
         if (gait.index) {
-          const std::size_t n = gaits.gaits.size();
+          // As the loop steps: within the kind in effect (the gaits, or the sequences).
+          const bool on_gait = *gait.index < gaits.gaits.size();
+          const std::size_t first = on_gait ? 0 : gaits.gaits.size();
+          const std::size_t n = on_gait ? gaits.gaits.size() : gaits.sequences.size();
+          const std::size_t at = *gait.index - first;
           const bool next = c.action == ActionId::GaitNext;
           gait = {
-              next ? (*gait.index + 1) % n : (*gait.index + n - 1) % n,
+              first + (next ? (at + 1) % n : (at + n - 1) % n),
               std::string("reached by ") + (next ? "gait.next" : "gait.prev") + " at line " + line};
+        }
+        continue;
+      case ActionId::SequenceNext:
+      case ActionId::SequenceBack:
+      case ActionId::SequencePause:
+      case ActionId::SequenceAbort:
+        if (gait.index && *gait.index < gaits.gaits.size()) {
+          problem(step, std::string(action_info(c.action).name) + ": gait '" +
+                            source_name(gaits, *gait.index) + "' (" + gait.how +
+                            ") is not a sequence: select one first");
         }
         continue;
       case ActionId::GaitSet:
@@ -238,9 +269,10 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
         continue;
     }
     if (!gait.index) continue;
-    const GaitSpec& spec = gaits.gaits[*gait.index];
     const std::vector<config::ParamFact>& own = params[*gait.index];
-    const std::string gait_text = "gait '" + spec.name + "' (" + gait.how + ")";
+    const std::string gait_text =
+        std::string(*gait.index < gaits.gaits.size() ? "gait '" : "sequence '") +
+        source_name(gaits, *gait.index) + "' (" + gait.how + ")";
     const auto known = std::find_if(own.begin(), own.end(),
                                     [&](const config::ParamFact& p) { return p.path == text; });
     if (known == own.end()) {
@@ -250,7 +282,7 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       std::optional<std::string> owner;
       for (std::size_t g = 0; g < params.size() && !owner; ++g) {
         for (const config::ParamFact& p : params[g]) {
-          if (p.path == text) owner = gaits.gaits[g].name;
+          if (p.path == text) owner = source_name(gaits, g);
         }
       }
       if (owner) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/sequence_spec.hpp"
 
 namespace snake {
 
@@ -60,5 +61,12 @@ std::string tuned_gait_name(std::string_view name);
 /// control thread.
 SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::string> param_paths,
                                 std::span<const double> values, bool overwrite);
+
+/// Writes `spec` (a teach-in) as `<folder>/<spec.name>.toml`, the same way: atomically, proved
+/// to load, never over an existing file unless `overwrite`, refused when another file of the
+/// folder has that name. With `original_text` (the file it was taught from) its comments are
+/// kept (sequence_file_text).
+SaveGaitOutcome save_sequence_file(const SequenceSpec& spec, const std::string& folder,
+                                   bool overwrite, std::string_view original_text = {});
 
 }  // namespace snake
