@@ -95,7 +95,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--gait", o.gait, "gait to run, by its name (see --list-gaits)");
   cli.add_option("--set", o.set,
                  "override a gait parameter before starting, e.g. "
-                 "--set lateral.amplitude_deg=35 (repeatable)")
+                 "--set lateral.amplitude_deg=35, or a sequence's, e.g. --set stair_height_mm=90 "
+                 "(repeatable)")
       ->type_name("AXIS.KEY=VALUE")
       ->check(gait_assignment())
       ->take_all();
@@ -175,6 +176,15 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "validate robot, gait, keymap or script files, print diagnostics, and exit; "
                  "scripts and keymaps are checked against --gaits, --robot and --gait")
       ->type_name("FILE...");
+  cli.add_option("--fit", o.fit,
+                 "fit a sum of sines per axis to a sequence file's joint trajectories and write "
+                 "it as a gait file (--out), print the fit error per module, and exit")
+      ->type_name("SEQUENCE.toml");
+  cli.add_option("--out", o.out, "where --fit writes the fitted gait (never overwritten)")
+      ->type_name("GAIT.toml");
+  cli.add_option("--harmonics", o.harmonics,
+                 "sines per axis for --fit, 1 to 8 (default: the fewest that fit within 2 deg)")
+      ->check(CLI::Range(1, 8));
 
   try {
     cli.parse(argc, argv);
@@ -194,6 +204,16 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   if (o.fast && !o.headless) {
     std::cerr << "snake-console: error: --fast needs --headless (the console keeps real time)\n\n"
               << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.fit.has_value() != o.out.has_value()) {
+    std::cerr << "snake-console: error: --fit and --out go together: --fit SEQUENCE.toml --out "
+                 "GAIT.toml\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.harmonics != 0 && !o.fit) {
+    std::cerr << "snake-console: error: --harmonics is for --fit\n\n" << cli.help();
     return {std::nullopt, 2};
   }
   o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;

@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <optional>
 
 #include "gamepad_link.hpp"
@@ -67,10 +68,17 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
                          const Keymap& keymap, const ConsoleRunConfig& config) {
   ConsoleInfo info;
   info.robot = &robot;
-  // The loop's motion sources in its order: its gaits, then (at integration) its sequences,
-  // `for (const SequenceSpec& q : loop.sequences()) info.sources.push_back(sequence_source(q));`
+  // The loop's motion sources in its order: its gaits, its sequences, the teach-in slot.
   for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
     info.sources.push_back(gait_source(loop.gaits()[g], loop.param_paths(g)));
+  }
+  for (const SequenceSpec& q : loop.sequences()) info.sources.push_back(sequence_source(q));
+  if (loop.teach_slot() < loop.source_count()) {
+    SourceInfo teach;
+    teach.name = loop.source_name(loop.teach_slot());
+    teach.kind = "sequence";
+    teach.description = loop.source_description(loop.teach_slot());
+    info.sources.push_back(std::move(teach));
   }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();
@@ -116,12 +124,50 @@ GaitSaveResult save_gait(const ControlLoop& loop, std::size_t gait, std::span<co
   return out;
 }
 
+/// Teach-in's playback: the taught poses at `speed` (their times stretched by 1 / speed) into
+/// the loop's teach-in slot, selected and started. The loop refuses the start, saying why, when
+/// the robot is not armed.
+std::string play_taught(ControlLoop& loop, SequenceSpec spec, double speed) {
+  if (!(std::isfinite(speed) && speed > 0.0 && speed <= 1.0)) {
+    return "speed " + std::to_string(speed) + " is not from 0 to 1";
+  }
+  for (SequencePhase& phase : spec.phases) {
+    for (Keyframe& k : phase.keyframes) {
+      k.move_s /= speed;
+      k.hold_s /= speed;
+    }
+  }
+  std::string refused = loop.load_teach_sequence(std::move(spec));
+  if (!refused.empty()) return refused;
+  const std::string_view name = loop.source_name(loop.teach_slot());
+  Command select = simple_command(ActionId::GaitSelect, name);
+  if (!loop.submit(select) || !loop.submit(simple_command(ActionId::MotionStart))) {
+    return "the loop's command queue is full";
+  }
+  return {};
+}
+
+/// Teach-in's save: the sequence as NAME.toml in the gait folder (config/gait_writer).
+SequenceSaveResult save_taught(const SequenceSpec& spec, const std::string& gaits_dir,
+                               bool overwrite) {
+  const SaveGaitOutcome saved = save_sequence_file(spec, gaits_dir, overwrite);
+  SequenceSaveResult out;
+  out.status = saved.status == SaveGaitOutcome::Status::Saved ? SequenceSaveResult::Status::Saved
+               : saved.status == SaveGaitOutcome::Status::Exists
+                   ? SequenceSaveResult::Status::Exists
+                   : SequenceSaveResult::Status::Failed;
+  out.path = saved.path;
+  out.message = saved.message;
+  return out;
+}
+
 }  // namespace
 
 int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                     const Keymap& keymap, const ConsoleRunConfig& config,
                     const std::atomic<bool>& keep_going) {
-  ControlLoop loop(robot, std::move(gaits), bus, config.loop);
+  // The console's loop has the teach-in slot: poses taught on screen play there.
+  ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop, true);
   loop.enable_event_queue();  // the console's log keeps every line of the run
   const std::unique_ptr<Recorder> recorder =
       attach_recorder(loop, robot.module_count(), config.record, config.metadata);
@@ -147,6 +193,12 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   hooks.external = pad ? &pad->external() : nullptr;
   hooks.save_gait = [&loop](std::size_t gait, std::span<const double> values, bool overwrite) {
     return save_gait(loop, gait, values, overwrite);
+  };
+  hooks.play_sequence = [&loop](SequenceSpec spec, double speed) {
+    return play_taught(loop, std::move(spec), speed);
+  };
+  hooks.save_sequence = [&config](const SequenceSpec& spec, bool overwrite) {
+    return save_taught(spec, config.gaits_dir, overwrite);
   };
   const int status = run_console(loop, console_info(robot, loop, bus, keymap, config), keymap,
                                  keep_going, std::move(hooks));

@@ -9,12 +9,15 @@
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/recording_metadata.hpp"
+#include "snake/gait/sequence_spec.hpp"
 #include "snake/input/keymap.hpp"
 
 namespace snake::app {
 
 struct ConsoleRunConfig {
-  LoopConfig loop;  ///< rate and watchdog limits
+  LoopConfig loop;                      ///< rate and watchdog limits
+  std::vector<SequenceSpec> sequences;  ///< the library's keyframe sequences (after the gaits)
+  std::string gaits_dir;                ///< the gait folder: teach-in saves its sequences there
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;
   RecordingMetadata metadata;       ///< for the recordings' sidecar JSON

@@ -11,6 +11,7 @@
 #include "snake/control/control_loop.hpp"
 #include "snake/control/recording_metadata.hpp"
 #include "snake/gait/gait_spec.hpp"
+#include "snake/gait/sequence_spec.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake::app {
@@ -18,8 +19,9 @@ namespace snake::app {
 struct HeadlessRunConfig {
   /// Run length; without it a scripted run ends with its script.
   std::optional<double> duration_s;
-  LoopConfig loop;    ///< rate and watchdog limits
-  bool fast = false;  ///< skip the real-time sleeps (dry run only)
+  LoopConfig loop;                      ///< rate and watchdog limits
+  std::vector<SequenceSpec> sequences;  ///< the library's keyframe sequences (after the gaits)
+  bool fast = false;                    ///< skip the real-time sleeps (dry run only)
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;  ///< CSV path
   RecordingMetadata metadata;         ///< for the recordings' sidecar JSON

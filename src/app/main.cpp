@@ -13,6 +13,7 @@
 
 #include "console_run.hpp"
 #include "file_locator.hpp"
+#include "fit_command.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
 #include "reports.hpp"
@@ -120,6 +121,35 @@ bool apply_set(GaitSpec& gait, const std::string& assignment) {
   return true;
 }
 
+/// --set NAME=VALUE on a sequence: one of its named parameters, within its range.
+bool apply_sequence_set(SequenceSpec& sequence, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string name = assignment.substr(0, eq);
+  const std::string text = eq == std::string::npos ? std::string() : assignment.substr(eq + 1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (eq == std::string::npos || ec != std::errc() || end != text.data() + text.size() ||
+      text.empty()) {
+    fmt::print(stderr, "snake-console: error: --set '{}': expected NAME=VALUE with a number\n",
+               assignment);
+    return false;
+  }
+  for (SequenceParam& p : sequence.params) {
+    if (p.name != name) continue;
+    if (!(std::isfinite(value) && value >= p.range.min && value <= p.range.max)) {
+      fmt::print(stderr, "snake-console: error: --set '{}': {} is outside [{:g}, {:g}]\n",
+                 assignment, value, p.range.min, p.range.max);
+      return false;
+    }
+    p.value = value;
+    return true;
+  }
+  fmt::print(stderr, "snake-console: error: --set '{}': sequence '{}' has no parameter '{}'\n",
+             assignment, sequence.name, name);
+  fmt::print(stderr, "  (snake-console --describe-gait {} lists them)\n", sequence.name);
+  return false;
+}
+
 /// The servos the console drives: real ones (or the emulator) on --port, else simulated ones.
 std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& o) {
   if (o.port) {
@@ -150,9 +180,12 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   if (!o.check.empty()) {
     // Scripts and keymaps are checked against the run they would drive: the gait folder, the
     // robot and the first gait this command line gives.
-    const Loaded<GaitLibrary> library = load_gait_dir(app::locate(o.gaits));
     const Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
-    if (o.gait && library.value && library.value->find(*o.gait) == nullptr) {
+    const Loaded<GaitLibrary> library =
+        load_gait_dir(app::locate(o.gaits), robot.value ? robot.value->module_count() : 16,
+                      robot.value ? robot.value->even_module_axis : Axis::Vertical);
+    if (o.gait && library.value && library.value->find(*o.gait) == nullptr &&
+        library.value->find_sequence(*o.gait) == nullptr) {
       print_unknown_gait(*o.gait, *library.value);
       return kUsageError;
     }
@@ -181,7 +214,9 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   }
 
   Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
-  const Loaded<GaitLibrary> gaits = load_gait_dir(app::locate(o.gaits));
+  const Loaded<GaitLibrary> gaits =
+      load_gait_dir(app::locate(o.gaits), robot.value ? robot.value->module_count() : 16,
+                    robot.value ? robot.value->even_module_axis : Axis::Vertical);
   if (!robot.ok() || !gaits.ok()) {
     app::print_diagnostics(robot.diagnostics);
     app::print_diagnostics(gaits.diagnostics);
@@ -191,22 +226,34 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     app::print_gait_list(*gaits.value);
     return 0;
   }
+  if (o.fit) return app::run_fit(o, *robot.value, *gaits.value);
 
   const std::string gait_name = o.describe_gait.value_or(o.gait.value_or(kDemoGait));
   const GaitSpec* found = gaits.value->find(gait_name);
-  if (found == nullptr) {
+  const SequenceSpec* found_sequence = gaits.value->find_sequence(gait_name);
+  if (found == nullptr && found_sequence == nullptr) {
     print_unknown_gait(gait_name, *gaits.value);
     return kUsageError;
   }
-  // --set edits the selected gait where the loop will find it.
+  // --set edits the selected gait (or sequence) where the loop will find it.
   std::vector<GaitSpec> library = gaits.value->gaits;
-  GaitSpec& gait = library[static_cast<std::size_t>(found - gaits.value->gaits.data())];
-  for (const std::string& s : o.set) {
-    if (!apply_set(gait, s)) return kUsageError;
-  }
-  if (o.describe_gait) {
-    app::print_gait_description(gait, *robot.value);
-    return 0;
+  std::vector<SequenceSpec> sequences = gaits.value->sequences;
+  if (found != nullptr) {
+    GaitSpec& gait = library[static_cast<std::size_t>(found - gaits.value->gaits.data())];
+    for (const std::string& s : o.set) {
+      if (!apply_set(gait, s)) return kUsageError;
+    }
+    if (o.describe_gait) {
+      app::print_gait_description(gait, *robot.value);
+      return 0;
+    }
+  } else {
+    SequenceSpec& sequence =
+        sequences[static_cast<std::size_t>(found_sequence - gaits.value->sequences.data())];
+    for (const std::string& s : o.set) {
+      if (!apply_sequence_set(sequence, s)) return kUsageError;
+    }
+    if (o.describe_gait) return app::print_sequence_description(sequence, *robot.value) ? 0 : 2;
   }
   std::vector<TimedCommand> script;
   if (o.script) {
@@ -250,7 +297,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   config.script = script;
   config.warnings = notes;
   // With a script, --gait only preselects; without one, the run plays that gait.
-  config.gait = o.gait.value_or(o.script ? std::string() : gait.name);
+  config.sequences = std::move(sequences);
+  config.gait = o.gait.value_or(o.script ? std::string() : gait_name);
   if (config.gait->empty()) config.gait.reset();
   config.metadata = app::run_metadata(argv, *robot.value, config.gait);
   install_signal_handlers();
@@ -263,6 +311,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
 
   app::ConsoleRunConfig console;
   console.loop = config.loop;
+  console.sequences = config.sequences;
+  console.gaits_dir = app::locate(o.gaits);
   console.orientation = config.orientation;
   console.record = o.record;
   console.gait = o.gait;

@@ -55,6 +55,11 @@ struct Options {
   bool list_gaits = false;
   std::optional<std::string> describe_gait;
   std::vector<std::string> check;
+  /// --fit SEQUENCE.toml --out GAIT.toml [--harmonics K]: a differentiable gait fitted to a
+  /// sequence's joint trajectories. harmonics 0: the fewest that fit within 2 degrees (up to 6).
+  std::optional<std::string> fit;
+  std::optional<std::string> out;
+  int harmonics = 0;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,

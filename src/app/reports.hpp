@@ -15,6 +15,8 @@ void print_gait_list(const GaitLibrary& library);
 
 /// `--describe-gait`: description, parameters with ranges, and the pre-flight check on `robot`.
 void print_gait_description(GaitSpec gait, const RobotModel& robot);
+/// --describe-gait for a sequence: its parameters, phases and pre-flight; whether it passed.
+bool print_sequence_description(const SequenceSpec& spec, const RobotModel& robot);
 
 /// `--check FILE...`: diagnostics for each file, scripts and keymaps checked against `target`
 /// (the run they would drive); returns 0 when all are clean, else 2.

@@ -53,11 +53,12 @@ std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules
   RecorderConfig rc;
   rc.path = path.value_or("");
   rc.modules = modules;
-  for (std::size_t g = 0; g < loop.gaits().size(); ++g) {
-    rc.gait_names.push_back(loop.gaits()[g].name);
-    rc.source_kinds.emplace_back(loop.core().source(g).kind());
+  for (std::size_t g = 0; g < loop.source_count(); ++g) {
+    rc.gait_names.emplace_back(loop.source_name(g));
+    rc.source_kinds.emplace_back(loop.source_kind(g));
     rc.param_names.push_back(loop.param_paths(g));
-    metadata.gait_files.push_back(absolute_path(loop.gaits()[g].source_path));
+    const std::string_view file = loop.source_path(g);
+    metadata.gait_files.push_back(file.empty() ? std::string() : absolute_path(std::string(file)));
   }
   if (metadata.version.empty()) metadata.version = SNAKE_VERSION;
   metadata.started_utc = iso8601_utc(std::chrono::system_clock::now());

@@ -7,3 +7,6 @@ target_link_libraries(gait_save_driver PRIVATE snake_config snake_warnings)
 add_test(NAME "cli: a saved tuned gait replays the tuned run"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gait_save.tests.sh $<TARGET_FILE:snake-console>
                  $<TARGET_FILE:gait_save_driver> ${SNAKE_SOURCE_DIR})
+# Keyframe sequences on the command line: list, describe, check, --set, the stair climb through
+# its gates, --fit (issue 11).
+add_test(NAME "cli: keyframe sequences" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sequence.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})

@@ -313,6 +313,37 @@ check "save: the replay runs the saved gait" grep -q ",running,sidewinding_tuned
 check "save: the replay has the tuned amplitude" \
   test "$(csv_column lateral.amplitude_deg "$work/replay.csv" | tail -n 1)" = "32.0000"
 
+# Teach-in end to end: arm, capture the straight pose, jog the head's joint up 10 steps, capture
+# again, play it (the teach-in slot runs), save it into the gait folder; the file loads.
+rm -f "$work/status"
+start 100 30 --gaits "$work/gaits" --record "$work/teach.csv"
+wait_for "DISARMED" >/dev/null
+keys a
+wait_word "ARMED" >/dev/null
+keys T
+wait_for "teach-in: 0 keyframes" >/dev/null
+keys Enter
+check "teach: the first pose is captured" wait_for "teach-in: 1 keyframe "
+for _ in $(seq 1 10); do keys '}'; sleep 0.05; done
+sleep 1
+keys Enter
+check "teach: the jogged pose is captured" wait_for "teach-in: 2 keyframes"
+keys s
+check "teach: s plays the taught poses" wait_word "RUNNING"
+check "teach: ... and they end holding" wait_word "ARMED" 20
+keys S
+wait_for "save sequence as:" >/dev/null
+keys -l "taught_nod"
+keys Enter
+check "teach: S saves the sequence [view]" wait_for "saved as taught_nod"
+check "teach: ... into the gait folder" test -s "$work/gaits/taught_nod.toml"
+keys T
+sleep 0.2
+keys Space q q
+exited
+check "teach: the saved sequence passes --check" "$bin" --check "$work/gaits/taught_nod.toml"
+check "teach: the recording has the teach-in slot running" grep -q ",running,teach-in," "$work/teach.csv"
+
 # A vt100 with a UTF-8 locale draws ASCII only.
 rm -f "$work/status"
 TERM_FOR_TEST=vt100 ENV_FOR_TEST="LC_ALL=C.UTF-8" start 100 30
