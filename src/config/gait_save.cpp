@@ -212,6 +212,13 @@ SaveGaitOutcome save_sequence_file(const SequenceSpec& spec, const std::string& 
   const std::string target = (folder / (spec.name + ".toml")).string();
   std::error_code ec;
   if (!overwrite && fs::exists(fs::symlink_status(target, ec))) return exists(target);
+  // Saving over an earlier save keeps the operator's notes in it (its comments).
+  std::optional<std::string> earlier;
+  if (original_text.empty() && fs::is_regular_file(target, ec)) {
+    Diagnostics ignored;
+    earlier = config::read_text_file(target, ignored);
+    if (earlier) original_text = *earlier;
+  }
   std::string text;
   try {
     text =

@@ -64,8 +64,8 @@ SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::s
 
 /// Writes `spec` (a teach-in) as `<folder>/<spec.name>.toml`, the same way: atomically, proved
 /// to load, never over an existing file unless `overwrite`, refused when another file of the
-/// folder has that name. With `original_text` (the file it was taught from) its comments are
-/// kept (sequence_file_text).
+/// folder has that name. With `original_text` (the file it was taught from), or when saving over
+/// an earlier file of that name, that file's comments are kept (sequence_file_text).
 SaveGaitOutcome save_sequence_file(const SequenceSpec& spec, const std::string& folder,
                                    bool overwrite, std::string_view original_text = {});
 
