@@ -7,6 +7,7 @@
 
 #include "../temp_dir.hpp"
 #include "diagnostic_text.hpp"
+#include "sequence_text.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 
@@ -15,24 +16,8 @@ using namespace snake::testing;
 
 namespace {
 
-const std::string kGait = R"(schema = 1
-name = "wave"
-description = "a test gait"
-
-[vertical]
-offset_deg = 0.0
-amplitude_deg = 30.0
-spatial_freq_deg = 45.0
-temporal_freq_deg_s = 180.0
-phase_deg = 0.0
-
-[lateral]
-offset_deg = 0.0
-amplitude_deg = 30.0
-spatial_freq_deg = 45.0
-temporal_freq_deg_s = 180.0
-phase_deg = 45.0
-)";
+/// The test gait the sequence tests use too (sequence_text.hpp).
+const std::string& kGait = snake::testing::kWaveGait;
 
 const std::string kRobot = R"(schema = 1
 name = "tiny"
