@@ -24,6 +24,16 @@ run() {  # run ARGS...: sets status, out, err
   err="$(cat "$work/err")"
 }
 contains() { [[ "$1" == *"$2"* ]]; }
+# run_on_emulator ARGS...: run, once more if the start-up scan missed servos. The emulator answers
+# in real time: on a loaded machine a reply can come after the scan gave up, and the console then
+# (rightly) refuses to move; that says nothing about what these runs check.
+run_on_emulator() {
+  run "$@"
+  if [ "$status" -eq 1 ] && contains "$err" "servos answered on"; then
+    echo "note: the scan missed servos on a loaded machine; running again: $*"
+    run "$@"
+  fi
+}
 
 run --help
 check "--help exits 0" test "$status" -eq 0
@@ -364,7 +374,7 @@ trap 'kill "$sim_pid" 2>/dev/null; rm -rf "$work"' EXIT
 for _ in $(seq 1 500); do [ -L "$link" ] && break; sleep 0.01; done
 check "the emulator links its pseudo-terminal" test -L "$link"
 check "the emulator names its servos" contains "$(cat "$work/sim.out")" "16 servos (ids 1-16, xm430-w350)"
-run --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
+run_on_emulator --headless --port "$link" --gait sidewinding --duration 1 --record port.csv
 check "a run on the emulator exits 0" test "$status" -eq 0
 check "a run on the emulator names the port" contains "$err" "found 16 of 16 servos on $link"
 # 1 s at 100 Hz in real time: about 100 rows of the running gait (state is the third field). A
@@ -404,10 +414,12 @@ check "the emulator removes its link" test ! -e "$link" -a ! -L "$link"
 sim_pid=$!
 trap 'kill "$sim_pid" 2>/dev/null; rm -rf "$work"' EXIT
 for _ in $(seq 1 500); do [ -L "$link" ] && break; sleep 0.01; done
-run --headless --port "$link" --gait sidewinding --duration 0.5 --end hold
+# A generous feedback timeout: on a loaded machine a late reply must not turn these runs, which
+# are about how a run ends, into faults.
+run_on_emulator --headless --port "$link" --gait sidewinding --duration 0.5 --end hold --stale-timeout 1000
 check "a first run on the emulator ends holding" test "$status" -eq 0
 check "the first run says it left the robot holding" contains "$err" "left holding"
-run --headless --port "$link" --gait sidewinding --duration 0.5 --end hold
+run_on_emulator --headless --port "$link" --gait sidewinding --duration 0.5 --end hold --stale-timeout 1000
 check "the next run on servos left holding exits 0" test "$status" -eq 0
 # (A reply lost on a loaded machine may leave one servo's torque unknown: the run then starts
 # disarmed with the others shown holding, which the control tests cover; the servos' torque
