@@ -65,8 +65,8 @@ SequenceCheck check_sequence(const SequenceSpec& spec, const RobotModel& robot) 
     }
     for (const KeyframeLimit& l : plan.limits) {
       out.errors.push_back(fmt::format("{}: module {} asks {:.1f} deg beyond its limit {:.1f}{}",
-                                       about_keyframe(spec, l.phase, l.keyframe, "error"),
-                                       l.module, l.angle_deg, l.limit_deg, where));
+                                       about_keyframe(spec, l.phase, l.keyframe, "error"), l.module,
+                                       l.angle_deg, l.limit_deg, where));
     }
     for (const std::size_t g : plan.gait_phases_failing) {
       out.errors.push_back(

@@ -225,8 +225,8 @@ class ControlCore {
   std::vector<double> jog_pose_;
   /// What watch_sequence() saw last tick: phase index and whether it waited (phase -1: none).
   int seen_phase_ = -1;
-  bool seen_waiting_ = false;  ///< scratch for servo.jog_*: the held pose with one joint moved
-  double lease_until_s_ = -1e9;   ///< held motion stops after this (the input lease)
+  bool seen_waiting_ = false;    ///< scratch for servo.jog_*: the held pose with one joint moved
+  double lease_until_s_ = -1e9;  ///< held motion stops after this (the input lease)
   double last_write_ok_s_ = 0.0;
   bool limp_ = false;             ///< torque cut while latched (limp stop policy, disarm, bus loss)
   bool latched_unarmed_ = false;  ///< the latch came while disarmed: clearing it never arms
