@@ -117,6 +117,8 @@ constexpr std::array kActions = {
                "show the gamepad tester: live axes and buttons, and what each does now"},
     ActionInfo{ActionId::UiTeach, "ui.teach", None, "ui.teach",
                "enter or leave teach-in: capture poses as keyframes, time them, play, save"},
+    ActionInfo{ActionId::UiWorld, "ui.world", None, "ui.world",
+               "dry run: show the world view (where the body goes, its trail) or the shape again"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -124,7 +126,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::UiTeach;
+  return kActions.back().id == ActionId::UiWorld;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 

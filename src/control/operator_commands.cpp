@@ -273,6 +273,7 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::UiMark:
     case ActionId::UiInputTester:
     case ActionId::UiTeach:
+    case ActionId::UiWorld:
     case ActionId::GaitSave:
       break;  // the console's own: nothing for the robot
   }

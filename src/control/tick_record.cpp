@@ -45,7 +45,7 @@ void TickRecord::resize(std::size_t modules, std::size_t param_slots) {
   for (auto* v : {&desired_deg, &goal_deg, &present_deg, &current_ma, &voltage_v, &temperature_c}) {
     v->assign(modules, 0.0);
   }
-  for (auto* v : {&error_bits, &stale, &clamp_bits}) v->assign(modules, 0);
+  for (auto* v : {&error_bits, &stale, &clamp_bits, &contact}) v->assign(modules, 0);
   params.assign(param_slots, 0.0);
   param_count = 0;
 }

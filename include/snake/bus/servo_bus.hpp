@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "snake/core/world_sample.hpp"
+
 namespace snake {
 
 /// The last known state of one servo, in the program's units: joint angles in degrees (zero
@@ -271,6 +273,9 @@ class ServoBus {
   /// What the operator sees in the status bar: "DRY RUN: 16 simulated servos" or the port.
   virtual std::string describe() const = 0;
   virtual bool simulated() const = 0;
+  /// Where the body is on the ground, for a bus that models it (the dry run's locomotion
+  /// model), refreshed by read_feedback(); nullptr for real servos.
+  virtual const WorldSample* world() const { return nullptr; }
 
  private:
   // State of the default (blocking) start_reboot()/step_reboot(); buses that reboot in steps

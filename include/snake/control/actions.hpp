@@ -64,6 +64,7 @@ enum class ActionId : std::uint8_t {
   UiMark,
   UiInputTester,
   UiTeach,
+  UiWorld,
 };
 
 /// True for the actions only the console handles (ui.*, gait.save): never the control loop's.

@@ -28,6 +28,8 @@ struct LoopState {
   bool on_side = false;
   bool blending = false;
   SequenceStatus sequence;  ///< the selected source's, when it is a sequence (else inactive)
+  /// Where the body is on the ground (the dry run's locomotion model); invalid for a real robot.
+  WorldSample world;
 
   std::vector<double> param_value;   ///< the selected source's parameters in effect
   std::vector<double> param_target;  ///< where each is ramping to

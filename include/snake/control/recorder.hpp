@@ -32,6 +32,9 @@ struct RecorderConfig {
   /// Any number: every record's params are sized for the longest list (max_params()). Each
   /// distinct path is one CSV column; a value beyond its gait's names has none.
   std::vector<std::vector<std::string>> param_names;
+  /// True: the recording has the body's place on the ground (x_m, y_m, heading_deg after
+  /// overruns, contact_N after clamp_N): the dry run, whose bus models it.
+  bool world = false;
   /// How many of the most recent ticks a flight-recorder file holds.
   std::size_t flight_ticks = 200;
   /// Where flight-recorder files go (an existing folder); empty = the CSV's folder (the one its

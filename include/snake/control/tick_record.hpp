@@ -67,6 +67,13 @@ struct TickRecord {
   std::vector<std::uint8_t> stale;       ///< 1 when the reading is old
   std::vector<std::uint8_t> clamp_bits;  ///< clamp_bits from the limiter
 
+  /// Where the body is on the ground (the dry run's locomotion model; RecorderConfig::world):
+  /// x_m, y_m, heading_deg and per module contact_N. NaN / 0 without a model.
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double heading_deg = 0.0;
+  std::vector<std::uint8_t> contact;
+
   /// Sizes the per-module vectors to `modules` and params to `params` (the largest gait's
   /// parameter count; see RecorderConfig::max_params()), all zero, and param_count to 0.
   void resize(std::size_t modules, std::size_t params);

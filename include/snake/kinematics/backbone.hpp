@@ -3,15 +3,10 @@
 #include <span>
 #include <vector>
 
+#include "snake/core/point3.hpp"
 #include "snake/model/robot_model.hpp"
 
 namespace snake {
-
-struct Point3 {
-  double x = 0.0;  ///< metres, toward the head (in the frame backbone() returns)
-  double y = 0.0;  ///< metres, to the robot's left
-  double z = 0.0;  ///< metres, up
-};
 
 /// The backbone of the robot for the given joint angles (degrees, module 0 = head): the joint
 /// positions from the head to the tail, module_length_m apart, found by forward kinematics of

@@ -42,6 +42,12 @@ struct RobotModel {
   Axis even_module_axis = Axis::Vertical;  ///< role of modules 0, 2, 4... when upright
   double module_length_m = 0.057;
   double module_mass_kg = 0.16;
+  /// Radius of a module's round shell, metres: how far the ground is below the centreline.
+  double module_radius_m = 0.025;
+  /// Coulomb friction of the modules' skin on the reference floor, for slip along a module's
+  /// axis and across it (the dry run's locomotion model; a terrain file overrides both).
+  double friction_along = 0.5;
+  double friction_across = 0.5;
   double max_joint_speed_deg_s = 240.0;
   double max_joint_accel_deg_s2 = 3000.0;
   StopPolicy stop_policy = StopPolicy::Hold;

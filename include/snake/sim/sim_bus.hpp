@@ -24,6 +24,18 @@ struct SimBusOptions {
   std::uint8_t return_delay_2us = 0;
   sim::ChainFaults faults;
   std::vector<std::uint8_t> overheat_ids;  ///< servos forced to overheat from the start
+  /// The locomotion model (kinematics/locomotion.hpp): where the body goes and what each joint
+  /// holds, the loads feeding the servos' current and heat. Off: servos without a body (their
+  /// currents have no gravity term), world() is nullptr.
+  bool locomotion = true;
+  /// The ground's friction; nothing: the robot profile's.
+  std::optional<double> friction_along;
+  std::optional<double> friction_across;
+  /// Multiplies the servos' I^2 R heating (1: as modelled), so that the derating and the thermal
+  /// stop can be rehearsed in minutes rather than an hour (--sim-heat-scale).
+  double heat_scale = 1.0;
+  /// The air temperature the servos start at and cool towards, deg C (--sim-ambient-c).
+  double ambient_c = 28.0;
 };
 
 /// The dry run: simulated servos of the profile's model in process behind the real Dynamixel code

@@ -126,6 +126,9 @@ struct UiState {
   std::size_t picker_cursor = 0;
   std::size_t servo_cursor = 0;  ///< module index of the selected servo (the table's cursor)
   Overlay overlay = Overlay::None;
+  /// ui.world: the shape pane shows the world view (the dry run's body on the ground, its trail)
+  /// instead of the body's shape.
+  bool world_view = false;
   bool color = true;
   // The full-screen log.
   std::size_t log_scroll = 0;  ///< lines up from the newest (0 = follow the newest)
