@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "friction_reader.hpp"
 #include "snake/model/servo_model.hpp"
 #include "toml_reader.hpp"
 
@@ -67,6 +68,18 @@ void read_bus(TableReader& root, RobotModel& robot, Diagnostics& diags, const st
                                       "1000000, 2000000, 3000000, 4000000, 4500000");
     }
   }
+  r.finish();
+}
+
+/// [ground]: the modules' friction on the reference floor (a terrain file replaces it in the dry
+/// run). Optional, as is each key: the RobotModel defaults (0.5, isotropic) stand.
+void read_ground(TableReader& root, RobotModel& robot, Diagnostics& diags,
+                 const std::string& path) {
+  const toml::table* t = root.table("ground", false);
+  if (t == nullptr) return;
+  TableReader r(*t, "[ground]", path, diags);
+  if (auto v = config::read_friction(r, "friction_along", false)) robot.friction_along = *v;
+  if (auto v = config::read_friction(r, "friction_across", false)) robot.friction_across = *v;
   r.finish();
 }
 
@@ -133,7 +146,24 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
   if (auto v = r.choice("even_modules", true, {"vertical", "lateral"})) {
     robot.even_module_axis = *v == "vertical" ? Axis::Vertical : Axis::Lateral;
   }
-  if (auto v = r.number("module_length_mm", true, 10.0, 1000.0)) robot.module_length_m = *v / 1e3;
+  const auto length_mm = r.number("module_length_mm", true, 10.0, 1000.0);
+  if (length_mm) robot.module_length_m = *length_mm / 1e3;
+  // Optional (the RobotModel default stands). The locomotion model treats a module as a round
+  // shell sampled at points along its axis, which describes a module no wider than it is long:
+  // a radius above half the length is a disc the model does not describe, and most often the
+  // diameter written where the radius belongs.
+  if (auto v = r.number("module_radius_mm", false, 5.0, 500.0)) {
+    if (length_mm && *v > *length_mm / 2.0) {
+      r.error_at(*doc->get("module_radius_mm"),
+                 "'module_radius_mm' is " + config::format_number(*v) +
+                     " mm, more than half of module_length_mm (" +
+                     config::format_number(*length_mm) +
+                     " mm): a module is no wider than it is long (is " + config::format_number(*v) +
+                     " mm the diameter?)");
+    } else {
+      robot.module_radius_m = *v / 1e3;
+    }
+  }
   if (auto v = r.number("module_mass_kg", true, 0.001, 10.0)) robot.module_mass_kg = *v;
   const auto joint_min = r.number("joint_min_deg", true, -180.0, 180.0);
   const auto joint_max = r.number("joint_max_deg", true, -180.0, 180.0);
@@ -151,6 +181,7 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
   }
   read_servo(r, robot, diags, path);
   read_bus(r, robot, diags, path);
+  read_ground(r, robot, diags, path);
   read_modules(r, robot, diags, path);
   r.finish();
 

@@ -198,3 +198,98 @@ TEST_CASE("A wrong type in a robot profile says what was expected", "[config]") 
   CHECK(robot_errors(edit(kRobot, "baud = 1000000", "baud = \"fast\"")) ==
         Errors{"r.toml:20:8: error: 'baud' in [bus] must be an integer, not a string"});
 }
+
+namespace {
+
+/// kRobot with a [ground] table of `lines` (on lines 19 and on) before [bus].
+std::string with_ground(const std::string& lines) {
+  return edit(kRobot, "[bus]\n", "[ground]\n" + lines + "\n[bus]\n");
+}
+
+}  // namespace
+
+TEST_CASE("A robot profile's module radius and [ground] friction load, with defaults",
+          "[config][ground]") {
+  // Absent: the RobotModel defaults.
+  const Loaded<RobotModel> plain = load_robot_text(kRobot, "r.toml");
+  REQUIRE(plain.ok());
+  CHECK(plain.value->module_radius_m == 0.025);
+  CHECK(plain.value->friction_along == 0.5);
+  CHECK(plain.value->friction_across == 0.5);
+
+  std::string text = edit(kRobot, "module_mass_kg", "module_radius_mm = 20.0\nmodule_mass_kg");
+  text = edit(text, "[bus]\n", "[ground]\nfriction_along = 0.3\nfriction_across = 2\n\n[bus]\n");
+  const Loaded<RobotModel> given = load_robot_text(text, "r.toml");
+  for (const Diagnostic& d : given.diagnostics) INFO(format_diagnostic(d));
+  REQUIRE(given.ok());
+  CHECK_THAT(given.value->module_radius_m, Catch::Matchers::WithinAbs(0.020, 1e-15));
+  CHECK(given.value->friction_along == 0.3);
+  CHECK(given.value->friction_across == 2.0);  // an integer is a number
+
+  // Each key of [ground] is optional on its own.
+  const Loaded<RobotModel> half = load_robot_text(with_ground("friction_across = 0.9"), "r.toml");
+  REQUIRE(half.ok());
+  CHECK(half.value->friction_along == 0.5);
+  CHECK(half.value->friction_across == 0.9);
+}
+
+TEST_CASE("A friction coefficient that is not finite or outside [0.01, 3] is located",
+          "[config][ground]") {
+  CHECK(robot_errors(with_ground("friction_along = nan")) ==
+        Errors{"r.toml:19:18: error: 'friction_along' in [ground] is nan, outside [0.01, 3]"});
+  CHECK(robot_errors(with_ground("friction_along = inf")) ==
+        Errors{"r.toml:19:18: error: 'friction_along' in [ground] is inf, outside [0.01, 3]"});
+  CHECK(robot_errors(with_ground("friction_across = -inf")) ==
+        Errors{"r.toml:19:19: error: 'friction_across' in [ground] is -inf, outside [0.01, 3]"});
+  CHECK(robot_errors(with_ground("friction_across = 0")) ==
+        Errors{"r.toml:19:19: error: 'friction_across' in [ground] is 0, outside [0.01, 3]"});
+  CHECK(robot_errors(with_ground("friction_along = 0.3\nfriction_across = 30.0")) ==
+        Errors{"r.toml:20:19: error: 'friction_across' in [ground] is 30, outside [0.01, 3]"});
+  CHECK(robot_errors(with_ground("friction_along = -0.5")) ==
+        Errors{"r.toml:19:18: error: 'friction_along' in [ground] is -0.5, outside [0.01, 3]"});
+}
+
+TEST_CASE("A wrong type or unknown key in [ground] is located", "[config][ground]") {
+  CHECK(robot_errors(with_ground("friction_along = \"high\"")) ==
+        Errors{"r.toml:19:18: error: 'friction_along' in [ground] must be a number, not a string"});
+  CHECK(robot_errors(with_ground("friction_along = 0.3\nfriction_acros = 0.9")) ==
+        Errors{"r.toml:20:1: error: unknown key 'friction_acros' in [ground] (did you mean "
+               "'friction_across'?)"});
+  CHECK(robot_errors(
+            edit(kRobot, "stop_policy = \"hold\"", "stop_policy = \"hold\"\nground = 0.5")) ==
+        Errors{"r.toml:12:10: error: 'ground' in the top level must be a table, not a number"});
+  // A misspelt table name is an unknown key of the top level, with the suggestion.
+  CHECK(robot_errors(edit(with_ground("friction_along = 0.3"), "[ground]", "[grond]")) ==
+        Errors{"r.toml:18:2: error: unknown key 'grond' in the top level (did you mean "
+               "'ground'?)"});
+}
+
+TEST_CASE("module_radius_mm is finite, in [5, 500] and at most half the module length",
+          "[config][ground]") {
+  auto radius = [](const std::string& value) {
+    return robot_errors(
+        edit(kRobot, "module_mass_kg", "module_radius_mm = " + value + "\nmodule_mass_kg"));
+  };
+  CHECK(radius("nan") ==
+        Errors{"r.toml:6:20: error: 'module_radius_mm' in the top level is nan, outside [5, 500]"});
+  CHECK(radius("inf") ==
+        Errors{"r.toml:6:20: error: 'module_radius_mm' in the top level is inf, outside [5, 500]"});
+  CHECK(radius("2.0") ==
+        Errors{"r.toml:6:20: error: 'module_radius_mm' in the top level is 2, outside [5, 500]"});
+  CHECK(radius("\"25\"") == Errors{"r.toml:6:20: error: 'module_radius_mm' in the top level must "
+                                   "be a number, not a string"});
+  // The CMU module's 51 mm diameter written as its radius, on a 57 mm module.
+  CHECK(radius("51.0") ==
+        Errors{"r.toml:6:20: error: 'module_radius_mm' is 51 mm, more than half of "
+               "module_length_mm (57 mm): a module is no wider than it is long (is 51 mm the "
+               "diameter?)"});
+  CHECK(load_robot_text(edit(kRobot, "module_mass_kg", "module_radius_mm = 28.5\nmodule_mass_kg"),
+                        "r.toml")
+            .ok());
+  // A bad length leaves the radius to its own range check: one error, about the length.
+  const std::string bad_length =
+      edit(edit(kRobot, "module_length_mm = 57.0", "module_length_mm = 5.0"), "module_mass_kg",
+           "module_radius_mm = 51.0\nmodule_mass_kg");
+  CHECK(robot_errors(bad_length) ==
+        Errors{"r.toml:5:20: error: 'module_length_mm' in the top level is 5, outside [10, 1000]"});
+}

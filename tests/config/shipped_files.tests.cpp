@@ -158,6 +158,9 @@ TEST_CASE("snake16 is the paper's robot", "[config]") {
   CHECK(robot.baud == 1000000);
   CHECK(robot.protocol_version == 2.0);
   CHECK(robot.stop_policy == StopPolicy::Hold);
+  CHECK_THAT(robot.module_radius_m, WithinAbs(0.0255, 1e-12));  // 51 mm across
+  CHECK(robot.friction_along == 0.5);
+  CHECK(robot.friction_across == 0.5);
 }
 
 TEST_CASE("Every shipped gait passes pre-flight on snake16", "[config]") {
