@@ -12,6 +12,8 @@
 #include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
+#include "snake/config/terrain_loader.hpp"
+#include "snake/core/did_you_mean.hpp"
 #include "toml_reader.hpp"
 
 namespace snake {
@@ -19,6 +21,14 @@ namespace {
 
 /// What a sequence is checked for without a robot: the shipped snake16.
 constexpr std::size_t kShippedModules = 16;
+
+/// Whether a file with a `kind` key is a terrain file: its kind is "terrain", or a typo of it
+/// (then the terrain loader says what is wrong) rather than of "sequence".
+bool is_terrain_kind(const toml::table& doc) {
+  const auto kind = doc["kind"].value_exact<std::string>();
+  if (!kind) return false;
+  return *kind == "terrain" || did_you_mean(*kind, {"sequence", "terrain"}) == "terrain";
+}
 
 /// A keymap's bindings against the run: a key acts on whatever gait is selected when it is
 /// pressed, so gait.select must name a gait or sequence of the library, a parameter must be one
@@ -120,6 +130,8 @@ const char* file_kind_name(FileKind kind) {
       return "script";
     case FileKind::Keymap:
       return "keymap";
+    case FileKind::Terrain:
+      return "terrain";
     case FileKind::Unknown:
       break;
   }
@@ -132,7 +144,10 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
   if (!text) return out;
   auto doc = config::parse_toml(*text, path, out.diagnostics);
   if (!doc) return out;
-  if (doc->contains("kind")) {
+  if (doc->contains("kind") && is_terrain_kind(*doc)) {
+    out.kind = FileKind::Terrain;
+    out.diagnostics = load_terrain_text(*text, path).diagnostics;
+  } else if (doc->contains("kind")) {
     out.kind = FileKind::Sequence;
     const Loaded<SequenceSpec> sequence =
         target.robot != nullptr ? load_sequence_text(*text, path, target.robot->module_count(),
@@ -168,7 +183,8 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
   } else {
     out.diagnostics.push_back({path, 1, 1,
                                "cannot tell what kind of file this is: a sequence has "
-                               "kind = \"sequence\", a robot profile has "
+                               "kind = \"sequence\", a terrain kind = \"terrain\", a robot "
+                               "profile has "
                                "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
                                "script has [[step]] tables, a keymap has [[bind]] tables"});
   }

@@ -14,6 +14,7 @@
 #include "snake/config/file_check.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/config/terrain_loader.hpp"
 #include "snake/gait/gait_sampler.hpp"
 #include "snake/gait/preflight.hpp"
 
@@ -92,11 +93,14 @@ bool is_lateral(const RobotModel& robot, std::size_t n) {
 
 }  // namespace
 
-TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]") {
+TEST_CASE("Every shipped robot, gait, keymap and terrain file passes --check", "[config]") {
   // Every entry of each shipped folder is read (no count is assumed): each must be a .toml file
   // of its folder's kind that passes --check, and the set found must be the set git tracks.
   const std::vector<std::pair<std::string, FileKind>> folders = {
-      {"robots", FileKind::Robot}, {"gaits", FileKind::Gait}, {"keymaps", FileKind::Keymap}};
+      {"robots", FileKind::Robot},
+      {"robots/terrains", FileKind::Terrain},
+      {"gaits", FileKind::Gait},
+      {"keymaps", FileKind::Keymap}};
   std::set<std::string> found;
   for (const auto& [dir, kind] : folders) {
     INFO(dir);
@@ -104,6 +108,8 @@ TEST_CASE("Every shipped robot, gait and keymap file passes --check", "[config]"
     std::size_t in_folder = 0;
     for (const auto& entry : std::filesystem::directory_iterator(kRoot + "/" + dir)) {
       const std::string name = dir + "/" + entry.path().filename().string();
+      // The terrains' folder is read as a folder of its own.
+      if (name == "robots/terrains") continue;
       INFO(name);
       found.insert(name);
       ++in_folder;
@@ -161,6 +167,29 @@ TEST_CASE("snake16 is the paper's robot", "[config]") {
   CHECK_THAT(robot.module_radius_m, WithinAbs(0.0255, 1e-12));  // 51 mm across
   CHECK(robot.friction_along == 0.5);
   CHECK(robot.friction_across == 0.5);
+}
+
+TEST_CASE("The shipped terrains: the reference floor, a slippery one, an anisotropic one",
+          "[config][terrain]") {
+  auto terrain = [](const std::string& name) {
+    const Loaded<Terrain> t = load_terrain_file(kRoot + "/robots/terrains/" + name + ".toml");
+    for (const Diagnostic& d : t.diagnostics) UNSCOPED_INFO(format_diagnostic(d));
+    REQUIRE(t.ok());
+    CHECK(t.value->name == name);
+    return *t.value;
+  };
+  const RobotModel robot = snake16();
+  const Terrain floor = terrain("floor");
+  // The floor is the profile's own ground: loading it changes nothing.
+  CHECK(floor.friction_along == robot.friction_along);
+  CHECK(floor.friction_across == robot.friction_across);
+  const Terrain tile = terrain("smooth_tile");
+  CHECK(tile.friction_along == tile.friction_across);
+  CHECK(tile.friction_along < floor.friction_along);
+  // Slithering's case (locomotion.md): slides along, grips across.
+  const Terrain scales = terrain("skin_with_scales");
+  CHECK(scales.friction_along == 0.3);
+  CHECK(scales.friction_across == 0.9);
 }
 
 TEST_CASE("Every shipped gait passes pre-flight on snake16", "[config]") {

@@ -10,10 +10,11 @@
 namespace snake {
 
 /// The largest file any loader or --check reads: 1 MiB, far beyond any robot profile, gait,
-/// script or keymap. Only regular files are read at all (never a device, a FIFO or a folder).
+/// script, keymap or terrain. Only regular files are read at all (never a device, a FIFO or a
+/// folder).
 inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;
 
-enum class FileKind { Robot, Gait, Sequence, Script, Keymap, Unknown };
+enum class FileKind { Robot, Gait, Sequence, Script, Keymap, Terrain, Unknown };
 
 const char* file_kind_name(FileKind kind);
 
@@ -23,8 +24,9 @@ struct FileCheck {
 };
 
 /// Validates any of the console's files, telling its kind from its content (a sequence has a
-/// `kind` key, a robot profile [[module]] tables, a gait [vertical]/[lateral] tables, a script
-/// [[step]] tables, a keymap [[bind]] tables). A sequence is loaded for the robot `target` gives
+/// `kind` key, a terrain `kind = "terrain"` (or a typo of it), a robot profile [[module]]
+/// tables, a gait [vertical]/[lateral] tables, a script [[step]] tables, a keymap [[bind]]
+/// tables). A sequence is loaded for the robot `target` gives
 /// (its module count and even_module_axis; without one, the shipped 16 modules with even modules
 /// vertical) and its gait phases are resolved against `target`'s gait folder when there is one
 /// (check_sequence_against). A script is also checked against the run `target` describes
