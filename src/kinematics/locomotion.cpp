@@ -18,7 +18,6 @@
 namespace snake {
 namespace {
 
-using Eigen::Matrix2d;
 using Eigen::Matrix3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
@@ -28,6 +27,10 @@ using locomotion_detail::PlanarPoint;
 /// The speed filter's time constant (s): WorldSample::speed_m_s is "smoothed over about 1 s", so
 /// a gait's within-cycle surges (0.5 Hz gaits stop and go twice a cycle) do not make it flicker.
 constexpr double kSpeedTimeConstantS = 1.0;
+
+/// The soft-max share below which a point bears no load in the planar solve (it is many support
+/// widths above the ground); skipping it saves most of the solve on a gait lifting half the body.
+constexpr double kLoadedShare = 1e-9;
 
 bool finite_positive(double v) {
   return std::isfinite(v) && v > 0.0;
@@ -292,7 +295,8 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
     const Vector3d carried = link * (world_links[n].transpose() * Vector3d(0.0, 0.0, -r));
     const Vector3d material = candidate[i] + carried;
     PlanarPoint& p = planar[i];
-    p.normal_n = weights[i] * weight_n;
+    // Points off the ground (a share below 1e-9) are left out of the solve: they slip freely.
+    p.normal_n = weights[i] >= kLoadedShare ? weights[i] * weight_n : 0.0;
     p.arm = Vector2d(material.x(), material.y()) - centre;
     p.rest = centre - Vector2d(world_samples[i].x(), world_samples[i].y());
     Vector2d along(link(0, 0), link(1, 0));

@@ -72,7 +72,7 @@ void tangent_basis(const Vector3d& d, Vector3d& e1, Vector3d& e2) {
 constexpr double kSlipSmoothingM = 1e-5;
 constexpr int kPlanarIterations = 30;
 /// Convergence: a Newton step moving every point less than this (metres).
-constexpr double kPlanarToleranceM = 1e-12;
+constexpr double kPlanarToleranceM = 1e-9;
 /// The largest step of one Newton iteration: a step's slips are millimetres, so anything larger
 /// is a guess gone wrong that the line search would have to undo.
 constexpr double kMaxShiftM = 0.05;
@@ -98,6 +98,7 @@ constexpr int kRelaxRounds = 8;
 /// overwritten by its Cholesky factor). False if it is not positive definite.
 bool cholesky_solve(std::vector<double>& a, const std::vector<double>& b, std::vector<double>& x,
                     std::size_t n) {
+  // Row stride n: the caller fills the leading n x n block.
   for (std::size_t j = 0; j < n; ++j) {
     double d = a[j * n + j];
     for (std::size_t k = 0; k < j; ++k) d -= a[j * n + k] * a[j * n + k];
@@ -268,75 +269,84 @@ void relax_normals(std::span<const Vector3d> joints, std::span<const Vector3d> a
   const std::size_t m = joints.size();
   const std::size_t count = contacts.size();
   std::vector<double>& lever = scratch.lever;
-  std::vector<double>& base = scratch.base;
-  std::vector<double>& base_rhs = scratch.base_rhs;
   std::vector<double>& a = scratch.system;
   std::vector<double>& b = scratch.rhs;
   std::vector<double>& x = scratch.change;
-  std::vector<std::uint8_t>& fixed = scratch.fixed;
-  // A vertical force N at contact c adds -a . ((c - J) x z) N to the torque the motor holds.
+  std::vector<double>& shifted = scratch.shifted;
+  std::vector<std::size_t>& free = scratch.free;
+  // A vertical force N at contact c adds -a . ((c - J) x z) N to the torque the motor holds
+  // (joint n turns the points from 2 (n + 1) on).
   for (std::size_t n = 0; n < m; ++n) {
-    for (std::size_t i = 0; i < count; ++i) {
-      double k = 0.0;
-      if (i >= 2 * (n + 1)) {
-        const Vector3d arm = contacts[i] - joints[n];
-        k = -(axes[n].x() * arm.y() - axes[n].y() * arm.x());
-      }
-      lever[n * count + i] = k;
-    }
-  }
-  // The normal equations of min |tau + K d|^2 + sum prior_i d_i^2 + penalty |C d|^2 (C: the total
-  // force and its two horizontal moments about the centre of mass), lower triangle.
-  std::fill(base.begin(), base.end(), 0.0);
-  std::fill(base_rhs.begin(), base_rhs.end(), 0.0);
-  for (std::size_t n = 0; n < m; ++n) {
-    const double* row = &lever[n * count];
     for (std::size_t i = 2 * (n + 1); i < count; ++i) {
-      base_rhs[i] -= row[i] * torques[n];
-      for (std::size_t j = 2 * (n + 1); j <= i; ++j) base[i * count + j] += row[i] * row[j];
+      const Vector3d arm = contacts[i] - joints[n];
+      lever[n * count + i] = -(axes[n].x() * arm.y() - axes[n].y() * arm.x());
     }
   }
+  // The unknowns: the loaded points' changes d (the others, off the ground, keep their ~0).
+  // Minimised: |tau + K d|^2 + sum prior_i d_i^2 + penalty |C d|^2, C the total force and its two
+  // horizontal moments about the centre of mass. A point the solution would make pull is held at
+  // zero load (d = -N) and the others solved again: an active set that only grows, a few rounds.
+  std::size_t nfree = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    base[i * count + i] += kRelaxPriorM2 / (weights[i] + kRelaxWeightFloor);
-    for (std::size_t j = 0; j <= i; ++j) {
-      base[i * count + j] += kRelaxPenalty * (1.0 + contacts[i].x() * contacts[j].x() +
-                                              contacts[i].y() * contacts[j].y());
-    }
-    // Off the ground: no load to give or take.
-    fixed[i] = weights[i] < kRelaxUnloaded ? 1 : 0;
+    x[i] = 0.0;
+    if (weights[i] >= kRelaxUnloaded) free[nfree++] = i;
   }
-  // A point cannot pull: a point the solution would make pull is held at zero load and the rest
-  // solved again (an active set that only grows: a few rounds).
   bool solved = false;
-  for (int round = 0; round < kRelaxRounds && !solved; ++round) {
-    std::copy(base.begin(), base.end(), a.begin());
-    std::copy(base_rhs.begin(), base_rhs.end(), b.begin());
-    // Fixed points: d_i = target (-N_i, or 0 when unloaded) moved to the right-hand side.
-    for (std::size_t i = 0; i < count; ++i) {
-      if (!fixed[i]) continue;
-      const double target = normals[i] > 0.0 && weights[i] >= kRelaxUnloaded ? -normals[i] : 0.0;
-      for (std::size_t j = 0; j < count; ++j) {
-        const double aij = j <= i ? a[i * count + j] : a[j * count + i];
-        if (j != i) b[j] -= aij * target;
-        if (j <= i)
-          a[i * count + j] = 0.0;
-        else
-          a[j * count + i] = 0.0;
-      }
-      a[i * count + i] = 1.0;
-      b[i] = target;
+  for (int round = 0; round < kRelaxRounds && !solved && nfree > 0; ++round) {
+    // The torques and the balance with the held points' changes in (the free ones' at 0).
+    for (std::size_t p = 0; p < nfree; ++p) x[free[p]] = 0.0;
+    double held_force = 0.0;
+    double held_mx = 0.0;
+    double held_my = 0.0;
+    for (std::size_t n = 0; n < m; ++n) {
+      double t = torques[n];
+      for (std::size_t i = 2 * (n + 1); i < count; ++i) t += lever[n * count + i] * x[i];
+      shifted[n] = t;
     }
-    if (!cholesky_solve(a, b, x, count)) return;
+    for (std::size_t i = 0; i < count; ++i) {
+      held_force += x[i];
+      held_mx += x[i] * contacts[i].x();
+      held_my += x[i] * contacts[i].y();
+    }
+    // Normal equations over the free points (lower triangle).
+    for (std::size_t p = 0; p < nfree; ++p) {
+      const std::size_t i = free[p];
+      b[p] = -kRelaxPenalty * (held_force + contacts[i].x() * held_mx + contacts[i].y() * held_my);
+      for (std::size_t q = 0; q <= p; ++q) {
+        const std::size_t j = free[q];
+        a[p * nfree + q] = kRelaxPenalty * (1.0 + contacts[i].x() * contacts[j].x() +
+                                            contacts[i].y() * contacts[j].y());
+      }
+      a[p * nfree + p] += kRelaxPriorM2 / (weights[i] + kRelaxWeightFloor);
+    }
+    for (std::size_t n = 0; n < m; ++n) {
+      const double* row = &lever[n * count];
+      const std::size_t first = 2 * (n + 1);
+      for (std::size_t p = 0; p < nfree; ++p) {
+        const std::size_t i = free[p];
+        if (i < first) continue;
+        b[p] -= row[i] * shifted[n];
+        for (std::size_t q = 0; q <= p; ++q) {
+          if (free[q] >= first) a[p * nfree + q] += row[i] * row[free[q]];
+        }
+      }
+    }
+    if (!cholesky_solve(a, b, scratch.solution, nfree)) return;
     solved = true;
-    for (std::size_t i = 0; i < count; ++i) {
-      if (!fixed[i] && normals[i] + x[i] < 0.0) {
-        fixed[i] = 1;
+    std::size_t kept = 0;
+    for (std::size_t p = 0; p < nfree; ++p) {
+      const std::size_t i = free[p];
+      const double d = scratch.solution[p];
+      if (!std::isfinite(d)) return;
+      if (normals[i] + d < 0.0) {
+        x[i] = -normals[i];  // held at zero load from now on
         solved = false;
+      } else {
+        x[i] = d;
+        free[kept++] = i;
       }
     }
-  }
-  for (double v : x) {
-    if (!std::isfinite(v)) return;
+    nfree = kept;
   }
   for (std::size_t i = 0; i < count; ++i) {
     // Clipped only if the rounds ran out (only the torques see the small imbalance).

@@ -39,21 +39,21 @@ Eigen::Vector3d solve_planar(std::span<const PlanarPoint> points, double length_
 
 /// Scratch of relax_normals(), sized once (resize()) so that it allocates nothing.
 struct RelaxScratch {
-  std::vector<double> lever;   ///< joints x points: d torque_n / d N_i
-  std::vector<double> system;  ///< points x points, then its Cholesky factor
-  std::vector<double> rhs;     ///< points
-  std::vector<double> change;  ///< points
-  std::vector<double> base;    ///< points x points: the system before a round's fixed points
-  std::vector<double> base_rhs;
-  std::vector<std::uint8_t> fixed;  ///< points held at zero load (or off the ground)
+  std::vector<double> lever;      ///< joints x points: d torque_n / d N_i
+  std::vector<double> system;     ///< free x free (row stride: the free count), then its factor
+  std::vector<double> rhs;        ///< free
+  std::vector<double> solution;   ///< free
+  std::vector<double> change;     ///< points: each point's change of load
+  std::vector<double> shifted;    ///< joints: the torques with the held points' changes
+  std::vector<std::size_t> free;  ///< the points still free to share load
   void resize(std::size_t joints, std::size_t points) {
     lever.assign(joints * points, 0.0);
     system.assign(points * points, 0.0);
-    base.assign(points * points, 0.0);
-    base_rhs.assign(points, 0.0);
-    fixed.assign(points, 0);
     rhs.assign(points, 0.0);
+    solution.assign(points, 0.0);
     change.assign(points, 0.0);
+    shifted.assign(joints, 0.0);
+    free.assign(points, 0);
   }
 };
 

@@ -38,3 +38,10 @@ target_compile_definitions(stop_latency_bench PRIVATE SNAKE_SERVO_SIM="$<TARGET_
 add_dependencies(stop_latency_bench snake-servo-sim snake-console)
 add_test(NAME "bench: stop latency benchmark runs" COMMAND stop_latency_bench 3 100@1000000)
 set_tests_properties("bench: stop latency benchmark runs" PROPERTIES TIMEOUT 120)
+
+# The dry run's locomotion model: nanoseconds and instructions (scripts/bench, --callgrind) per
+# step on sidewinding, and the real-time factor at 50 Hz.
+add_executable(locomotion_bench locomotion_bench.cpp)
+target_link_libraries(locomotion_bench PRIVATE snake_kinematics snake_config snake_gait snake_warnings)
+target_compile_definitions(locomotion_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
+add_test(NAME "bench: locomotion benchmark runs" COMMAND locomotion_bench 50 16 64)
