@@ -512,3 +512,25 @@ TEST_CASE("The result hardly depends on the step rate", "[locomotion]") {
     CHECK(std::hypot(slow.dx - fast.dx, slow.dy - fast.dy) < 0.1 * fast.displacement());
   }
 }
+
+TEST_CASE("Short robots step without trouble", "[locomotion]") {
+  for (std::size_t modules : {1u, 2u, 3u, 5u}) {
+    INFO(modules << " modules");
+    RobotModel robot = snake16();
+    robot.modules.resize(modules);
+    std::vector<double> angles(modules, 0.0);
+    LocomotionModel model(robot, locomotion_options(robot), angles);
+    REQUIRE(sample_finite(model.sample()));
+    REQUIRE(model.sample().body.size() == modules + 1);
+    for (int k = 0; k < 200; ++k) {
+      for (std::size_t n = 0; n < modules; ++n) {
+        angles[n] = 60.0 * std::sin(0.1 * k + static_cast<double>(n));
+      }
+      model.step(angles, 0.02);
+      REQUIRE(sample_finite(model.sample()));
+    }
+    double share = 0.0;
+    for (double v : model.sample().normal_share) share += v;
+    CHECK(share == Approx(1.0));
+  }
+}
