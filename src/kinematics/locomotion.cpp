@@ -118,7 +118,7 @@ LocomotionModel::State::State(const RobotModel& robot, const LocomotionOptions& 
       !finite_positive(o.support_softness_m) || !std::isfinite(o.contact_height_m)) {
     throw std::invalid_argument(
         "locomotion model: friction, module radius, gravity and support softness must be finite "
-        "and positive");
+        "and positive, the contact height finite");
   }
   joint_axis.reserve(modules);
   for (std::size_t n = 0; n < modules; ++n) {
