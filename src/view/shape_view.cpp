@@ -1,8 +1,9 @@
 // The body-shape view: the desired and the measured backbone from above and from the side, the
-// fastest way to see that a gait is wrong.
+// fastest way to see that a gait is wrong; in the dry run level on the ground, contacts marked.
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "snake/kinematics/backbone.hpp"
@@ -42,6 +43,7 @@ struct Band {
   int top = 0;
   int rows = 1;
   bool side = false;  ///< x-z (from the side) rather than x-y (from above)
+  int reserved = 0;   ///< rows kept free under the drawing (the ground line)
 };
 
 class Plot {
@@ -75,12 +77,32 @@ class Plot {
     put(c, r, ch, role);
   }
 
+  /// The ground under the side view, one row below the body's lowest point (where it rests),
+  /// across the body's length; each module in contact marked on it between its two joints (the
+  /// joints' own columns stay ground, so neighbours in contact read as separate marks).
+  void ground(const std::vector<Point3>& body, const std::vector<std::uint8_t>& contact,
+              const Band& band, char32_t line, char32_t touch) {
+    const int row =
+        band.top + (band.rows - band.reserved - rows_for(e_.lz(), s_)) / 2 + rows_for(e_.lz(), s_);
+    auto col = [&](const Point3& p) { return static_cast<int>(std::lround(cell(p, band).first)); };
+    const int from = x_pad_;
+    const int to = x_pad_ + static_cast<int>(std::lround(e_.lx() * s_));
+    for (int c = from; c <= to; ++c) put(c, row, line, Role::Dim);
+    for (std::size_t n = 0; n + 1 < body.size() && n < contact.size(); ++n) {
+      if (contact[n] == 0) continue;
+      const int a = col(body[n]), b = col(body[n + 1]);
+      int lo = std::min(a, b) + 1, hi = std::max(a, b) - 1;
+      if (lo > hi) lo = hi = (a + b) / 2;  // a module narrower than two cells: its middle
+      for (int c = lo; c <= hi; ++c) put(c, row, touch, Role::Highlight);
+    }
+  }
+
  private:
   std::pair<double, double> cell(const Point3& p, const Band& band) const {
     const double v = band.side ? p.z : p.y;
     const double v_max = band.side ? e_.max_z : e_.max_y;
     const double extent = band.side ? e_.lz() : e_.ly();
-    const int pad = (band.rows - rows_for(extent, s_)) / 2;
+    const int pad = (band.rows - band.reserved - rows_for(extent, s_)) / 2;
     // Screen columns grow with x (toward the head); screen rows grow downward, so up is -v.
     return {(p.x - e_.min_x) * s_ + x_pad_, band.top + pad + (v_max - v) * s_ / kCellAspect};
   }
@@ -95,6 +117,27 @@ class Plot {
   double s_;
   int x_pad_ = 0;
 };
+
+/// The model's body on the ground turned into its heading frame: the centre of mass at the origin,
+/// +x along the heading (tail to head, as backbone()'s frame), z up from the ground as it is. A
+/// body that rolls stays level here, since the ground, not the shape, sets up. Empty when the
+/// sample does not describe `modules` modules with finite points.
+std::vector<Point3> level_body(const WorldSample& world, std::size_t modules) {
+  if (!world.valid || world.body.size() != modules + 1 || world.contact.size() != modules ||
+      !std::isfinite(world.heading_deg) || !std::isfinite(world.x_m) || !std::isfinite(world.y_m)) {
+    return {};
+  }
+  const double a = world.heading_deg * std::numbers::pi / 180.0;
+  const double c = std::cos(a), s = std::sin(a);
+  std::vector<Point3> out;
+  out.reserve(world.body.size());
+  for (const Point3& p : world.body) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return {};
+    const double dx = p.x - world.x_m, dy = p.y - world.y_m;
+    out.push_back(Point3{c * dx + s * dy, -s * dx + c * dy, p.z});
+  }
+  return out;
+}
 
 double distance(const Point3& a, const Point3& b) {
   return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
@@ -115,6 +158,11 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
   title += " actual ";
   view::append_utf8(title, g.head);
   title += " head";
+  // The contact mark's legend where the title has room for it (the label counts them anyway).
+  const std::string contact_legend = info.ascii ? " # contact" : " ▀ contact";
+  if (snapshot.world.valid && text_width(title) + text_width(contact_legend) + 5 <= w) {
+    title += contact_legend;
+  }
   area.box(title, info.ascii);
   view::Area inner(canvas, x + 1, y + 1, w - 2, h - 2);
   const int plot_w = inner.width() - kGutter;
@@ -136,9 +184,20 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
     have_actual = snapshot.feedback[n].ever_read;
     present[n] = snapshot.feedback[n].position_deg;
   }
-  const std::vector<Point3> want = backbone(*robot, desired, orientation);
-  const std::vector<Point3> got =
-      have_actual ? backbone(*robot, present, orientation) : std::vector<Point3>{};
+  std::vector<Point3> want = backbone(*robot, desired, orientation);
+  // In the dry run the model's body on the ground is the measured one: level, with contacts.
+  std::vector<Point3> got = level_body(snapshot.world, m);
+  const bool level = !got.empty();
+  if (level) {
+    have_actual = true;
+    // The desired shape rests on the same ground: its lowest point at the body's.
+    double want_low = 1e9, got_low = 1e9;
+    for (const Point3& p : want) want_low = std::min(want_low, p.z);
+    for (const Point3& p : got) got_low = std::min(got_low, p.z);
+    for (Point3& p : want) p.z += got_low - want_low;
+  } else if (have_actual) {
+    got = backbone(*robot, present, orientation);
+  }
   if (want.empty()) return;
   Extents e;
   e.add(want);
@@ -151,13 +210,16 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
   const int gap = plot_h >= 8 ? 1 : 0;
   // One scale for both views and both axes, so the drawing keeps the body's true proportions.
   double s = (plot_w - 1) / e.lx();
+  // The ground line takes a row under the side view.
+  const int ground_rows = level && two_views && plot_h >= 3 ? 1 : 0;
   auto rows_needed = [&](double scale) {
-    return Plot::rows_for(e.ly(), scale) + (two_views ? gap + Plot::rows_for(e.lz(), scale) : 0);
+    return Plot::rows_for(e.ly(), scale) +
+           (two_views ? gap + Plot::rows_for(e.lz(), scale) + ground_rows : 0);
   };
   for (int k = 0; k < 200 && rows_needed(s) > plot_h; ++k) s *= 0.95;
 
   Band top{0, Plot::rows_for(e.ly(), s), false};
-  Band side{0, two_views ? Plot::rows_for(e.lz(), s) : 0, true};
+  Band side{0, two_views ? Plot::rows_for(e.lz(), s) + ground_rows : 0, true, ground_rows};
   const int extra = std::max(0, plot_h - gap - top.rows - side.rows);
   top.rows += extra / 2;
   side.rows += extra - extra / 2;
@@ -173,13 +235,23 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
     plot.line(want, *band, g.desired, Role::Dim);
     if (have_actual) plot.line(got, *band, g.actual, Role::Normal);
     plot.mark(have_actual ? got.front() : want.front(), *band, g.head, Role::Highlight);
+    if (band->side && ground_rows > 0) {
+      plot.ground(got, snapshot.world.contact, *band, info.ascii ? U'-' : U'─',
+                  info.ascii ? U'#' : U'▀');
+    }
   }
 
   if (label_rows > 0) {
     const std::vector<Point3>& body = have_actual ? got : want;
     std::string label =
-        view::cat({g.head_to_tail, " ", view::fixed(distance(body.front(), body.back()), 2), " m",
-                   g.separator, "1 col ", g.approx, " ", view::fixed(100.0 / s, 1), " cm"});
+        view::cat({g.head_to_tail, " ", view::fixed(distance(body.front(), body.back()), 2), " m"});
+    // Which modules bear the body matters more than the drawing's scale.
+    if (level) {
+      const auto touching = static_cast<std::size_t>(
+          std::count(snapshot.world.contact.begin(), snapshot.world.contact.end(), 1));
+      label += view::cat({g.separator, view::integer(touching), " in contact"});
+    }
+    label += view::cat({g.separator, "1 col ", g.approx, " ", view::fixed(100.0 / s, 1), " cm"});
     if (!have_actual) label += view::cat({g.separator, "no readings yet"});
     inner.put(1, inner.height() - 1, view::truncate(label, inner.width() - 1, g.ellipsis),
               Role::Dim);

@@ -280,6 +280,22 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   pieces.push_back(piece(
       Role::Normal, {{"", std::string(s.direction < 0 ? "rev " : "fwd ") + speed_text(s.speed)}}));
   pieces.push_back(piece(Role::Normal, {{"phase", phase}, {"", phase}, {"", ""}}));
+  // Where the dry run's body goes: its ground speed and heading (a real robot has no model). They
+  // say what the gait does, so they stay longer than the run time and the phase's label.
+  if (info.dry_run && s.world.valid) {
+    // Their compact forms drop a space: "12cm/s", "hdg 37deg".
+    auto tight = [](std::string text) {
+      if (const auto at = text.rfind(' '); at != std::string::npos) text.erase(at, 1);
+      return text;
+    };
+    const std::string speed = view::ground_speed(s.world.speed_m_s);
+    const std::string hdg = view::heading_text(s.world.heading_deg, info.ascii);
+    pieces.push_back(piece(Role::Normal, {{"", speed}, {"", tight(speed)}}));
+    pieces.push_back(piece(Role::Normal, {{"hdg", hdg}, {"hdg", tight(hdg)}}));
+  } else {
+    pieces.push_back(dropped());
+    pieces.push_back(dropped());
+  }
   pieces.push_back(s.on_side ? piece(Role::Warn, {{"", "ON SIDE"}}) : dropped());
   pieces.push_back(s.blending ? piece(Role::Warn, {{"", "blending"}, {"", ""}}) : dropped());
   pieces.push_back(piece(Role::Dim, {{"t", fixed(s.t_s, 1) + "s"}, {"", ""}}));
@@ -288,9 +304,11 @@ void draw_line1(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
   pieces.push_back(rate_piece);
 
   // Least useful first: the run time, the long bus text, the program's own name, labels, and
-  // last a long port name's start (a by-id path differs at its end).
-  static constexpr std::array<Shrink, 8> kShrinks{
-      {{8, 1}, {1, 1}, {7, 1}, {0, 1}, {5, 1}, {5, 2}, {9, 1}, {1, 2}}};
+  // last a long port name's start (a by-id path differs at its end). Pieces by index: 0 name,
+  // 1 bus, 2 badge, 3 gait, 4 direction, 5 phase, 6 speed, 7 heading, 8 on side, 9 blending,
+  // 10 run time, 11 rate.
+  static constexpr std::array<Shrink, 10> kShrinks{
+      {{10, 1}, {1, 1}, {9, 1}, {0, 1}, {5, 1}, {5, 2}, {6, 1}, {7, 1}, {11, 1}, {1, 2}}};
   view::draw_pieces(area, 0, pieces, kShrinks, 2);
 }
 

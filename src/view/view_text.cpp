@@ -86,6 +86,28 @@ std::string fixed(double value, int decimals) {
   return std::string(buf.data(), r.ptr);
 }
 
+std::string ground_speed(double m_s) {
+  if (!std::isfinite(m_s)) return "-- m/s";
+  const double a = std::abs(m_s);
+  if (a >= 1.0) return fixed(m_s, 2) + " m/s";
+  return fixed(m_s * 100.0, a < 0.0995 ? 1 : 0) + " cm/s";
+}
+
+double wrap_deg(double deg) {
+  if (!std::isfinite(deg)) return deg;
+  double w = std::fmod(deg, 360.0);
+  if (w > 180.0) w -= 360.0;
+  if (w <= -180.0) w += 360.0;
+  return w;
+}
+
+std::string heading_text(double deg, bool ascii) {
+  if (!std::isfinite(deg)) return "--";
+  // Rounded before wrapping, so 179.6 shows as 180, never as -180.
+  const double shown = wrap_deg(std::round(deg));
+  return fixed(shown, 0) + (ascii ? " deg" : "°");
+}
+
 std::string integer(long long value) {
   std::array<char, 24> buf{};
   const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), value);

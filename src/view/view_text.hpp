@@ -41,6 +41,14 @@ std::vector<std::string> wrap(std::string_view s, int width);
 std::string pad_left(std::string_view s, int width);   ///< right-aligned in `width` cells
 std::string pad_right(std::string_view s, int width);  ///< left-aligned in `width` cells
 
+/// A ground speed as an operator reads it: "12 cm/s" (one decimal under 10 cm/s), "1.20 m/s" from
+/// 1 m/s; "-- m/s" when not finite.
+std::string ground_speed(double m_s);
+/// `deg` wrapped to (-180, 180].
+double wrap_deg(double deg);
+/// A heading for display, wrapped and rounded to the degree: "37°", ASCII "37 deg".
+std::string heading_text(double deg, bool ascii);
+
 /// Everything the views draw that is not ASCII, with its ASCII stand-in.
 struct Glyphs {
   std::string_view arrow;  ///< a parameter ramping toward its target

@@ -10,12 +10,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
 #include "snake/gait/gait_params.hpp"
+#include "snake/kinematics/backbone.hpp"
 #include "snake/view/console_view.hpp"
 
 namespace snake::testing {
@@ -259,6 +261,39 @@ inline ServoHistory filled_history(const LoopSnapshot& base, int samples = 64) {
     h.add(s);
   }
   return h;
+}
+
+// ---- The dry run's world -----------------------------------------------------------------
+
+inline constexpr double kRadius =
+    0.025;  ///< the centreline's height of a module resting on the ground
+
+/// The body for `angles` (backbone(), centred, tail to head along +x) laid on the ground (its
+/// lowest point at the module radius), turned to `heading_deg` and moved to (x, y).
+inline WorldSample world_at(const RobotModel& robot, std::span<const double> angles, double x,
+                            double y, double heading_deg) {
+  const std::vector<Point3> shape = backbone(robot, angles);
+  WorldSample w;
+  w.resize(robot.module_count());
+  w.valid = true;
+  w.x_m = x;
+  w.y_m = y;
+  w.heading_deg = heading_deg;
+  double low = 1e9;
+  for (const Point3& p : shape) low = std::min(low, p.z);
+  const double a = heading_deg * std::numbers::pi / 180.0;
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    const Point3& p = shape[i];
+    w.body[i] = Point3{x + std::cos(a) * p.x - std::sin(a) * p.y,
+                       y + std::sin(a) * p.x + std::cos(a) * p.y, p.z - low + kRadius};
+  }
+  for (std::size_t n = 0; n < w.modules(); ++n) w.contact[n] = 1;
+  return w;
+}
+
+inline WorldSample straight_at(const RobotModel& robot, double x, double y, double heading_deg) {
+  const std::vector<double> zero(robot.module_count(), 0.0);
+  return world_at(robot, zero, x, y, heading_deg);
 }
 
 // ---- Golden files --------------------------------------------------------------------------

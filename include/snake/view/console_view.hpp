@@ -180,6 +180,9 @@ void draw_gait_panel(TextCanvas& canvas, int x, int y, int w, int h, const Conso
                      const LoopSnapshot& snapshot, const UiState& ui);
 void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                       const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui);
+/// The body's shape from above and from the side. With a valid snapshot.world (the dry run) the
+/// measured body is the model's, turned into its heading frame: level on the ground whatever it
+/// rolls, the ground line under the side view, the modules in contact marked on it.
 void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
