@@ -27,7 +27,7 @@ bool acts_everywhere(ActionId a) {
 /// Keys that only switch the view: from the help they open theirs.
 bool opens_a_view(ActionId a) {
   return a == ActionId::UiLog || a == ActionId::UiGaitPicker || a == ActionId::UiServoDetail ||
-         a == ActionId::UiMark || a == ActionId::UiTeach;
+         a == ActionId::UiMark || a == ActionId::UiTeach || a == ActionId::UiWorld;
 }
 
 LogFilter next_filter(LogFilter f) {
@@ -278,6 +278,10 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       open_prompt(PromptFor::Mark, printable_stop ? "mark (" + stop + " = STOP): " : "mark: ");
       break;
     }
+    case ActionId::UiWorld:
+      // A pane of the main screen, not an overlay: what else is open stays open.
+      ui_.world_view = !ui_.world_view;
+      break;
     case ActionId::UiTeach:
       if (ui_.overlay == Overlay::Teach) {
         ui_.overlay = Overlay::None;  // the keyframes stay for the next visit

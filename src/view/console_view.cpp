@@ -70,6 +70,25 @@ Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
                  screen_h);
 }
 
+/// On a terminal this wide, ui.world shows the world view beside the shape instead of over it:
+/// each half is then at least as wide as the whole pane at 120 columns with a long gait name.
+constexpr int kBothViewsWidth = 150;
+
+/// The pane right of the gait panel: the shape, the world view (ui.world), or both side by side.
+void draw_right_pane(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui,
+                     int screen_w) {
+  if (!ui.world_view) {
+    draw_shape_view(canvas, x, y, w, h, info, snapshot);
+  } else if (screen_w >= kBothViewsWidth) {
+    const int shape_w = w / 2;
+    draw_shape_view(canvas, x, y, shape_w, h, info, snapshot);
+    draw_world_view(canvas, x + shape_w, y, w - shape_w, h, info, snapshot, history);
+  } else {
+    draw_world_view(canvas, x, y, w, h, info, snapshot, history);
+  }
+}
+
 }  // namespace
 
 TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
@@ -123,7 +142,7 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   grow(table, table + extra);
 
   draw_gait_panel(canvas, 0, y, gait_w, panels, info, snapshot, ui);
-  draw_shape_view(canvas, gait_w, y, w - gait_w, panels, info, snapshot);
+  draw_right_pane(canvas, gait_w, y, w - gait_w, panels, info, snapshot, history, ui, w);
   y += panels;
   draw_servo_table(canvas, 0, y, w, table, info, snapshot, history, ui);
   y += table;

@@ -1,4 +1,5 @@
-// Recent tracking errors per servo, for the servo table's sparklines.
+// Recent tracking errors per servo (the servo table's sparklines) and the dry run's trail on the
+// ground (the world view).
 #include <algorithm>
 #include <cmath>
 
@@ -21,6 +22,33 @@ void ServoHistory::add(const LoopSnapshot& snapshot) {
     samples_[m][counts_[m] % kSamples] = std::abs(snapshot.goal_deg[m] - f.position_deg);
     ++counts_[m];
   }
+
+  const WorldSample& w = snapshot.world;
+  if (!w.valid || !std::isfinite(w.x_m) || !std::isfinite(w.y_m) || !std::isfinite(w.t_s)) return;
+  if (trail_count_ > 0) {
+    const TrailPoint& last = trail_[(trail_count_ - 1) % kTrailCapacity];
+    // A clock that went back is another run: its trail does not join this one.
+    if (w.t_s < last.t_s) trail_count_ = 0;
+    // Snapshots come far more often than the trail needs (and repeat a sample the model has not
+    // stepped past): thinned, the ring spans its whole 30 s.
+    else if (w.t_s - last.t_s < kTrailSpacingS)
+      return;
+  }
+  trail_[trail_count_ % kTrailCapacity] = TrailPoint{w.t_s, w.x_m, w.y_m};
+  ++trail_count_;
+}
+
+std::vector<TrailPoint> ServoHistory::trail() const {
+  std::vector<TrailPoint> out;
+  if (trail_count_ == 0) return out;
+  const std::size_t take = std::min(trail_count_, kTrailCapacity);
+  const double newest = trail_[(trail_count_ - 1) % kTrailCapacity].t_s;
+  out.reserve(take);
+  for (std::size_t k = trail_count_ - take; k < trail_count_; ++k) {
+    const TrailPoint& p = trail_[k % kTrailCapacity];
+    if (newest - p.t_s <= kTrailSpanS) out.push_back(p);
+  }
+  return out;
 }
 
 std::vector<double> ServoHistory::recent(std::size_t module, std::size_t count) const {

@@ -357,6 +357,7 @@ TEST_CASE("The default keymap binds what the help and footer promise", "[config]
       {"}", "servo.jog_up"},
       {"{", "servo.jog_down"},
       {"T", "ui.teach"},
+      {"W", "ui.world"},
   };
   CHECK(table_of(shipped("default")) == expected);
 }
@@ -373,6 +374,7 @@ TEST_CASE("The vim keymap moves the cursor with hjkl and steers with H and L", "
   CHECK(table.at("x") == "motion.stop");
   CHECK(table.at("w") == "motion.start (hold)");
   CHECK(table.at("q") == "app.quit");
+  CHECK(table.at("W") == "ui.world");
 }
 
 // --- The [gamepad] part ---------------------------------------------------------------------

@@ -491,3 +491,30 @@ TEST_CASE("A parameter cursor past the selected source's parameters adjusts the 
   CHECK(rig.sent[0].action == ActionId::GaitIncrease);
   CHECK(rig.sent[0].text_view() == "lateral.offset_deg");
 }
+
+TEST_CASE("ui.world toggles the world view in the shape's pane and opens no overlay", "[tui]") {
+  Rig rig;
+  rig.keymap.bindings.push_back(bind("W", "ui.world"));  // as the shipped keymaps bind it
+  CHECK_FALSE(rig.ui.world_view);
+  rig.press("W");
+  CHECK(rig.ui.world_view);
+  CHECK(rig.ui.overlay == Overlay::None);
+  CHECK(rig.sent.empty());  // the console's own: nothing for the robot
+  rig.press("W");
+  CHECK_FALSE(rig.ui.world_view);
+  // An auto-repeat of a held W is not a second press: it would flicker the pane.
+  rig.press("W");
+  rig.press("W", 0.1, KeyEventType::Repeat);
+  CHECK(rig.ui.world_view);
+  // From the help it closes the help and switches the pane, like the other view keys; an open
+  // detail view stays open.
+  rig.press("?");
+  rig.press("W");
+  CHECK(rig.ui.overlay == Overlay::None);
+  CHECK_FALSE(rig.ui.world_view);
+  rig.press("i");
+  REQUIRE(rig.ui.overlay == Overlay::ServoDetail);
+  rig.press("W");
+  CHECK(rig.ui.world_view);
+  CHECK(rig.ui.overlay == Overlay::ServoDetail);
+}

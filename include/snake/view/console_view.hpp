@@ -67,10 +67,23 @@ struct ConsoleInfo {
   GamepadMapping gamepad;
 };
 
-/// Short history per module for the sparklines, kept by the UI thread from snapshots.
+/// One point of the body's trail on the ground: where its centre of mass was at model time t_s.
+struct TrailPoint {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+/// Short history per module for the sparklines, and the dry run's trail on the ground for the
+/// world view, kept by the UI thread from snapshots.
 class ServoHistory {
  public:
   static constexpr std::size_t kSamples = 64;
+  /// The trail keeps the last kTrailSpanS seconds, one point per kTrailSpacingS at most (the UI
+  /// sees every snapshot, far more often): a fixed ring of kTrailCapacity points.
+  static constexpr double kTrailSpanS = 30.0;
+  static constexpr double kTrailSpacingS = 0.05;
+  static constexpr std::size_t kTrailCapacity = 600;
 
   explicit ServoHistory(std::size_t modules = 0);
   /// Adds one sample per module (tracking error |goal - present|, degrees); stale ones are
@@ -78,10 +91,16 @@ class ServoHistory {
   void add(const LoopSnapshot& snapshot);
   /// The newest `count` samples of a module, oldest first (fewer when not yet recorded).
   std::vector<double> recent(std::size_t module, std::size_t count) const;
+  /// The trail of the centre of mass over the last kTrailSpanS seconds of model time, oldest
+  /// first (empty for a real robot: its snapshots carry no valid world). A model clock that goes
+  /// back (a new dry run) starts a new trail.
+  std::vector<TrailPoint> trail() const;
 
  private:
   std::vector<std::array<double, kSamples>> samples_;
   std::vector<std::size_t> counts_;
+  std::array<TrailPoint, kTrailCapacity> trail_{};
+  std::size_t trail_count_ = 0;  ///< points added since the trail (re)started
 };
 
 /// Which overlay covers the screen.
@@ -185,6 +204,11 @@ void draw_servo_table(TextCanvas& canvas, int x, int y, int w, int h, const Cons
 /// rolls, the ground line under the side view, the modules in contact marked on it.
 void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot);
+/// The world view (ui.world): the dry run's body on the ground from above, centred on its centre
+/// of mass, with its trail (history.trail()), a grid with its spacing written as a scale, the +x
+/// and +y axes, and the position, heading and speed. Without a valid world, a short note.
+void draw_world_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                     const LoopSnapshot& snapshot, const ServoHistory& history);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
 /// The full-screen log (Overlay::Log): ui.log_scroll lines up from the newest under
 /// ui.log_filter, where it is ("lines 120-160 of 912"), and the keys that move it.
