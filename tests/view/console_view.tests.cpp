@@ -588,6 +588,20 @@ TEST_CASE("each piece draws nothing outside its rectangle", "[view]") {
       [&](TextCanvas& c) { draw_servo_detail(c, x0, y0, w, ht, rig.info, s, h, log_of(s), ui); });
   check_inside([&](TextCanvas& c) { draw_gait_picker(c, x0, y0, w, ht, rig.info, s, ui); });
   if (ht >= 2) check_inside([&](TextCanvas& c) { draw_status_bar(c, x0, y0, w, rig.info, s); });
+  // The dry run's world: the shape on the ground, the world view with a trail that runs off it.
+  LoopSnapshot ground = s;
+  ground.world = straight_at(rig.robot, 0.3, -0.2, 140.0);
+  ServoHistory walked(16);
+  for (int k = 0; k < 40; ++k) {
+    ground.world.t_s = k;
+    ground.world.x_m = 0.3 - 0.5 * (39 - k);
+    walked.add(ground);
+  }
+  check_inside([&](TextCanvas& c) { draw_shape_view(c, x0, y0, w, ht, rig.info, ground); });
+  check_inside([&](TextCanvas& c) { draw_world_view(c, x0, y0, w, ht, rig.info, ground, walked); });
+  if (ht >= 2) {
+    check_inside([&](TextCanvas& c) { draw_status_bar(c, x0, y0, w, rig.info, ground); });
+  }
 }
 
 // ---- Servo history -------------------------------------------------------------------------
