@@ -162,6 +162,29 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--sim-overheat", o.sim_overheat, "dry run: servo ids that overheat")
       ->delimiter(',')
       ->check(CLI::Range(0, 252));
+  cli.add_flag("--sim-no-locomotion", o.sim_no_locomotion,
+               "dry run: servos without a body on the ground (no locomotion model: no world view, "
+               "no gravity loads)");
+  cli.add_option("--terrain", o.terrain,
+                 "dry run: the ground's friction from this terrain file (robots/terrains/)")
+      ->type_name("FILE");
+  cli.add_option("--sim-heat-scale", o.sim_heat_scale,
+                 "dry run: multiply the servos' I^2 R heating, to rehearse derating and the "
+                 "thermal stop in minutes (0..1000)")
+      ->check(finite_in(0.0, 1000.0))
+      ->capture_default_str();
+  cli.add_option("--sim-ambient-c", o.sim_ambient_c,
+                 "dry run: the air temperature the servos start at and cool towards, deg C")
+      ->check(finite_in(-20.0, 60.0))
+      ->capture_default_str();
+  CLI::Option* evaluate =
+      cli.add_option("--evaluate", o.evaluate_gaits,
+                     "run each gait named (default: every gait) headless on the dry run's "
+                     "locomotion model for --duration (default 10 s) and print where it went "
+                     "and what it cost; --set, --terrain and --seed apply; exits")
+          ->type_name("[GAIT...]")
+          ->expected(0, -1);
+  cli.add_flag("--csv", o.csv, "--evaluate prints CSV instead of a table");
   cli.add_option("--script", o.script,
                  "play timed operator actions from this TOML file (schema = 1, [[step]] tables); "
                  "headless, the run ends with the script, per --end; in the console a script's "
@@ -209,6 +232,28 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   if (o.fit.has_value() != o.out.has_value()) {
     std::cerr << "snake-console: error: --fit and --out go together: --fit SEQUENCE.toml --out "
                  "GAIT.toml\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  o.evaluate = evaluate->count() != 0;
+  if (o.evaluate && o.port) {
+    std::cerr << "snake-console: error: --evaluate runs the dry run's model, not real servos "
+                 "(drop --port)\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.csv && !o.evaluate) {
+    std::cerr << "snake-console: error: --csv is for --evaluate\n\n" << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.port && (o.terrain || o.sim_no_locomotion)) {
+    std::cerr << "snake-console: error: --terrain and --sim-no-locomotion are for dry runs\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.evaluate && o.sim_no_locomotion) {
+    std::cerr << "snake-console: error: --evaluate needs the locomotion model: drop "
+                 "--sim-no-locomotion\n\n"
               << cli.help();
     return {std::nullopt, 2};
   }

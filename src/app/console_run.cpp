@@ -169,8 +169,8 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
   // The console's loop has the teach-in slot: poses taught on screen play there.
   ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop, true);
   loop.enable_event_queue();  // the console's log keeps every line of the run
-  const std::unique_ptr<Recorder> recorder =
-      attach_recorder(loop, robot.module_count(), config.record, config.metadata);
+  const std::unique_ptr<Recorder> recorder = attach_recorder(
+      loop, robot.module_count(), config.record, config.metadata, bus.world() != nullptr);
   if (!recorder) return 1;
   // The self-test's findings go to the log pane: the console opens even with servos missing,
   // observing only, so the operator sees which ones.

@@ -117,8 +117,8 @@ int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus&
   ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop);
   loop.enable_event_queue();
 
-  const std::unique_ptr<Recorder> recorder =
-      attach_recorder(loop, robot.module_count(), config.record, config.metadata);
+  const std::unique_ptr<Recorder> recorder = attach_recorder(
+      loop, robot.module_count(), config.record, config.metadata, bus.world() != nullptr);
   if (!recorder) return 1;
 
   // Simulated servos follow the ticks' own (virtual) clock, so a dry run gives the same result

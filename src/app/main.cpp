@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "console_run.hpp"
+#include "evaluate_command.hpp"
 #include "file_locator.hpp"
 #include "fit_command.hpp"
 #include "headless_run.hpp"
@@ -23,6 +24,7 @@
 #include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
+#include "snake/config/terrain_loader.hpp"
 #include "snake/control/actions.hpp"
 #include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
@@ -150,8 +152,28 @@ bool apply_sequence_set(SequenceSpec& sequence, const std::string& assignment) {
   return false;
 }
 
-/// The servos the console drives: real ones (or the emulator) on --port, else simulated ones.
-std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& o) {
+/// The dry run as the command line sets it up: seed, faults, the body's ground, the heat.
+SimBusOptions sim_bus_options(const app::Options& o, const std::optional<Terrain>& terrain) {
+  SimBusOptions options;
+  options.seed = o.seed;
+  options.faults.drop_probability = o.sim_drop;
+  options.faults.corrupt_probability = o.sim_corrupt;
+  for (int id : o.sim_silent) options.faults.silent_ids.push_back(static_cast<std::uint8_t>(id));
+  for (int id : o.sim_overheat) options.overheat_ids.push_back(static_cast<std::uint8_t>(id));
+  options.locomotion = !o.sim_no_locomotion;
+  if (terrain) {
+    options.friction_along = terrain->friction_along;
+    options.friction_across = terrain->friction_across;
+  }
+  options.heat_scale = o.sim_heat_scale;
+  options.ambient_c = o.sim_ambient_c;
+  return options;
+}
+
+/// The servos the console drives: real ones (or the emulator) on --port, else simulated ones
+/// (`sim`).
+std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& o,
+                                   const SimBusOptions& sim) {
   if (o.port) {
     const std::string port = *o.port;
     const int baud = o.baud.value_or(robot.baud);
@@ -167,13 +189,38 @@ std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& 
         },
         &process_seconds, options);
   }
-  SimBusOptions options;
-  options.seed = o.seed;
-  options.faults.drop_probability = o.sim_drop;
-  options.faults.corrupt_probability = o.sim_corrupt;
-  for (int id : o.sim_silent) options.faults.silent_ids.push_back(static_cast<std::uint8_t>(id));
-  for (int id : o.sim_overheat) options.overheat_ids.push_back(static_cast<std::uint8_t>(id));
-  return std::make_unique<SimBus>(robot, options);
+  return std::make_unique<SimBus>(robot, sim);
+}
+
+/// --evaluate: the gaits named (none: every gait of the library), each with --set applied.
+int evaluate(const app::Options& o, const RobotModel& robot, const GaitLibrary& library,
+             const SimBusOptions& sim) {
+  std::vector<GaitSpec> gaits;
+  if (o.evaluate_gaits.empty()) {
+    gaits = library.gaits;
+  } else {
+    for (const std::string& name : o.evaluate_gaits) {
+      const GaitSpec* gait = library.find(name);
+      if (gait == nullptr) {
+        if (library.find_sequence(name) != nullptr) {
+          fmt::print(stderr,
+                     "snake-console: error: --evaluate {}: a sequence waits for its operator "
+                     "at gates; --evaluate runs gaits\n",
+                     name);
+        } else {
+          print_unknown_gait(name, library);
+        }
+        return kUsageError;
+      }
+      gaits.push_back(*gait);
+    }
+  }
+  for (GaitSpec& gait : gaits) {
+    for (const std::string& s : o.set) {
+      if (!apply_set(gait, s)) return kUsageError;
+    }
+  }
+  return app::run_evaluate(o, robot, gaits, sim);
 }
 
 int run(const app::Options& o, const std::vector<std::string>& argv) {
@@ -227,6 +274,16 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     return 0;
   }
   if (o.fit) return app::run_fit(o, *robot.value, *gaits.value);
+  std::optional<Terrain> terrain;
+  if (o.terrain) {
+    Loaded<Terrain> loaded = load_terrain_file(app::locate(*o.terrain));
+    if (!loaded.ok()) {
+      app::print_diagnostics(loaded.diagnostics);
+      return kUsageError;
+    }
+    terrain = std::move(*loaded.value);
+  }
+  if (o.evaluate) return evaluate(o, *robot.value, *gaits.value, sim_bus_options(o, terrain));
 
   const std::string gait_name = o.describe_gait.value_or(o.gait.value_or(kDemoGait));
   const GaitSpec* found = gaits.value->find(gait_name);
@@ -278,7 +335,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     }
   }
   if (o.baud) robot.value->baud = *o.baud;
-  const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o);
+  const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o, sim_bus_options(o, terrain));
   // Findings about the adapter go to the log with the scan's (an FTDI latency timer of 16 ms
   // caps the loop near 60 Hz).
   std::vector<std::string> notes;

@@ -48,6 +48,17 @@ struct Options {
   double sim_corrupt = 0.0;
   std::vector<int> sim_silent;
   std::vector<int> sim_overheat;
+  /// The dry run's body on the ground: the locomotion model, its ground, its servos' heat.
+  bool sim_no_locomotion = false;
+  std::optional<std::string> terrain;  ///< a terrain file: the ground's friction
+  double sim_heat_scale = 1.0;
+  double sim_ambient_c = 28.0;
+
+  /// --evaluate [GAITS...]: each gait (none named: every gait) run headless on the dry run's
+  /// locomotion model for --duration (default 10 s), a table of where it went and what it cost.
+  bool evaluate = false;
+  std::vector<std::string> evaluate_gaits;
+  bool csv = false;  ///< --evaluate's table as CSV
 
   std::optional<std::string> script;
   std::string keymap = "keymaps/default.toml";

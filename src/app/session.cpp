@@ -49,10 +49,11 @@ RecordingMetadata run_metadata(const std::vector<std::string>& argv, const Robot
 
 std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,
                                           const std::optional<std::string>& path,
-                                          RecordingMetadata metadata) {
+                                          RecordingMetadata metadata, bool world) {
   RecorderConfig rc;
   rc.path = path.value_or("");
   rc.modules = modules;
+  rc.world = world;
   for (std::size_t g = 0; g < loop.source_count(); ++g) {
     rc.gait_names.emplace_back(loop.source_name(g));
     rc.source_kinds.emplace_back(loop.source_kind(g));

@@ -32,11 +32,12 @@ RecordingMetadata run_metadata(const std::vector<std::string>& argv, const Robot
 /// files in flight_folder() of the environment: beside `path` unless that is a device or a FIFO,
 /// else the state folder, created with its parents, mode 0700, at the first flight record; its
 /// nearest existing parent must be writable now) and attaches it to
-/// `loop`. `metadata` gets the gait files and the start time. Null, with the reason printed,
+/// `loop`. `metadata` gets the gait files and the start time. `world`: the bus models where the
+/// body goes (the dry run), so the recording has its columns. Null, with the reason printed,
 /// when it cannot.
 std::unique_ptr<Recorder> attach_recorder(ControlLoop& loop, std::size_t modules,
                                           const std::optional<std::string>& path,
-                                          RecordingMetadata metadata = {});
+                                          RecordingMetadata metadata = {}, bool world = false);
 
 /// What a run does first: preselect the gait, say the robot is on its side, then the script.
 std::vector<TimedCommand> opening_commands(const std::optional<std::string>& gait,

@@ -37,7 +37,9 @@ constexpr int kCurrentDecimals = 1;
 constexpr int kVoltageDecimals = 1;  // the servos report 0.1 V steps
 constexpr int kTemperatureDecimals = 1;
 constexpr int kTimeDecimals = 6;
-constexpr int kLateMsDecimals = 3;  // microseconds, like the 6 decimals of the times in seconds
+constexpr int kLateMsDecimals = 3;
+constexpr int kWorldMetreDecimals = 4;  // 0.1 mm
+constexpr int kHeadingDecimals = 2;     // microseconds, like the 6 decimals of the times in seconds
 
 /// A full buffer is written out at once rather than growing without bound while catching up.
 constexpr std::size_t kWriteChunk = 64 * 1024;
@@ -128,7 +130,7 @@ bool sized_for(const TickRecord& r, std::size_t n, std::size_t params) {
   return r.params.size() == params && r.param_count <= params && r.desired_deg.size() == n &&
          r.goal_deg.size() == n && r.present_deg.size() == n && r.current_ma.size() == n &&
          r.voltage_v.size() == n && r.temperature_c.size() == n && r.error_bits.size() == n &&
-         r.stale.size() == n && r.clamp_bits.size() == n;
+         r.stale.size() == n && r.clamp_bits.size() == n && r.contact.size() == n;
 }
 
 std::string errno_text() {
@@ -213,6 +215,7 @@ std::string Recorder::csv_header(const RecorderConfig& config) {
   std::string h =
       "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
       "overruns";
+  if (config.world) h += ",x_m,y_m,heading_deg";
   for (const std::string& name : param_columns(config)) {
     h += ',';
     append_field(h, name);
@@ -221,6 +224,12 @@ std::string Recorder::csv_header(const RecorderConfig& config) {
     for (std::size_t n = 0; n < config.modules; ++n) {
       h += ',';
       h += group;
+      append_uint(h, n);
+    }
+  }
+  if (config.world) {
+    for (std::size_t n = 0; n < config.modules; ++n) {
+      h += ",contact_";
       append_uint(h, n);
     }
   }
@@ -489,6 +498,14 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   append_fixed(out, r.late_s * 1000.0, kLateMsDecimals);
   out += ',';
   append_uint(out, r.overruns);
+  if (config_.world) {
+    out += ',';
+    append_fixed(out, r.x_m, kWorldMetreDecimals);
+    out += ',';
+    append_fixed(out, r.y_m, kWorldMetreDecimals);
+    out += ',';
+    append_fixed(out, r.heading_deg, kHeadingDecimals);
+  }
 
   const std::size_t count = std::min(r.param_count, r.params.size());
   if (r.gait < columns_.size()) {
@@ -512,6 +529,7 @@ void Recorder::format_row(const TickRecord& r, std::string& out) {
   append_bytes(out, r.error_bits);
   append_bytes(out, r.stale);
   append_bytes(out, r.clamp_bits);
+  if (config_.world) append_bytes(out, r.contact);
 
   out += ',';
   // Ticks that never arrive (a renumbered tick counter) must not hold events back forever.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 namespace snake {
 
@@ -100,6 +101,11 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
   s.measured_rate_hz = measured_rate_hz_;
   s.overruns = overruns;
   s.bus = bus.health();
+  if (const WorldSample* world = bus.world()) {
+    s.world = *world;  // same sizes after the first tick: no allocation
+  } else {
+    s.world.valid = false;
+  }
   // Rates over about a second: what the bus is doing now, not since start.
   const std::uint64_t errors = s.bus.timeouts + s.bus.crc_errors + s.bus.faults;
   const double window = now_s - bus_window_start_s_;
@@ -139,7 +145,12 @@ void Telemetry::fill_record(TickRecord& r, double late_s) const {
     r.error_bits[n] = f.hardware_error;
     r.stale[n] = f.stale ? 1 : 0;
     r.clamp_bits[n] = s.clamp_bits[n];
+    r.contact[n] = s.world.valid && n < s.world.contact.size() ? s.world.contact[n] : 0;
   }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.x_m = s.world.valid ? s.world.x_m : nan;
+  r.y_m = s.world.valid ? s.world.y_m : nan;
+  r.heading_deg = s.world.valid ? s.world.heading_deg : nan;
 }
 
 }  // namespace snake

@@ -111,12 +111,13 @@ void SimulatedServo::integrate(double h) {
     position_ticks_ += (profile_ticks_ - position_ticks_) * (1.0 - std::exp(-h / kFollowingLagS));
   }
   velocity_ticks_s_ = (position_ticks_ - old_position) / h;
-  current_ma_ = torque ? load_ma_ + kAccelMaPerTickS2 * profile_accel_ +
+  current_ma_ = torque ? load_ma_ + body_load_ma_ + kAccelMaPerTickS2 * profile_accel_ +
                              kErrorMaPerTick * (profile_ticks_ - position_ticks_)
                        : 0.0;
 
   const double amps = current_ma_ / 1000.0;
-  double heating = kHeatCPerA2S * amps * amps - (temperature_c_ - ambient_c_) / kCoolingTauS;
+  double heating = kHeatCPerA2S * config_.heat_scale * amps * amps -
+                   (temperature_c_ - ambient_c_) / kCoolingTauS;
   if (forced_overheat_) heating += kForcedHeatCPerS;
   temperature_c_ += heating * h;
   const double temperature_limit = table_[xs.temperature_limit.address];

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim_world.hpp"
 #include "snake/model/servo_model.hpp"
 
 #include "snake/bus/xseries_units.hpp"
@@ -82,6 +83,8 @@ sim::ChainConfig SimBus::chain_config(const RobotModel& robot, const SimBusOptio
     servo.id = static_cast<std::uint8_t>(robot.modules[n].servo_id);
     servo.model = model->name;
     servo.return_delay_2us = options.return_delay_2us;
+    servo.ambient_c = options.ambient_c;
+    servo.heat_scale = options.heat_scale;
     const double joint = spread(rng);
     servo.initial_position_ticks =
         static_cast<std::int32_t>(xunits::goal_ticks(robot.joint_to_servo_deg(n, joint)));
@@ -95,6 +98,7 @@ SimBus::SimBus(const RobotModel& robot, SimBusOptions options)
   for (std::uint8_t id : options.overheat_ids) {
     if (sim::SimulatedServo* s = chain_->servo(id)) s->force_overheat();
   }
+  start_world(options);
 }
 
 SimBus::SimBus(const RobotModel& robot, sim::ChainConfig chain_config, DynamixelBusOptions bus)
@@ -117,12 +121,11 @@ SimBus::SimBus(const RobotModel& robot, sim::ChainConfig chain_config, Dynamixel
       [&clock] { return clock.now_s; }, bus);
 }
 
-SimBus::~SimBus() = default;
-
 void SimBus::catch_up(double now_s) {
   // The caller's tick time leads; wire time spent in a transaction only ever adds to it.
   clock_->now_s = std::max(clock_->now_s, now_s);
   chain_->advance(clock_->now_s);
+  if (world_) step_world();
 }
 
 BusResult SimBus::read_feedback(double now_s) {
@@ -154,6 +157,8 @@ bool SimBus::try_reconnect(double now_s) {
   catch_up(now_s);
   return bus_->try_reconnect(now_s);
 }
+
+SimBus::~SimBus() = default;
 
 std::string SimBus::describe() const {
   return "DRY RUN: " + std::to_string(robot_.module_count()) + " simulated servos";

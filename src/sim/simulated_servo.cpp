@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <initializer_list>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -65,6 +67,12 @@ SimulatedServo::SimulatedServo(const SimulatedServoConfig& config, std::uint64_t
       load_ma_(config.load_ma),
       input_voltage_v_(config.input_voltage_v) {
   config_.model = layout_->spec->name;  // the table's own string: never dangles
+  if (!std::isfinite(config.heat_scale) || config.heat_scale < 0.0) {
+    throw std::invalid_argument("SimulatedServo: heat_scale must be a finite number >= 0");
+  }
+  if (!std::isfinite(config.ambient_c)) {
+    throw std::invalid_argument("SimulatedServo: ambient_c must be finite");
+  }
   load_defaults(config.id, config.baud_rate_code.value_or(3), config.return_delay_2us, true);
   sync_table();
 }
@@ -331,6 +339,10 @@ void SimulatedServo::force_overheat() {
 
 void SimulatedServo::set_load_ma(double load_ma) {
   load_ma_ = load_ma;
+}
+
+void SimulatedServo::set_body_load_ma(double load_ma) {
+  body_load_ma_ = std::isfinite(load_ma) ? load_ma : 0.0;
 }
 
 void SimulatedServo::set_ambient_c(double ambient_c) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -126,6 +127,47 @@ TEST_CASE("The header names every column in order for two modules", "[control]")
         "current_ma_0,current_ma_1,voltage_v_0,voltage_v_1,temperature_c_0,temperature_c_1,"
         "error_0,error_1,stale_0,stale_1,clamp_0,clamp_1,events");
   CHECK(lines[1].rfind("0.000000,0,running,lateral_undulation,", 0) == 0);
+}
+
+TEST_CASE("A recording of the dry run has the body's place and each module's ground contact",
+          "[control]") {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  RecorderConfig config = config_for(path, 2);
+  config.world = true;
+  auto recorder = open_or_fail(config);
+  TickRecord r = tick_record(2, 7);
+  r.x_m = 0.12345;
+  r.y_m = -1.5;
+  r.heading_deg = 219.25;
+  r.contact = {1, 0};
+  REQUIRE(recorder->record(r));
+  TickRecord unknown = tick_record(2, 8);  // no model sample yet: empty fields, not zeros
+  unknown.x_m = unknown.y_m = unknown.heading_deg = std::nan("");
+  REQUIRE(recorder->record(unknown));
+  recorder->close();
+
+  const std::vector<std::string> lines = read_lines(path);
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0].find(",overruns,x_m,y_m,heading_deg,lateral.amplitude_deg,") != std::string::npos);
+  CHECK(lines[0].find(",clamp_0,clamp_1,contact_0,contact_1,events") != std::string::npos);
+  const auto rows = read_rows(path);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("x_m") == "0.1235");
+  CHECK(rows[0].at("y_m") == "-1.5000");
+  CHECK(rows[0].at("heading_deg") == "219.25");
+  CHECK(rows[0].at("contact_0") == "1");
+  CHECK(rows[0].at("contact_1") == "0");
+  CHECK(rows[1].at("x_m").empty());
+  CHECK(rows[1].at("heading_deg").empty());
+
+  // Real servos: no such columns at all.
+  const std::string plain = dir.file("real.csv");
+  auto real = open_or_fail(config_for(plain, 2));
+  REQUIRE(real->record(tick_record(2, 0)));
+  real->close();
+  CHECK(read_lines(plain)[0].find("x_m") == std::string::npos);
+  CHECK(read_lines(plain)[0].find("contact_") == std::string::npos);
 }
 
 TEST_CASE("Every accepted record becomes exactly one row", "[control]") {

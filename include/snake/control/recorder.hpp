@@ -72,11 +72,13 @@ struct RecorderConfig {
 /// CSV (the recording and every flight file alike): the header is the first line (no comment
 /// lines: csv.DictReader and pandas' defaults read it as it is), then one row per accepted tick:
 ///   t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,
-///   overruns, then one column per parameter path (e.g. lateral.amplitude_deg,
-///   rear.lateral.phase_deg): the union of all gaits' paths in first-seen order (gait by gait,
-///   each gait's in its own order); a row fills its gait's and leaves the others empty. Then per
-///   module: desired_deg_N, goal_deg_N, present_deg_N, current_ma_N, voltage_v_N,
-///   temperature_c_N, error_N, stale_N, clamp_N (each group for N = 0..modules-1), and events
+///   overruns, with RecorderConfig::world x_m,y_m,heading_deg, then one column per parameter path
+///   (e.g. lateral.amplitude_deg, rear.lateral.phase_deg): the union of all gaits' paths in
+///   first-seen order (gait by gait, each gait's in its own order); a row fills its gait's and
+///   leaves the others empty. Then per module: desired_deg_N, goal_deg_N, present_deg_N,
+///   current_ma_N, voltage_v_N, temperature_c_N, error_N, stale_N, clamp_N (each group for N =
+///   0..modules-1), with RecorderConfig::world contact_N (1 where module N touches the ground), and
+///   events
 ///   ("kind: text | kind: text", the events of that tick).
 /// state is motion_state_name(), gait the gait's name. Angles and parameters have 4 decimals,
 /// current, voltage and temperature 1, times in seconds 6 (late_ms 3); NaN is an empty field. A

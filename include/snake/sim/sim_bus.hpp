@@ -39,7 +39,11 @@ struct SimBusOptions {
 };
 
 /// The dry run: simulated servos of the profile's model in process behind the real Dynamixel code
-/// path; every ServoBus call goes to that DynamixelBus (no shortcut around the bytes). The
+/// path; every ServoBus call goes to that DynamixelBus (no shortcut around the bytes). With
+/// SimBusOptions::locomotion, a body on the ground too: the locomotion model steps (at most
+/// 100 Hz) on the joint angles the simulated servos actually reach, and each joint's load torque
+/// becomes its servo's load current (through the model's torque constant, stall torque over
+/// stall current), which heats it. The
 /// DynamixelBus talks bytes, through a loopback, to a SimulatedServoChain; time is virtual,
 /// driven by the caller's clock plus the wire time of each transaction, so that a run is
 /// deterministic under its seed and never waits. Called from the control thread only.
@@ -84,6 +88,8 @@ class SimBus : public ServoBus {
   BusHealth health() const override { return bus_->health(); }
   std::string describe() const override;
   bool simulated() const override { return true; }
+  /// The locomotion model's newest sample (SimBusOptions::locomotion), else nullptr.
+  const WorldSample* world() const override;
 
   /// The Dynamixel bus in front of the simulated servos.
   DynamixelBus& dynamixel() { return *bus_; }
@@ -99,14 +105,19 @@ class SimBus : public ServoBus {
     double now_s = 0.0;
   };
   class Loopback;
-  /// Brings the virtual clock and the servos' physics up to the caller's tick time.
+  struct World;  // the locomotion model and what feeds it (sim_world.cpp)
+  /// Brings the virtual clock and the servos' physics up to the caller's tick time, and the
+  /// locomotion model with them.
   void catch_up(double now_s);
+  void start_world(const SimBusOptions& options);
+  void step_world();
 
   const RobotModel& robot_;
   std::unique_ptr<VirtualClock> clock_;
   std::unique_ptr<sim::SimulatedServoChain> chain_;
   std::unique_ptr<bool> plugged_;
   std::unique_ptr<DynamixelBus> bus_;
+  std::unique_ptr<World> world_;  // nullptr without the locomotion model
 };
 
 }  // namespace snake

@@ -52,6 +52,9 @@ struct SimulatedServoConfig {
   /// Present Position at power on (Goal Position starts equal to it).
   std::int32_t initial_position_ticks = 2048;
   double ambient_c = 28.0;
+  /// Multiplies the I^2 R heating (cooling is unchanged): > 1 makes a loaded servo reach its
+  /// limits in minutes, for rehearsing derating and the thermal stop. Finite and >= 0.
+  double heat_scale = 1.0;
   /// A steady load the motor holds while torque is on (a gravity-like term), mA, signed.
   double load_ma = 0.0;
   double input_voltage_v = 12.0;
@@ -78,11 +81,13 @@ struct SimulatedServoConfig {
 ///   Profile Acceleration 0 (or Profile Velocity 0) a steep motor limit (40000 ticks/s^2). The
 ///   time-based profile bit of Drive Mode is stored but not applied.
 /// - The measured position follows the profile's position with a first-order lag (15 ms).
-/// - Current (mA) = load + 0.0044 mA per tick/s^2 of profile acceleration + 4 mA per tick of
+/// - Current (mA) = load (set_load_ma() + set_body_load_ma()) + 0.0044 mA per tick/s^2 of profile
+/// acceleration + 4 mA per tick of
 ///   following error (profile position - measured) + uniform noise of +-4 mA drawn once per
 ///   step(); with torque off only the noise (so Present Current reads 0 or +-1).
-/// - Temperature: dT/dt = 0.1 C/(A^2 s) * I^2 - (T - ambient) / 300 s (+25 C/s while a forced
-///   overheat lasts). One ampere for a minute warms a servo by about 5 C.
+/// - Temperature: dT/dt = heat_scale * 0.1 C/(A^2 s) * I^2 - (T - ambient) / 300 s (+25 C/s
+///   while a forced overheat lasts). One ampere for a minute warms a servo by about 5 C; a
+///   steady ampere settles 30 C above ambient.
 /// - Overheating: Present Temperature > Temperature Limit. Overload: |current| above Current
 ///   Limit (without a current sensor: the stall current) for more than 1 s. Input voltage: outside
 ///   the voltage limits. A latched error stays until REBOOT; one listed in Shutdown also clears
@@ -186,6 +191,10 @@ class SimulatedServo {
   void force_overheat();
   /// The steady load the motor holds with torque on, mA, signed.
   void set_load_ma(double load_ma);
+  /// The load the body puts on the joint (the dry run's locomotion model: gravity and friction
+  /// through the torque constant), mA, signed; added to set_load_ma()'s. Non-finite: 0.
+  void set_body_load_ma(double load_ma);
+  double body_load_ma() const { return body_load_ma_; }
   /// The temperature the servo cools towards (its temperature follows slowly).
   void set_ambient_c(double ambient_c);
   /// Sets the servo's temperature now (deg C).
@@ -236,6 +245,7 @@ class SimulatedServo {
   double temperature_c_ = 28.0;
   double ambient_c_ = 28.0;
   double load_ma_ = 0.0;
+  double body_load_ma_ = 0.0;
   double input_voltage_v_ = 12.0;
   double overload_s_ = 0.0;  // how long the current has been above the limit
   bool forced_overheat_ = false;
