@@ -32,6 +32,14 @@ std::string findings(const ScanReport& report) {
   return all;
 }
 
+/// Servos without a body: the units tests set each load themselves, and the locomotion model's
+/// joint loads (sim_world.tests.cpp) would add to it.
+SimBusOptions units_only() {
+  SimBusOptions o;
+  o.locomotion = false;
+  return o;
+}
+
 }  // namespace
 
 // Defect 6 (dry-run side): every profile model became an XM430-W350 in the dry run.
@@ -51,7 +59,7 @@ TEST_CASE("A dry run simulates the profile's servo model: PING reports it and th
 
 TEST_CASE("An XL430 dry run reports Present Load in 0.1 % units, not a current in mA", "[sim]") {
   const RobotModel r = robot("xl430-w250");
-  SimBus bus(r);
+  SimBus bus(r, units_only());
   REQUIRE_FALSE(bus.open().blocks_arming());
   REQUIRE(bus.configure().ok());
   sim::SimulatedServo& servo = *bus.chain().servo(1);
@@ -73,7 +81,7 @@ TEST_CASE("An XL430 dry run reports Present Load in 0.1 % units, not a current i
 
 TEST_CASE("An XM430 dry run reports Present Current in 2.69 mA units", "[sim]") {
   const RobotModel r = robot("xm430-w350");
-  SimBus bus(r);
+  SimBus bus(r, units_only());
   REQUIRE_FALSE(bus.open().blocks_arming());
   REQUIRE(bus.configure().ok());
   sim::SimulatedServo& servo = *bus.chain().servo(1);
