@@ -80,6 +80,9 @@ drive() {  # drive W H: the operator's first session at that size
   start "$w" "$h" --record "$rec"
   check "${w}x${h}: the console opens in dry run, disarmed" wait_for "DISARMED"
   check "${w}x${h}: it says DRY RUN" wait_for "DRY RUN"
+  # Until the loop's first snapshot the screen shows an empty one (gait 0, corner_bend): a g then
+  # opens the picker there. Seen failing 3 times in 8 runs on a loaded machine.
+  check "${w}x${h}: sidewinding is selected" wait_for "sidewinding"
   tmux_ send-keys -t console g
   check "${w}x${h}: the gait picker opens" wait_for "rotate_in_place"
   # The picker starts on the selected gait (sidewinding): enter picks it.
