@@ -32,6 +32,12 @@ constexpr double kSpeedTimeConstantS = 1.0;
 /// widths above the ground); skipping it saves most of the solve on a gait lifting half the body.
 constexpr double kLoadedShare = 1e-9;
 
+/// The Kabsch fit's pull towards the previous rotation, relative to the shape's spread (the sum
+/// of the points' squared distances from their mean): far above the fit's rounding (1e-16 of
+/// it), and some 40 times below the breadth that a single 0.01 deg bend of the 16-module body
+/// gives the fit (4e-8 of it), so it only decides what the shape leaves undetermined.
+constexpr double kKabschPrior = 1e-9;
+
 bool finite_positive(double v) {
   return std::isfinite(v) && v > 0.0;
 }
@@ -242,9 +248,18 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
   mean_new /= static_cast<double>(count);
   mean_old /= static_cast<double>(count);
   Matrix3d cross = Matrix3d::Zero();
+  double spread = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     cross += (samples[i] - mean_new) * (world_samples[i] - mean_old).transpose();
+    spread += (samples[i] - mean_new).squaredNorm();
   }
+  // The fit alone leaves the turn about the body's axis undetermined when the previous shape is
+  // a straight line (every ramp from straight starts there): the SVD would pick a roll from
+  // rounding and lay the new bends down on whatever side that gives. A faint pull towards the
+  // previous rotation (maximising tr(R cross) + prior tr(R previous^T)) keeps the body's own
+  // frame where it was in that direction, and is lost in the fit wherever the shape has any
+  // breadth to fit by.
+  cross += kKabschPrior * spread * body_rotation.transpose();
   const Eigen::JacobiSVD<Matrix3d> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Matrix3d fix = Matrix3d::Identity();
   fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;

@@ -4,13 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "snake/config/gait_loader.hpp"
@@ -321,6 +325,164 @@ TEST_CASE("A joint that lifts part of the body holds more torque than one lying 
     LocomotionModel model(robot, isotropic(robot), bent(16, 15, 40.0));
     CHECK(model.sample().joint_torque_nm[15] == 0.0);
   }
+}
+
+namespace {
+
+/// The model's sample points (1/4 and 3/4 along each module) of `s`, whose shells rest on the
+/// ground.
+std::vector<Point3> sample_points(const std::vector<Point3>& body) {
+  std::vector<Point3> points;
+  for (std::size_t n = 0; n + 1 < body.size(); ++n) {
+    for (double f : {0.25, 0.75}) {
+      points.push_back(Point3{body[n].x + f * (body[n + 1].x - body[n].x),
+                              body[n].y + f * (body[n + 1].y - body[n].y),
+                              body[n].z + f * (body[n + 1].z - body[n].z)});
+    }
+  }
+  return points;
+}
+
+/// The centre of mass's height above the lowest sample point (equal masses): what the support
+/// minimises.
+double com_height(const WorldSample& s) {
+  double sum = 0.0;
+  double lowest = std::numeric_limits<double>::max();
+  const std::vector<Point3> points = sample_points(s.body);
+  for (const Point3& p : points) {
+    sum += p.z;
+    lowest = std::min(lowest, p.z);
+  }
+  return sum / static_cast<double>(points.size()) - lowest;
+}
+
+/// The same height for the pose `angles` lying with the links from `first_link` on flat on the
+/// ground (they must be coplanar and span a plane): computed from the backbone, not the model.
+double com_height_lying_on(const RobotModel& robot, const std::vector<double>& angles,
+                           std::size_t first_link) {
+  const std::vector<Point3> shape = backbone(robot, angles);
+  auto sub = [](const Point3& a, const Point3& b) {
+    return std::array<double, 3>{a.x - b.x, a.y - b.y, a.z - b.z};
+  };
+  const Point3& origin = shape[first_link];
+  const std::array<double, 3> u = sub(shape[first_link + 1], origin);
+  std::array<double, 3> normal{0.0, 0.0, 0.0};
+  double best = 0.0;
+  for (std::size_t k = first_link + 2; k < shape.size(); ++k) {
+    const std::array<double, 3> v = sub(shape[k], origin);
+    const std::array<double, 3> c{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                  u[0] * v[1] - u[1] * v[0]};
+    const double norm = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    if (norm > best) {
+      best = norm;
+      normal = {c[0] / norm, c[1] / norm, c[2] / norm};
+    }
+  }
+  REQUIRE(best > 1e-6);
+  double sum = 0.0;
+  double low = std::numeric_limits<double>::max();
+  double high = -std::numeric_limits<double>::max();
+  const std::vector<Point3> points = sample_points(shape);
+  for (const Point3& p : points) {
+    const std::array<double, 3> r = sub(p, origin);
+    const double h = r[0] * normal[0] + r[1] * normal[1] + r[2] * normal[2];
+    sum += h;
+    low = std::min(low, h);
+    high = std::max(high, h);
+  }
+  // The links on the plane are the lowest points, the rest stands up on one side of it.
+  REQUIRE((low > -1e-9 || high < 1e-9));
+  const double mean = sum / static_cast<double>(points.size());
+  return low > -1e-9 ? mean : -mean;
+}
+
+std::string contact_string(const WorldSample& s) {
+  std::string c;
+  for (std::uint8_t v : s.contact) c += v ? '1' : '0';
+  return c;
+}
+
+/// The model brought from straight to `target` in `ramp_steps` steps at 100 Hz (as a gait's
+/// ramp-in does), then held 0.2 s; `every` sees each step's sample.
+template <typename Each>
+WorldSample ramp_from_straight(const RobotModel& robot, const std::vector<double>& target,
+                               int ramp_steps, Each every) {
+  const std::size_t modules = robot.module_count();
+  LocomotionModel model(robot, isotropic(robot), std::vector<double>(modules, 0.0));
+  std::vector<double> angles(modules, 0.0);
+  for (int k = 1; k <= ramp_steps + 20; ++k) {
+    const double f = std::min(1.0, static_cast<double>(k) / ramp_steps);
+    for (std::size_t n = 0; n < modules; ++n) angles[n] = f * target[n];
+    model.step(angles, 0.01);
+    every(k, model.sample());
+  }
+  return model.sample();
+}
+
+/// Joint 2 raises the head (+40 deg, as in "A joint that lifts part of the body ..."), the
+/// lateral joints behind it lie in one plane: a flat body with its head up.
+std::vector<double> head_raised_over(std::initializer_list<std::pair<std::size_t, double>> yaw) {
+  std::vector<double> angles(16, 0.0);
+  angles[2] = 40.0;
+  for (const auto& [module, deg] : yaw) angles[module] = deg;
+  return angles;
+}
+
+void check_flat_with_head_up(RobotModel robot, const std::vector<double>& target) {
+  // The lateral joints (odd) are all behind joint 2 and bend in the plane of links 3 to 15, so
+  // that plane can lie flat with the three head modules raised; it is the lowest resting state
+  // and the body, lying flat and straight at the start, never has a reason to leave it: the
+  // centre of mass stays well inside the flat part's support (a tripod on the raised head and
+  // two bends of the body would hold it higher, 18 mm against 10 mm for the S below). So it
+  // holds for any module radius and ramp rate (the support once rolled the nearly straight body
+  // over at the ramp's first steps, depending on both).
+  REQUIRE(robot.axis_of(2, Orientation::Upright) == Axis::Vertical);
+  const double flat_height = com_height_lying_on(robot, target, 3);
+  for (double radius : {0.020, 0.025, 0.0255, 0.030}) {
+    for (int ramp_steps : {50, 100, 200}) {
+      robot.module_radius_m = radius;
+      INFO("module radius " << radius << " m, ramp over " << ramp_steps << " steps");
+      int lifted_steps = 0;
+      std::string first_lifted;
+      const WorldSample end =
+          ramp_from_straight(robot, target, ramp_steps, [&](int k, const WorldSample& s) {
+            // The body behind the raised head stays on the ground all along the ramp.
+            bool flat = true;
+            for (std::size_t n = 4; n < 16; ++n) flat = flat && s.contact[n] == 1;
+            if (!flat && lifted_steps++ == 0) {
+              first_lifted = std::to_string(k) + ": " + contact_string(s);
+            }
+          });
+      INFO("contacts at the end " << contact_string(end)
+                                  << "; first step off the flat: " << first_lifted);
+      CHECK(lifted_steps == 0);
+      // The three head modules up, the other thirteen down.
+      CHECK(contact_string(end) == std::string(3, '0') + std::string(13, '1'));
+      CHECK(end.body[0].z > 0.1);
+      // It rests where the centre of mass is lowest: as low as lying on the flat part allows
+      // (the soft-max support tilts it by a fraction of a millimetre).
+      INFO("centre of mass " << com_height(end) * 1e3 << " mm up, lying flat " << flat_height * 1e3
+                             << " mm");
+      CHECK(com_height(end) == Approx(flat_height).margin(0.001));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A flat S-shaped body with its head raised stays flat: head modules off the ground, "
+    "the others on it",
+    "[locomotion][support]") {
+  check_flat_with_head_up(
+      snake16(),
+      head_raised_over({{3, 40.0}, {5, 40.0}, {7, -40.0}, {9, -40.0}, {11, 40.0}, {13, 40.0}}));
+}
+
+TEST_CASE("A flat curl with its head raised rests on the curl, head up", "[locomotion][support]") {
+  check_flat_with_head_up(
+      snake16(),
+      head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}}));
 }
 
 TEST_CASE("A straight body at rest stays where it is, on every module", "[locomotion]") {
