@@ -38,6 +38,17 @@ constexpr double kLoadedShare = 1e-9;
 /// gives the fit (4e-8 of it), so it only decides what the shape leaves undetermined.
 constexpr double kKabschPrior = 1e-9;
 
+/// The support's soft-max width as a fraction of the body's height (the top to the bottom of its
+/// sample points), so that the face it rests on stands out from the points above it at any
+/// scale of the shape (see solve_step()). Bodies more than 20 mm tall keep
+/// LocomotionOptions::support_softness_m; of the shipped gaits rolling, lateral undulation,
+/// double linear progression and at times slithering are lower (their motion changes by a few
+/// per cent of itself).
+constexpr double kSoftnessPerHeight = 0.05;
+/// Metres: the narrowest soft-max, for a body lying flat (its points at one height): far above
+/// the heights' rounding (1e-16 m), so that their weights stay an even share, not noise.
+constexpr double kMinSoftnessM = 1e-6;
+
 bool finite_positive(double v) {
   return std::isfinite(v) && v > 0.0;
 }
@@ -274,9 +285,23 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
     com += candidate[i];
   }
   com /= static_cast<double>(count);
-  for (std::size_t i = 0; i < count; ++i) relative[i] = candidate[i] - com;
-  const Vector3d down = locomotion_detail::solve_down(relative, options.support_softness_m,
-                                                      -Vector3d::UnitZ(), weights);
+  double top = -std::numeric_limits<double>::max();
+  double bottom = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < count; ++i) {
+    relative[i] = candidate[i] - com;
+    top = std::max(top, candidate[i].z());
+    bottom = std::min(bottom, candidate[i].z());
+  }
+  // The soft-max resolves the support only where the points' heights differ by several of its
+  // widths. A nearly straight body (the first steps of a ramp from straight) stands a fraction
+  // of a millimetre tall: to a 1 mm soft-max it is a cloud, laid along its flattest direction
+  // whatever its faces (a straight back with a raised head and a bent tail rolled 74 deg at
+  // the first step and back over the next eight). So the width is held to a fraction of the
+  // body's height as well, which keeps the support's landscape the same at every scale.
+  const double softness = std::min(options.support_softness_m,
+                                   std::max(kMinSoftnessM, kSoftnessPerHeight * (top - bottom)));
+  const Vector3d down =
+      locomotion_detail::solve_down(relative, softness, -Vector3d::UnitZ(), weights);
   Vector3d support = Vector3d::Zero();
   for (std::size_t i = 0; i < count; ++i) support += weights[i] * candidate[i];
   // Tip the body about its support point, where the ground holds it (no slip from tipping).

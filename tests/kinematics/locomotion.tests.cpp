@@ -485,6 +485,14 @@ TEST_CASE("A flat curl with its head raised rests on the curl, head up", "[locom
       head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}}));
 }
 
+TEST_CASE("A straight back with its head raised and its tail bent flat stays on its belly",
+          "[locomotion][support]") {
+  // Lying on its side (the head's bend flat, the tail's raised) would hold the centre of mass
+  // lower, 4.6 mm against 10.3 mm, but a quasi-static body does not roll over the ridge between:
+  // on its belly the centre of mass stays inside the triangle of the back and the bent tail.
+  check_flat_with_head_up(snake16(), head_raised_over({{13, 40.0}}));
+}
+
 TEST_CASE("A straight body at rest stays where it is, on every module", "[locomotion]") {
   const RobotModel robot = snake16();
   const std::vector<double> straight(16, 0.0);

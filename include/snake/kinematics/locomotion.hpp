@@ -21,7 +21,9 @@ struct LocomotionOptions {
   double module_radius_m = 0.025;
   double gravity_m_s2 = 9.81;
   /// The soft-max width of the support (locomotion.md step 3): points within a few of these of
-  /// the lowest share the weight, so contact changes smoothly.
+  /// the lowest share the weight, so contact changes smoothly. The widest: a body lower than 20
+  /// of these uses a twentieth of its height, so that a nearly straight one still rests on its
+  /// faces rather than on a blur of them.
   double support_softness_m = 0.001;
   /// A module touches the ground (WorldSample::contact) when its contact point is within this
   /// of the ground.
