@@ -493,6 +493,71 @@ TEST_CASE("A straight back with its head raised and its tail bent flat stays on 
   check_flat_with_head_up(snake16(), head_raised_over({{13, 40.0}}));
 }
 
+namespace {
+
+/// com_height() of `s`'s body turned by `angle_rad` about the horizontal axis at `axis_rad` from
+/// +x, through its centre of mass: what rolling or tipping that way would do to it.
+double com_height_tilted(const WorldSample& s, double axis_rad, double angle_rad) {
+  const std::vector<Point3> points = sample_points(s.body);
+  Point3 com{0.0, 0.0, 0.0};
+  for (const Point3& p : points) {
+    com.x += p.x / static_cast<double>(points.size());
+    com.y += p.y / static_cast<double>(points.size());
+    com.z += p.z / static_cast<double>(points.size());
+  }
+  // Rodrigues' rotation about the unit axis (ax, ay, 0); only the heights matter, and the axis
+  // has no height, so z' = z cos + (axis x r)_z sin.
+  const double ax = std::cos(axis_rad);
+  const double ay = std::sin(axis_rad);
+  const double c = std::cos(angle_rad);
+  const double sn = std::sin(angle_rad);
+  double lowest = std::numeric_limits<double>::max();
+  for (const Point3& p : points) {
+    const double x = p.x - com.x;
+    const double y = p.y - com.y;
+    const double z = p.z - com.z;
+    lowest = std::min(lowest, z * c + (ax * y - ay * x) * sn);
+  }
+  return -lowest;
+}
+
+}  // namespace
+
+TEST_CASE("A curl formed from a crooked pose may rest propped on its raised head",
+          "[locomotion][support]") {
+  // Not every start ends flat. A body lying a few degrees off straight rests on whichever face
+  // its bends give it; from this one (joints within 5 deg of straight) the curl, as it forms,
+  // rolls the body downhill onto its other side, and the head's bend then points into the
+  // ground: the body ends propped on its head's tip and two modules of the curl. Higher than
+  // lying flat with the head up (32 mm against 10 mm) but a rest all the same: every small
+  // roll or tip from there lifts the centre of mass, and getting flat would take rolling over.
+  const RobotModel robot = snake16();
+  const std::vector<double> start{-3.7, -3.6, -0.5, -4.8, -1.5, 4.1,  -0.3, -4.3,
+                                  0.7,  1.4,  -4.1, 0.6,  2.9,  -2.8, -0.8, -2.5};
+  const std::vector<double> curl =
+      head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}});
+  LocomotionModel model(robot, isotropic(robot), start);
+  std::vector<double> angles(16, 0.0);
+  for (int k = 1; k <= 120; ++k) {
+    const double f = std::min(1.0, k / 100.0);
+    for (std::size_t n = 0; n < 16; ++n) angles[n] = start[n] + f * (curl[n] - start[n]);
+    model.step(angles, 0.01);
+  }
+  const WorldSample& end = model.sample();
+  const double height = com_height(end);
+  INFO("contacts " << contact_string(end) << ", centre of mass " << height * 1e3 << " mm up");
+  CHECK(end.contact[0] == 1);
+  CHECK(end.contact[1] == 0);
+  CHECK(end.contact[2] == 0);
+  CHECK(height > com_height_lying_on(robot, curl, 3) + 0.01);
+  for (int k = 0; k < 8; ++k) {
+    const double axis = k * 3.14159265358979 / 4.0;
+    INFO("tilted 5 deg about the axis at "
+         << k * 45 << " deg: " << com_height_tilted(end, axis, 0.0873) * 1e3 << " mm");
+    CHECK(com_height_tilted(end, axis, 0.0873) > height);
+  }
+}
+
 TEST_CASE("A straight body at rest stays where it is, on every module", "[locomotion]") {
   const RobotModel robot = snake16();
   const std::vector<double> straight(16, 0.0);
