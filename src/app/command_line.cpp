@@ -236,6 +236,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     return {std::nullopt, 2};
   }
   o.evaluate = evaluate->count() != 0;
+  // A bare --evaluate (every gait) reaches here as one empty name.
+  std::erase(o.evaluate_gaits, std::string());
   if (o.evaluate && o.port) {
     std::cerr << "snake-console: error: --evaluate runs the dry run's model, not real servos "
                  "(drop --port)\n\n"

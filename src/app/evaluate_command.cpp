@@ -14,7 +14,8 @@
 namespace snake::app {
 namespace {
 
-constexpr double kStartTimeoutS = 5.0;  // arming and starting take a few ticks, not seconds
+constexpr double kStartTimeoutS = 5.0;  // arming, homing and starting take ticks to seconds
+constexpr double kSettleS = 0.5;        // at rest after homing this long before the start
 constexpr double kMinDisplacementM = 0.01;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -41,14 +42,27 @@ GaitEvaluation evaluate_gait(const RobotModel& robot, const GaitSpec& gait,
     result.ended = fmt::format("{} of {} servos answered", scan.servos_found, scan.servos_expected);
     return result;
   }
+  // Every gait starts from the straight pose, as an operator starts one after homing: the
+  // simulated servos power on a few degrees from straight, and a planar wave (linear progression)
+  // standing on two troughs of a crooked body tips onto its side (the model and the statics
+  // agree), which would make the table say more about the power-on pose than about the gait.
   loop.set_script({{0.0, simple_command(ActionId::GaitSelect, gait.name)},
                    {0.0, simple_command(ActionId::MotionArm)},
-                   {0.0, simple_command(ActionId::MotionStart)}});
+                   {0.0, simple_command(ActionId::MotionHome)}});
   runner.set_start(0.0);
   loop.set_run_start(0.0);
-
-  while (loop.state() != MotionState::Running && runner.elapsed_s() < kStartTimeoutS &&
-         loop.state() != MotionState::Fault && loop.state() != MotionState::EStop) {
+  auto latched = [&loop] {
+    return loop.state() == MotionState::Fault || loop.state() == MotionState::EStop;
+  };
+  double settled_s = 0.0;
+  while (settled_s < kSettleS && runner.elapsed_s() < kStartTimeoutS && !latched()) {
+    runner.step();
+    const bool still = loop.state() == MotionState::Armed && !loop.last_snapshot().blending;
+    settled_s = still ? settled_s + 1.0 / loop_config.rate_hz : 0.0;
+  }
+  loop.submit(CommandSource::Script, simple_command(ActionId::MotionStart));
+  const double start_by = runner.elapsed_s() + kStartTimeoutS;
+  while (loop.state() != MotionState::Running && runner.elapsed_s() < start_by && !latched()) {
     runner.step();
   }
   const WorldSample* world = bus.world();

@@ -10,3 +10,6 @@ add_test(NAME "cli: a saved tuned gait replays the tuned run"
 # Keyframe sequences on the command line: list, describe, check, --set, the stair climb through
 # its gates, --fit (issue 11).
 add_test(NAME "cli: keyframe sequences" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sequence.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+# The dry run's body on the ground: --evaluate, terrain files, the heat knobs, the recording's
+# world columns (issue 12).
+add_test(NAME "cli: locomotion and --evaluate" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/locomotion.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})

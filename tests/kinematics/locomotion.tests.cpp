@@ -213,23 +213,20 @@ TEST_CASE("Rotate in place turns on the spot, its heading unwrapped past a full 
   CHECK(largest_jump < 10.0);  // no jump of a turn at the wrap
 }
 
-// The shipped slithering.toml as it is goes +0.10 m on 0.3 / 0.9 friction and -0.09 m on
-// isotropic friction in this model (10 s, 50 Hz): too little apart for locomotion.md's claim. Its
-// head-to-tail vertical wave is a weak backward linear progression. With the vertical wave half a
-// wave later (phase_deg 180: the file's values under the opposite sign of both axes, the body
-// upside down, which changes no other shipped gait, all of whose waves share one frequency) it
-// does what locomotion.md says. This asserts that gait; the shipped file is the lead's to change.
+// The shipped slithering.toml, its vertical wave half a wave from the lateral one (phase_deg 180):
+// with phase 0 it went +0.10 m on 0.3 / 0.9 friction and -0.09 m on isotropic friction in this
+// model (10 s, 50 Hz), too little apart for locomotion.md's claim; the file was changed to 180.
 TEST_CASE("Slithering moves forward only when friction is anisotropic", "[locomotion]") {
   const RobotModel robot = snake16();
-  GaitSpec gait = shipped_gait(robot, "slithering");
-  gait.axis(Axis::Vertical).base.phase_deg = 180.0;
+  const GaitSpec gait = shipped_gait(robot, "slithering");
+  REQUIRE(gait.axis(Axis::Vertical).base.phase_deg == 180.0);
   LocomotionOptions anisotropic = isotropic(robot);
   anisotropic.friction_along = 0.3;
   anisotropic.friction_across = 0.9;
   const Run a = run_gait(robot, gait, anisotropic);
   const Run i = run_gait(robot, gait, isotropic(robot));
-  report("slithering (vertical phase 180), 0.3 / 0.9", a);
-  report("slithering (vertical phase 180), isotropic", i);
+  report("slithering, 0.3 / 0.9", a);
+  report("slithering, isotropic", i);
   CHECK(a.finite);
   CHECK(i.finite);
   CHECK(a.dx > 0.1);
