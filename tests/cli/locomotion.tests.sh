@@ -118,6 +118,17 @@ done
 run --headless --duration 0.1 --fast --sim-ambient-c nan
 check "--sim-ambient-c nan is a usage error" test "$status" -eq 2
 
+# Rehearsing the thermal chain: with the heating sped up, the modules that lift the body warm
+# past the console's warning (derating) and stop limits within seconds.
+run --headless --fast --gait sidewinding --duration 30 --sim-heat-scale 300
+check "--sim-heat-scale: a loaded module warms to the warning: the gait derates" \
+  contains "$err" "derating the gait"
+check "... and to the stop limit: the console stops before the firmware cuts torque" \
+  contains "$err" "stopping before the firmware cuts torque"
+run --headless --fast --gait sidewinding --duration 30
+check "... at the real heating rate 30 s of sidewinding derates nothing" \
+  test -z "$(grep -e derating -e 'stopping before' "$work/err")"
+
 # A terrain file with a mistake: path:line:col, nothing runs.
 sed 's/friction_across = 0.9/friction_acros = 0.9/' "$work/scales.toml" >"$work/typo.toml"
 run --headless --duration 0.1 --fast --terrain "$work/typo.toml"
