@@ -186,6 +186,35 @@ check "no colour: arms" wait_word "ARMED"
 tmux_ send-keys -t console q q
 check "no colour: exits" exited
 
+# --- The dry run's body on the ground (issue 12) ---------------------------------------------
+# Sidewinding from the console: the status bar gives the speed and heading, W swaps the shape for
+# the world view (its scale, the body moving left: y grows), W again brings the shape back.
+rm -f "$work/status"
+start 120 40 --record "$work/world.csv"
+wait_for "DISARMED" >/dev/null
+wait_for "sidewinding" >/dev/null
+keys a
+wait_word "ARMED" >/dev/null
+keys s
+check "world: sidewinding runs" wait_word "RUNNING"
+check "world: the status bar gives the heading" wait_for "hdg "
+check "world: and the speed" wait_for "cm/s"
+keys W
+check "world: W shows the world view with its grid's scale" wait_for "grid "
+check "world: it says where the body is" on_screen " x "
+sleep 4
+y_now() { screen | grep -o ' y -\?[0-9.]* m' | head -1 | tr -dc '0-9.-'; }
+y1="$(y_now)"
+sleep 3
+y2="$(y_now)"
+check "world: sidewinding carries the body to its left (y $y1 -> $y2)" \
+  python3 -c "import sys; sys.exit(0 if float('$y2') > float('$y1') + 0.05 else 1)"
+keys W
+check "world: W again shows the shape" wait_for "shape"
+keys Space q q
+check "world: quits" exited
+check "world: the recording has the body's place" grep -q "heading_deg" "$work/world.csv"
+
 # --- The operator's day (issue 9) -------------------------------------------------------------
 # Which parts these need beyond the key handling: [view] the log view, notices and the prompt
 # drawn; [control] servo.reboot that clears a latched hardware error, the longer first lease.
