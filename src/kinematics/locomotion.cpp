@@ -49,6 +49,9 @@ constexpr double kSoftnessPerHeight = 0.05;
 /// the heights' rounding (1e-16 m), so that their weights stay an even share, not noise.
 constexpr double kMinSoftnessM = 1e-6;
 
+/// Support solves of the placement (see place()).
+constexpr int kPlacementSettlings = 5;
+
 bool finite_positive(double v) {
   return std::isfinite(v) && v > 0.0;
 }
@@ -92,19 +95,26 @@ struct LocomotionModel::State {
   Vector3d body_offset = Vector3d::Zero();
   std::vector<Vector3d> world_samples;  ///< sample points' centres in the world
   std::vector<Matrix3d> world_links;    ///< each link's frame in the world
-  double heading_rad = 0.0;             ///< unwrapped
-  double heading_wrapped_rad = 0.0;     ///< the last raw atan2, for unwrapping
+  /// Where each sample point's contact lies across its flat bottom, from its centre (world): the
+  /// load-weighted mean of its two feet, so that the next step measures slip from there.
+  std::vector<Vector3d> world_feet;
+  double heading_rad = 0.0;          ///< unwrapped
+  double heading_wrapped_rad = 0.0;  ///< the last raw atan2, for unwrapping
   WorldSample sample;
 
   // ---- Scratch, sized once so that step() allocates nothing ------------------------------------
   std::vector<double> new_angles_deg;
-  Chain chain;                      ///< the new pose's chain, in the chain frame
-  std::vector<Vector3d> samples;    ///< the new pose's sample points in the chain frame
-  std::vector<Vector3d> candidate;  ///< the new pose's sample points in the world
-  std::vector<Vector3d> relative;   ///< ... relative to the centre of mass
-  std::vector<double> weights;      ///< the support's soft-max weights (normal-force shares)
-  std::vector<PlanarPoint> planar;  ///< the planar solve's per-point data
-  std::vector<Vector2d> friction;   ///< friction force at each contact point (N)
+  Chain chain;                       ///< the new pose's chain, in the chain frame
+  std::vector<Vector3d> samples;     ///< the new pose's sample points in the chain frame
+  std::vector<Vector3d> candidate;   ///< the new pose's sample points in the world
+  std::vector<Vector3d> relative;    ///< ... relative to the centre of mass
+  std::vector<double> weights;       ///< the support's soft-max weights (normal-force shares)
+  std::vector<Vector3d> sides;       ///< each sample's half footprint, along its module's y (world)
+  std::vector<Vector3d> feet;        ///< each sample's two feet (centre +- side), relative to COM
+  std::vector<double> foot_weights;  ///< the support's soft-max weights of the feet
+  std::vector<Vector3d> new_feet;    ///< the new pose's contact offsets (see world_feet)
+  std::vector<PlanarPoint> planar;   ///< the planar solve's per-point data
+  std::vector<Vector2d> friction;    ///< friction force at each contact point (N)
   std::vector<double> torques;
   std::vector<Vector3d> joints;    ///< joint positions relative to the centre of mass
   std::vector<Vector3d> axes;      ///< joint axes in the world
@@ -132,10 +142,11 @@ LocomotionModel::State::State(const RobotModel& robot, const LocomotionOptions& 
   }
   if (!finite_positive(o.friction_along) || !finite_positive(o.friction_across) ||
       !finite_positive(o.module_radius_m) || !finite_positive(o.gravity_m_s2) ||
-      !finite_positive(o.support_softness_m) || !std::isfinite(o.contact_height_m)) {
+      !finite_positive(o.support_softness_m) || !std::isfinite(o.contact_height_m) ||
+      !std::isfinite(o.footprint_width_m) || o.footprint_width_m < 0.0) {
     throw std::invalid_argument(
         "locomotion model: friction, module radius, gravity and support softness must be finite "
-        "and positive, the contact height finite");
+        "and positive, the contact height finite, the footprint width finite and >= 0");
   }
   joint_axis.reserve(modules);
   for (std::size_t n = 0; n < modules; ++n) {
@@ -155,6 +166,11 @@ LocomotionModel::State::State(const RobotModel& robot, const LocomotionOptions& 
   candidate.assign(2 * modules, Vector3d::Zero());
   relative.assign(2 * modules, Vector3d::Zero());
   weights.assign(2 * modules, 0.0);
+  sides.assign(2 * modules, Vector3d::Zero());
+  feet.assign(4 * modules, Vector3d::Zero());
+  foot_weights.assign(4 * modules, 0.0);
+  new_feet.assign(2 * modules, Vector3d::Zero());
+  world_feet.assign(2 * modules, Vector3d::Zero());
   planar.assign(2 * modules, PlanarPoint{});
   friction.assign(2 * modules, Vector2d::Zero());
   torques.assign(modules, 0.0);
@@ -208,9 +224,16 @@ void LocomotionModel::State::place(std::span<const double> angles) {
     world_samples[i] = body_rotation * samples[i] + body_offset;
   }
   for (std::size_t n = 0; n < modules; ++n) world_links[n] = body_rotation * chain.frames[n];
+  for (Vector3d& f : world_feet) f = Vector3d::Zero();
   heading_rad = 0.0;
   heading_wrapped_rad = 0.0;
-  if (!solve_step(0.0, false)) {
+  // Settled a few times over: the support's soft-max width follows the body's height as it
+  // stands, so a body laid down from far off (its own frame rolled well away from its rest, as
+  // the flat bottom's feet make likely) rests at a slightly different tilt once it is down; each
+  // settling shrinks that some fifty-fold, so the first step() of an unchanged pose holds still.
+  bool settled = true;
+  for (int k = 0; k < kPlacementSettlings && settled; ++k) settled = solve_step(0.0, false);
+  if (!settled) {
     // A pose whose solve fails (it should not): lay it down as the body frame has it.
     body_rotation = to_body;
     body_offset = -to_body * frame.origin;
@@ -230,6 +253,7 @@ void LocomotionModel::State::place(std::span<const double> angles) {
     world_samples[i] = body_rotation * samples[i] + body_offset;
   }
   for (std::size_t n = 0; n < modules; ++n) world_links[n] = body_rotation * chain.frames[n];
+  for (Vector3d& f : world_feet) f = turn * f;
   heading_rad = 0.0;
   heading_wrapped_rad = 0.0;
   sample.t_s = 0.0;
@@ -300,10 +324,30 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
   // body's height as well, which keeps the support's landscape the same at every scale.
   const double softness = std::min(options.support_softness_m,
                                    std::max(kMinSoftnessM, kSoftnessPerHeight * (top - bottom)));
-  const Vector3d down =
-      locomotion_detail::solve_down(relative, softness, -Vector3d::UnitZ(), weights);
+  // Each sample stands on its flat bottom's two edges (feet), half the footprint to either side
+  // along its module's y, fixed in the module: rolling the body lifts one foot and lowers the
+  // other, so a body standing on a line of troughs has a strip's width to balance on. (Feet kept
+  // level whatever the module's roll would leave the roll as free as on point contacts.)
+  const double half_foot = 0.5 * options.footprint_width_m;
+  Vector3d down;
   Vector3d support = Vector3d::Zero();
-  for (std::size_t i = 0; i < count; ++i) support += weights[i] * candidate[i];
+  if (half_foot > 0.0) {
+    for (std::size_t i = 0; i < count; ++i) {
+      sides[i] = half_foot * (rotation * chain.frames[i / 2].col(1));
+      feet[2 * i] = relative[i] + sides[i];
+      feet[2 * i + 1] = relative[i] - sides[i];
+    }
+    down = locomotion_detail::solve_down(feet, softness, -Vector3d::UnitZ(), foot_weights);
+    for (std::size_t i = 0; i < count; ++i) {
+      const double a = foot_weights[2 * i];
+      const double b = foot_weights[2 * i + 1];
+      weights[i] = a + b;
+      support += a * (candidate[i] + sides[i]) + b * (candidate[i] - sides[i]);
+    }
+  } else {
+    down = locomotion_detail::solve_down(relative, softness, -Vector3d::UnitZ(), weights);
+    for (std::size_t i = 0; i < count; ++i) support += weights[i] * candidate[i];
+  }
   // Tip the body about its support point, where the ground holds it (no slip from tipping).
   const Matrix3d tip =
       Eigen::Quaterniond::FromTwoVectors(down, -Vector3d::UnitZ()).toRotationMatrix();
@@ -312,7 +356,16 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
   double lowest = std::numeric_limits<double>::max();
   for (std::size_t i = 0; i < count; ++i) {
     candidate[i] = rotation * samples[i] + offset;
-    lowest = std::min(lowest, candidate[i].z());
+    // The contact: the load-weighted foot (the lower one, or the middle of a level bottom).
+    new_feet[i] = Vector3d::Zero();
+    if (half_foot > 0.0) {
+      sides[i] = tip * sides[i];
+      const double a = foot_weights[2 * i];
+      const double b = foot_weights[2 * i + 1];
+      const double share = a + b > 0.0 ? (a - b) / (a + b) : (sides[i].z() < 0.0 ? 1.0 : -1.0);
+      new_feet[i] = share * sides[i];
+    }
+    lowest = std::min(lowest, candidate[i].z() - std::abs(sides[i].z()));
   }
   // The contact points (centreline + r down) on z = 0; the lowest exactly, the others above.
   offset.z() -= lowest - r;
@@ -332,13 +385,15 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t n = i / 2;
     const Matrix3d link = rotation * chain.frames[n];
-    const Vector3d carried = link * (world_links[n].transpose() * Vector3d(0.0, 0.0, -r));
+    const Vector3d carried =
+        link * (world_links[n].transpose() * (world_feet[i] - Vector3d(0.0, 0.0, r)));
     const Vector3d material = candidate[i] + carried;
     PlanarPoint& p = planar[i];
     // Points off the ground (a share below 1e-9) are left out of the solve: they slip freely.
     p.normal_n = weights[i] >= kLoadedShare ? weights[i] * weight_n : 0.0;
     p.arm = Vector2d(material.x(), material.y()) - centre;
-    p.rest = centre - Vector2d(world_samples[i].x(), world_samples[i].y());
+    p.rest = centre - Vector2d(world_samples[i].x() + world_feet[i].x(),
+                               world_samples[i].y() + world_feet[i].y());
     Vector2d along(link(0, 0), link(1, 0));
     const double norm = along.norm();
     // A module standing upright has no direction on the ground: its friction is taken as the
@@ -357,7 +412,10 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
   const Vector3d pivot(centre.x(), centre.y(), 0.0);
   rotation = yaw * rotation;
   offset = yaw * (offset - pivot) + pivot + Vector3d(u.x(), u.y(), 0.0);
-  for (std::size_t i = 0; i < count; ++i) candidate[i] = rotation * samples[i] + offset;
+  for (std::size_t i = 0; i < count; ++i) {
+    candidate[i] = rotation * samples[i] + offset;
+    new_feet[i] = yaw * new_feet[i];
+  }
   com = yaw * (com - pivot) + pivot + Vector3d(u.x(), u.y(), 0.0);
 
   // 5. Joint torques: for joint n (at chain point n + 1, turning the links behind it) the moment
@@ -372,7 +430,7 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
     torques[k] = -axes[k].dot(moment - joints[k].cross(force));
     for (std::size_t i = 2 * k; i < 2 * k + 2; ++i) {
       const Vector3d centre_arm = candidate[i] - com;
-      contacts[i] = centre_arm - Vector3d(0.0, 0.0, r);
+      contacts[i] = centre_arm + new_feet[i] - Vector3d(0.0, 0.0, r);
       normals[i] = planar[i].normal_n;
       const Vector3d ground(friction[i].x(), friction[i].y(), normals[i]);
       force += gravity + ground;
@@ -396,7 +454,10 @@ bool LocomotionModel::State::solve_step(double dt_s, bool advance_time) {
     for (const Vector3d& s : world_samples) c += s;
     return Vector3d(c / static_cast<double>(count));
   }();
-  for (std::size_t i = 0; i < count; ++i) world_samples[i] = candidate[i];
+  for (std::size_t i = 0; i < count; ++i) {
+    world_samples[i] = candidate[i];
+    world_feet[i] = new_feet[i];
+  }
   for (std::size_t n = 0; n < modules; ++n) world_links[n] = rotation * chain.frames[n];
   double work = 0.0;
   for (std::size_t n = 0; n < modules; ++n) {
@@ -436,7 +497,9 @@ void LocomotionModel::State::commit_sample(const Vector3d& com_world) {
   double total = 0.0;
   for (double v : normals) total += v;
   for (std::size_t n = 0; n < modules; ++n) {
-    const double low = std::min(world_samples[2 * n].z(), world_samples[2 * n + 1].z()) - r;
+    // The lower edge of the module's flat bottom.
+    const double edge = 0.5 * options.footprint_width_m * std::abs(world_links[n](2, 1));
+    const double low = std::min(world_samples[2 * n].z(), world_samples[2 * n + 1].z()) - edge - r;
     sample.contact[n] = low <= options.contact_height_m ? 1 : 0;
     sample.normal_share[n] = total > 0.0 ? (normals[2 * n] + normals[2 * n + 1]) / total
                                          : weights[2 * n] + weights[2 * n + 1];

@@ -158,6 +158,82 @@ TEST_CASE("Linear progression moves the body forward along its length", "[locomo
   CHECK(std::abs(r.dy) < 0.3 * r.dx);
 }
 
+namespace {
+
+/// Deterministic uniform noise in [-amplitude, amplitude] (a linear congruential generator: the
+/// same sequence on every platform).
+class Noise {
+ public:
+  explicit Noise(double amplitude) : amplitude_(amplitude) {}
+  double next() {
+    state_ = state_ * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double unit = static_cast<double>(state_ >> 11) / static_cast<double>(1ULL << 53);
+    return amplitude_ * (2.0 * unit - 1.0);
+  }
+
+ private:
+  double amplitude_;
+  std::uint64_t state_ = 12345;
+};
+
+/// `gait`'s ideal angles, scaled by a ramp from 0 to 1 over `ramp_s` (0: none), plus `noise` on
+/// every joint at every step (a servo's tracking residual), fed to the model at 50 Hz for 10 s.
+Run run_noisy(const RobotModel& robot, const GaitSpec& gait, const LocomotionOptions& options,
+              double ramp_s, Noise noise) {
+  const GaitSampler sampler(robot);
+  GaitFrame frame(robot.module_count());
+  WavePhase phase;
+  phase.reset(gait, 0.0);
+  std::vector<double> angles(robot.module_count(), 0.0);
+  const auto fill = [&](double t) {
+    sampler.sample(gait, phase, Orientation::Upright, frame);
+    const double ramp = ramp_s > 0.0 ? std::min(1.0, t / ramp_s) : 1.0;
+    for (std::size_t n = 0; n < angles.size(); ++n)
+      angles[n] = ramp * frame.desired_deg[n] + noise.next();
+  };
+  fill(0.0);
+  LocomotionModel model(robot, options, angles);
+  const WorldSample start = model.sample();
+  Run run;
+  const double dt = 1.0 / 50.0;
+  for (int k = 1; k <= 500; ++k) {
+    phase.advance(gait, dt);
+    fill(k * dt);
+    model.step(angles, dt);
+    run.finite = run.finite && sample_finite(model.sample());
+  }
+  run.last = model.sample();
+  run.dx = run.last.x_m - start.x_m;
+  run.dy = run.last.y_m - start.y_m;
+  run.dheading_deg = run.last.heading_deg - start.heading_deg;
+  return run;
+}
+
+}  // namespace
+
+// Fed exact planar angles the vertical wave stands upright; a servo's tracking residual of
+// hundredths of a degree used to roll it onto its side within a second (point contacts on a line
+// of troughs: no width to stand on), after which it went nowhere.
+TEST_CASE("Linear progression with +-0.01 deg noise on every joint still moves forward",
+          "[locomotion][linear]") {
+  const RobotModel robot = snake16();
+  const GaitSpec gait = shipped_gait(robot, "linear_progression");
+  SECTION("from the gait's own start") {
+    const Run r = run_noisy(robot, gait, isotropic(robot), 0.0, Noise(0.01));
+    report("linear progression, noisy", r);
+    CHECK(r.finite);
+    CHECK(r.dx > 0.1);
+    CHECK(std::abs(r.dy) < 0.3 * r.dx);
+  }
+  SECTION("ramped in from straight") {
+    const Run r = run_noisy(robot, gait, isotropic(robot), 1.5, Noise(0.01));
+    report("linear progression, noisy ramp from straight", r);
+    CHECK(r.finite);
+    CHECK(r.dx > 0.1);
+    CHECK(std::abs(r.dy) < 0.3 * r.dx);
+  }
+}
+
 TEST_CASE("Sidewinding moves sideways, and the other way when delta changes sign", "[locomotion]") {
   const RobotModel robot = snake16();
   const GaitSpec gait = shipped_gait(robot, "sidewinding");
@@ -258,20 +334,28 @@ TEST_CASE("Every gait keeps the body on the ground, never below it", "[locomotio
     INFO(name);
     std::size_t min_contacts = robot.module_count();
     double share_error = 0.0;
-    const Run r = run_gait(robot, shipped_gait(robot, name), isotropic(robot), 10.0, 50.0,
-                           [&](const WorldSample& s) {
-                             std::size_t contacts = 0;
-                             double sum = 0.0;
-                             for (std::size_t n = 0; n < s.modules(); ++n) {
-                               contacts += s.contact[n];
-                               sum += s.normal_share[n];
-                             }
-                             min_contacts = std::min(min_contacts, contacts);
-                             share_error = std::max(share_error, std::abs(sum - 1.0));
-                           });
+    // Checked on round shells (the test's contact points are the centreline's, r below) and on
+    // the default flat bottoms, whose centreline stands up to half the footprint higher when a
+    // module lies rolled (resting on one edge of its bottom), never lower.
+    const bool round = GENERATE(true, false);
+    LocomotionOptions options = isotropic(robot);
+    if (round) options.footprint_width_m = 0.0;
+    const double slack = 0.5 * options.footprint_width_m;
+    INFO("footprint " << options.footprint_width_m << " m");
+    const Run r =
+        run_gait(robot, shipped_gait(robot, name), options, 10.0, 50.0, [&](const WorldSample& s) {
+          std::size_t contacts = 0;
+          double sum = 0.0;
+          for (std::size_t n = 0; n < s.modules(); ++n) {
+            contacts += s.contact[n];
+            sum += s.normal_share[n];
+          }
+          min_contacts = std::min(min_contacts, contacts);
+          share_error = std::max(share_error, std::abs(sum - 1.0));
+        });
     CHECK(r.finite);
     CHECK(r.deepest_contact_m >= -0.001);
-    CHECK(r.worst_lowest_m < 0.001);
+    CHECK(r.worst_lowest_m < 0.001 + slack);
     CHECK(min_contacts >= 1);
     CHECK(share_error < 1e-9);
   }
@@ -523,6 +607,27 @@ double com_height_tilted(const WorldSample& s, double axis_rad, double angle_rad
 
 }  // namespace
 
+namespace {
+
+/// The crooked start of the next two tests (joints within 5 deg of straight) ramped over 1 s
+/// into a flat curl with its head raised, then held for 0.2 s: where it ends.
+WorldSample crooked_curl(const RobotModel& robot, const LocomotionOptions& options) {
+  const std::vector<double> start{-3.7, -3.6, -0.5, -4.8, -1.5, 4.1,  -0.3, -4.3,
+                                  0.7,  1.4,  -4.1, 0.6,  2.9,  -2.8, -0.8, -2.5};
+  const std::vector<double> curl =
+      head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}});
+  LocomotionModel model(robot, options, start);
+  std::vector<double> angles(16, 0.0);
+  for (int k = 1; k <= 120; ++k) {
+    const double f = std::min(1.0, k / 100.0);
+    for (std::size_t n = 0; n < 16; ++n) angles[n] = start[n] + f * (curl[n] - start[n]);
+    model.step(angles, 0.01);
+  }
+  return model.sample();
+}
+
+}  // namespace
+
 TEST_CASE("A curl formed from a crooked pose may rest propped on its raised head",
           "[locomotion][support]") {
   // Not every start ends flat. A body lying a few degrees off straight rests on whichever face
@@ -532,18 +637,13 @@ TEST_CASE("A curl formed from a crooked pose may rest propped on its raised head
   // lying flat with the head up (32 mm against 10 mm) but a rest all the same: every small
   // roll or tip from there lifts the centre of mass, and getting flat would take rolling over.
   const RobotModel robot = snake16();
-  const std::vector<double> start{-3.7, -3.6, -0.5, -4.8, -1.5, 4.1,  -0.3, -4.3,
-                                  0.7,  1.4,  -4.1, 0.6,  2.9,  -2.8, -0.8, -2.5};
   const std::vector<double> curl =
       head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}});
-  LocomotionModel model(robot, isotropic(robot), start);
-  std::vector<double> angles(16, 0.0);
-  for (int k = 1; k <= 120; ++k) {
-    const double f = std::min(1.0, k / 100.0);
-    for (std::size_t n = 0; n < 16; ++n) angles[n] = start[n] + f * (curl[n] - start[n]);
-    model.step(angles, 0.01);
-  }
-  const WorldSample& end = model.sample();
+  // Round shells (point contacts): the modules' flat bottoms of the default options change the
+  // outcome (see the next test).
+  LocomotionOptions round = isotropic(robot);
+  round.footprint_width_m = 0.0;
+  const WorldSample end = crooked_curl(robot, round);
   const double height = com_height(end);
   INFO("contacts " << contact_string(end) << ", centre of mass " << height * 1e3 << " mm up");
   CHECK(end.contact[0] == 1);
@@ -556,6 +656,23 @@ TEST_CASE("A curl formed from a crooked pose may rest propped on its raised head
          << k * 45 << " deg: " << com_height_tilted(end, axis, 0.0873) * 1e3 << " mm");
     CHECK(com_height_tilted(end, axis, 0.0873) > height);
   }
+}
+
+// The same start on the modules' flat bottoms (the default footprint): rolling onto the side
+// where the head's bend points down would lift the body over its bottoms' edges, so it lies flat
+// on the curl with its head up.
+TEST_CASE("On flat-bottomed modules the curl from a crooked pose lies flat, head up",
+          "[locomotion][support]") {
+  const RobotModel robot = snake16();
+  const std::vector<double> curl =
+      head_raised_over({{3, 45.0}, {5, 45.0}, {7, 45.0}, {9, 45.0}, {11, 45.0}, {13, 45.0}});
+  const WorldSample end = crooked_curl(robot, isotropic(robot));
+  const double height = com_height(end);
+  INFO("contacts " << contact_string(end) << ", centre of mass " << height * 1e3 << " mm up");
+  CHECK(end.contact[0] == 0);
+  CHECK(end.contact[1] == 0);
+  CHECK(end.contact[15] == 1);
+  CHECK(height < com_height_lying_on(robot, curl, 3) + 0.002);
 }
 
 TEST_CASE("A straight body at rest stays where it is, on every module", "[locomotion]") {

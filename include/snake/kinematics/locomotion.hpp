@@ -19,6 +19,15 @@ struct LocomotionOptions {
   /// so a module that turns about its own axis rolls over the ground (rolling gait) instead of
   /// spinning in place.
   double module_radius_m = 0.025;
+  /// Width of a module's flat bottom (m): the shell is modelled as two round shells of
+  /// module_radius_m side by side, this far apart along the module's pitch axis (its y, fixed in
+  /// the module), a stadium in section rather than a circle. A body standing on a line of
+  /// contacts (linear progression's vertical wave on its troughs) then stands on a strip and has
+  /// to lift its centre of mass over the strip's edge to roll onto its side, as a real module's
+  /// boxy shell does; on round point contacts the slightest crookedness (a servo's 0.01 deg
+  /// residual) topples it (locomotion.md's MuJoCo note: single capsules topple, two side by side
+  /// stay upright). Finite and >= 0; 0 is the round shell of point contacts.
+  double footprint_width_m = 0.02;
   double gravity_m_s2 = 9.81;
   /// The soft-max width of the support (locomotion.md step 3): points within a few of these of
   /// the lowest share the weight, so contact changes smoothly. The widest: a body lower than 20
@@ -57,7 +66,8 @@ class LocomotionModel {
   /// Places the body at rest on the ground in the pose `angles_deg` (one per module, degrees;
   /// non-finite or missing angles count as 0), centre of mass at (0, 0), mean axis along +x.
   /// Throws std::invalid_argument for a robot without modules or options that are not finite
-  /// and positive (friction, radius, gravity, softness).
+  /// and positive (friction, radius, gravity, softness) or a footprint width that is negative or
+  /// not finite.
   LocomotionModel(const RobotModel& robot, const LocomotionOptions& options,
                   std::span<const double> angles_deg);
   ~LocomotionModel();
