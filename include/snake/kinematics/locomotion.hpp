@@ -26,7 +26,11 @@ struct LocomotionOptions {
   /// to lift its centre of mass over the strip's edge to roll onto its side, as a real module's
   /// boxy shell does; on round point contacts the slightest crookedness (a servo's 0.01 deg
   /// residual) topples it (locomotion.md's MuJoCo note: single capsules topple, two side by side
-  /// stay upright). Finite and >= 0; 0 is the round shell of point contacts.
+  /// stay upright). The soft-max support blurs the strip's edges: standing on it is stable only
+  /// while (w/2)^2 / support_softness_m exceeds the centre of mass's height above the contacts,
+  /// so w > 2 sqrt(softness x height), 11 mm for linear progression's 30 mm arch at 1 mm (10 mm
+  /// toppled in replays, 20 mm holds up to a 100 mm arch). Finite and >= 0; 0 is the round
+  /// shell of point contacts.
   double footprint_width_m = 0.02;
   double gravity_m_s2 = 9.81;
   /// The soft-max width of the support (locomotion.md step 3): points within a few of these of
