@@ -64,7 +64,8 @@ SimBusOptions straight_start() {
 TEST_CASE("The dry run has a body on the ground: world() is valid and level, at the start",
           "[sim]") {
   const RobotModel robot = snake16();
-  SimBus bus(robot);
+  // Straight from power on: holding straight changes no shape, so nothing may move.
+  SimBus bus(robot, straight_start());
   opened(bus);
   hold(bus, std::vector<double>(16, 0.0), 1.0);
   const WorldSample* world = bus.world();
@@ -74,7 +75,7 @@ TEST_CASE("The dry run has a body on the ground: world() is valid and level, at 
   REQUIRE(world->contact.size() == 16);
   // Straight and flat: every module rests, nothing moved.
   for (std::size_t n = 0; n < 16; ++n) CHECK(world->contact[n] == 1);
-  CHECK(std::hypot(world->x_m, world->y_m) < 0.01);
+  CHECK(std::hypot(world->x_m, world->y_m) < 1e-3);
 
   SimBusOptions off;
   off.locomotion = false;
