@@ -46,6 +46,9 @@ evaluate() {  # evaluate NAME GAIT ARGS...: the CSV of one gait in $work/NAME.cs
   "$bin" --evaluate "$@" --csv >"$work/$name.csv" 2>"$work/$name.err"
 }
 
+evaluate linear linear_progression
+check "--evaluate linear progression: forward" \
+  ratio "$work/linear.csv" "r['along_m'] > 0.1 and abs(r['across_m']) < 0.3 * r['along_m']"
 evaluate side sidewinding
 check "--evaluate sidewinding: sideways, |across| > 3 |along|" \
   ratio "$work/side.csv" "abs(r['across_m']) > 0.2 and abs(r['across_m']) > 3 * abs(r['along_m'])"
