@@ -164,6 +164,18 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
       robot.module_radius_m = *v / 1e3;
     }
   }
+  // The flat bottom a module rests on: no wider than the module itself (its diameter).
+  if (auto v = r.number("module_footprint_mm", false, 0.0, 1000.0)) {
+    const double diameter_mm = 2e3 * robot.module_radius_m;
+    if (*v > diameter_mm) {
+      r.error_at(*doc->get("module_footprint_mm"),
+                 "'module_footprint_mm' is " + config::format_number(*v) +
+                     " mm, wider than the module (" + config::format_number(diameter_mm) +
+                     " mm across, twice module_radius_mm)");
+    } else {
+      robot.module_footprint_m = *v / 1e3;
+    }
+  }
   if (auto v = r.number("module_mass_kg", true, 0.001, 10.0)) robot.module_mass_kg = *v;
   const auto joint_min = r.number("joint_min_deg", true, -180.0, 180.0);
   const auto joint_max = r.number("joint_max_deg", true, -180.0, 180.0);

@@ -77,6 +77,7 @@ LocomotionOptions locomotion_options(const RobotModel& robot) {
   o.friction_along = robot.friction_along;
   o.friction_across = robot.friction_across;
   o.module_radius_m = robot.module_radius_m;
+  o.footprint_width_m = robot.module_footprint_m;
   return o;
 }
 

@@ -264,6 +264,27 @@ TEST_CASE("A wrong type or unknown key in [ground] is located", "[config][ground
                "'ground'?)"});
 }
 
+TEST_CASE("module_footprint_mm is finite, >= 0 and no wider than the module", "[config][ground]") {
+  auto footprint = [](const std::string& value) {
+    return robot_errors(
+        edit(kRobot, "module_mass_kg", "module_footprint_mm = " + value + "\nmodule_mass_kg"));
+  };
+  CHECK(footprint("nan") == Errors{"r.toml:6:23: error: 'module_footprint_mm' in the top level is "
+                                   "nan, outside [0, 1000]"});
+  CHECK(footprint("-1.0") == Errors{"r.toml:6:23: error: 'module_footprint_mm' in the top level "
+                                    "is -1, outside [0, 1000]"});
+  // The default radius is 25 mm: 50 mm across.
+  CHECK(footprint("60.0") == Errors{"r.toml:6:23: error: 'module_footprint_mm' is 60 mm, wider "
+                                    "than the module (50 mm across, twice module_radius_mm)"});
+  const Loaded<RobotModel> given = load_robot_text(
+      edit(kRobot, "module_mass_kg", "module_footprint_mm = 0.0\nmodule_mass_kg"), "r.toml");
+  REQUIRE(given.ok());
+  CHECK(given.value->module_footprint_m == 0.0);  // a round shell on a point
+  const Loaded<RobotModel> plain = load_robot_text(kRobot, "r.toml");
+  REQUIRE(plain.ok());
+  CHECK(plain.value->module_footprint_m == 0.02);
+}
+
 TEST_CASE("module_radius_mm is finite, in [5, 500] and at most half the module length",
           "[config][ground]") {
   auto radius = [](const std::string& value) {

@@ -44,6 +44,9 @@ struct RobotModel {
   double module_mass_kg = 0.16;
   /// Radius of a module's round shell, metres: how far the ground is below the centreline.
   double module_radius_m = 0.025;
+  /// Width of the flat bottom a module rests on (its skin pressed flat, or two shells side by
+  /// side), metres; 0 is a round shell on a point (kinematics/locomotion.hpp).
+  double module_footprint_m = 0.02;
   /// Coulomb friction of the modules' skin on the reference floor, for slip along a module's
   /// axis and across it (the dry run's locomotion model; a terrain file overrides both).
   double friction_along = 0.5;
