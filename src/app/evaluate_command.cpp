@@ -43,9 +43,8 @@ GaitEvaluation evaluate_gait(const RobotModel& robot, const GaitSpec& gait,
     return result;
   }
   // Every gait starts from the straight pose, as an operator starts one after homing: the
-  // simulated servos power on a few degrees from straight, and a planar wave (linear progression)
-  // standing on two troughs of a crooked body tips onto its side (the model and the statics
-  // agree), which would make the table say more about the power-on pose than about the gait.
+  // simulated servos power on a few degrees from straight (seeded), and the table should say what
+  // the gait does, not what that pose adds to it (a crooked start can even tip a planar wave).
   loop.set_script({{0.0, simple_command(ActionId::GaitSelect, gait.name)},
                    {0.0, simple_command(ActionId::MotionArm)},
                    {0.0, simple_command(ActionId::MotionHome)}});

@@ -85,7 +85,14 @@ sim::ChainConfig SimBus::chain_config(const RobotModel& robot, const SimBusOptio
     servo.return_delay_2us = options.return_delay_2us;
     servo.ambient_c = options.ambient_c;
     servo.heat_scale = options.heat_scale;
-    const double joint = spread(rng);
+    // With a body on the ground, the vertical modules power on straight: a limp snake lies flat
+    // on the floor (gravity settles its vertical joints), only its lateral joints lie anywhere.
+    // Held bent, a rigid crooked body would rest on a few points and its joints carry bridging
+    // loads of more than an ampere that a real body, settled, never carries.
+    const double drawn = spread(rng);
+    const bool flat =
+        options.locomotion && robot.axis_of(n, Orientation::Upright) == Axis::Vertical;
+    const double joint = flat ? 0.0 : drawn;
     servo.initial_position_ticks =
         static_cast<std::int32_t>(xunits::goal_ticks(robot.joint_to_servo_deg(n, joint)));
     config.servos.push_back(servo);

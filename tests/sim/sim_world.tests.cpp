@@ -138,3 +138,32 @@ TEST_CASE("The ambient temperature is where the servos start and what they cool 
   bad.heat_scale = std::nan("");
   CHECK_THROWS_AS(SimBus(robot, bad), std::invalid_argument);
 }
+
+TEST_CASE("Arming holds the power-on pose without bridging loads: the body lies flat",
+          "[sim]") {
+  // Before, every joint powered on up to 5 deg off straight: the rigid, crooked body rested on a
+  // few points and holding it took up to 1.35 A (a current warning and derating at every start).
+  const RobotModel robot = snake16();
+  SimBus bus(robot);
+  REQUIRE_FALSE(bus.open().blocks_arming());
+  REQUIRE(bus.configure().ok());
+  std::vector<double> pose(16, 0.0);
+  double t = 0.0;
+  bus.read_feedback(t += 0.01);
+  for (std::size_t n = 0; n < 16; ++n) pose[n] = bus.feedback()[n].position_deg;
+  double lateral_spread = 0.0;
+  for (std::size_t n = 0; n < 16; ++n) {
+    if (robot.axis_of(n, Orientation::Upright) == Axis::Vertical) {
+      CHECK(std::abs(pose[n]) < 0.1);  // one tick
+    } else {
+      lateral_spread = std::max(lateral_spread, std::abs(pose[n]));
+    }
+  }
+  CHECK(lateral_spread > 1.0);  // still visibly not the zero pose
+  REQUIRE(bus.set_torque(true).ok());
+  hold(bus, pose, 1.0, t);
+  for (std::size_t n = 0; n < 16; ++n) {
+    INFO("module " << n);
+    CHECK(std::abs(bus.feedback()[n].current_ma) < 50.0);
+  }
+}

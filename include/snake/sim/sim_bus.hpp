@@ -18,7 +18,8 @@ namespace snake {
 struct SimBusOptions {
   std::uint64_t seed = 1;
   /// Servos power on within this many degrees of straight (seeded), so that arming visibly
-  /// holds a pose that is not the zero pose.
+  /// holds a pose that is not the zero pose. With `locomotion`, only the lateral modules: the
+  /// vertical ones power on straight, as a limp body lying on the floor has them.
   double initial_spread_deg = 5.0;
   /// Return Delay Time the simulated servos start with (2 us units): 0, as a tuned robot has.
   std::uint8_t return_delay_2us = 0;
