@@ -139,8 +139,7 @@ TEST_CASE("The ambient temperature is where the servos start and what they cool 
   CHECK_THROWS_AS(SimBus(robot, bad), std::invalid_argument);
 }
 
-TEST_CASE("Arming holds the power-on pose without bridging loads: the body lies flat",
-          "[sim]") {
+TEST_CASE("Arming holds the power-on pose without bridging loads: the body lies flat", "[sim]") {
   // Before, every joint powered on up to 5 deg off straight: the rigid, crooked body rested on a
   // few points and holding it took up to 1.35 A (a current warning and derating at every start).
   const RobotModel robot = snake16();
