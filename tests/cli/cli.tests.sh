@@ -2,6 +2,7 @@
 # The command line is a contract: names, exit statuses, usage messages, and the recording format.
 # Usage: cli.tests.sh BINARY SOURCE_DIR
 set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"  # before any cd: check_lib.sh is beside
 bin="$1"
 src="$2"
 work="$(mktemp -d)"
@@ -11,19 +12,7 @@ export XDG_STATE_HOME="$work/state"
 # Run from an unrelated folder: shipped files must be found through the source tree.
 cd "$work"
 
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
-run() {  # run ARGS...: sets status, out, err
-  "$bin" "$@" >"$work/out" 2>"$work/err"
-  status=$?
-  out="$(cat "$work/out")"
-  err="$(cat "$work/err")"
-}
-contains() { [[ "$1" == *"$2"* ]]; }
+source "$here/check_lib.sh"
 # run_on_emulator ARGS...: run, once more if the start-up scan missed servos. The emulator answers
 # in real time: on a loaded machine a reply can come after the scan gave up, and the console then
 # (rightly) refuses to move; that says nothing about what these runs check.

@@ -4,6 +4,7 @@
 # same goal angles, tick by tick.
 # Usage: gait_save.tests.sh BINARY SAVE_DRIVER SOURCE_DIR
 set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"  # before any cd: check_lib.sh is beside
 bin="$1"
 driver="$2"
 src="$3"
@@ -12,13 +13,7 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 cp -r "$src/gaits" gaits
 
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
-contains() { [[ "$1" == *"$2"* ]]; }
+source "$here/check_lib.sh"
 
 # same_goals A.csv B.csv: both have rows, as many, and every goal_deg_N equal to 4 decimals.
 same_goals() {

@@ -4,6 +4,7 @@
 # --sim-* heat knobs at the edge, and the recording's x_m, y_m, heading_deg and contact_N.
 # Usage: locomotion.tests.sh BINARY SOURCE_DIR
 set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"  # before any cd: check_lib.sh is beside
 bin="$1"
 src="$2"
 work="$(mktemp -d)"
@@ -13,19 +14,7 @@ export XDG_STATE_HOME="$work/state"
 cp -r "$src/gaits" gaits
 cp -r "$src/robots" robots
 
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
-contains() { [[ "$1" == *"$2"* ]]; }
-run() {  # run ARGS...: status, out, err
-  "$bin" "$@" >"$work/out" 2>"$work/err"
-  status=$?
-  out="$(cat "$work/out")"
-  err="$(cat "$work/err")"
-}
+source "$here/check_lib.sh"
 # py EXPRESSION-FILE CSV: true when the python check over the CSV's rows (a dict per gait, floats
 # where they parse) holds; prints the rows when it does not.
 ratio() {  # ratio CSV PYTHON-CONDITION (r = the row of the one gait, as floats)
@@ -161,5 +150,4 @@ check "nothing was written into the folder the runs started from but what was as
   test -z "$(ls -A "$work" | grep -v -e '^gaits$' -e '^robots$' -e '^out$' -e '^err$' -e '^state$' \
     -e '\.csv$' -e '\.err$' -e '\.json$' -e 'scales.toml' -e 'typo.toml')"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -4,6 +4,7 @@
 # every CSV (python's csv.DictReader, pandas' defaults); a sidecar JSON beside every recording.
 # Usage: recording.tests.sh BINARY
 set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"  # before any cd: check_lib.sh is beside
 bin="$1"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -14,18 +15,7 @@ export HOME="$work/home"
 export XDG_STATE_HOME="$work/state"
 state="$XDG_STATE_HOME/snake-console"
 
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
-run() {  # run ARGS...: sets status and err
-  "$bin" "$@" >"$work/out" 2>"$work/err"
-  status=$?
-  err="$(cat "$work/err")"
-}
-contains() { [[ "$1" == *"$2"* ]]; }
+source "$here/check_lib.sh"
 cwd_empty() { [ -z "$(ls -A "$work/cwd")" ]; }
 flights_in() { find "$1" -maxdepth 1 -name 'flight-*.csv' 2>/dev/null | wc -l; }
 py() { python3 -c "$@"; }

@@ -4,6 +4,7 @@
 # headless through every gate of the stair climb by a script, and fitted with --fit.
 # Usage: sequence.tests.sh BINARY SOURCE_DIR
 set -u
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"  # before any cd: check_lib.sh is beside
 bin="$1"
 src="$2"
 work="$(mktemp -d)"
@@ -13,20 +14,7 @@ export XDG_STATE_HOME="$work/state"
 cp -r "$src/gaits" gaits
 cp -r "$src/robots" robots
 
-passed=0
-failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
-contains() { [[ "$1" == *"$2"* ]]; }
-not_contains() { [[ "$1" != *"$2"* ]]; }
-run() {  # run ARGS...: status, out, err
-  "$bin" "$@" >"$work/out" 2>"$work/err"
-  status=$?
-  out="$(cat "$work/out")"
-  err="$(cat "$work/err")"
-}
+source "$here/check_lib.sh"
 
 run --list-gaits
 check "--list-gaits lists the shipped sequences" \
@@ -136,5 +124,4 @@ check "nothing was written into the folder the runs started from but what was as
   test -z "$(ls -A "$work" | grep -v -e '^gaits$' -e '^robots$' -e '^out$' -e '^err$' \
     -e 'typo.toml' -e 'tips.toml' -e 'bad_script.toml' -e 'scan_fit.toml' -e 'k2.toml')"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
