@@ -22,6 +22,30 @@ Axis RobotModel::axis_of(std::size_t index, Orientation orientation) const {
   return upright == Axis::Vertical ? Axis::Lateral : Axis::Vertical;
 }
 
+std::vector<BusSpec> RobotModel::bus_layout() const {
+  if (!buses.empty()) return buses;
+  BusSpec only;
+  only.baud = baud;
+  only.protocol_version = protocol_version;
+  for (std::size_t m = 0; m < modules.size(); ++m) only.modules.push_back(m);
+  return {only};
+}
+
+RobotModel RobotModel::part_for_bus(const BusSpec& bus) const {
+  RobotModel part = *this;
+  part.modules.clear();
+  for (std::size_t m : bus.modules) {
+    if (m < modules.size()) part.modules.push_back(modules[m]);
+  }
+  part.baud = bus.baud;
+  part.protocol_version = bus.protocol_version;
+  BusSpec own = bus;
+  own.modules.clear();
+  for (std::size_t m = 0; m < part.modules.size(); ++m) own.modules.push_back(m);
+  part.buses = {own};
+  return part;
+}
+
 double RobotModel::joint_to_servo_deg(std::size_t index, double joint_deg) const {
   const ModuleSpec& m = modules[index];
   return m.zero_offset_deg + m.direction * joint_deg;

@@ -91,6 +91,13 @@ struct BusResult {
   static BusResult success() { return {}; }
 };
 
+/// What one bus cycle did (ServoBus::cycle).
+struct CycleResult {
+  /// The goals' write; nothing when no goals were given (torque off, observing).
+  std::optional<BusResult> write;
+  BusResult read;  ///< the feedback read that followed, as read_feedback() reports it
+};
+
 /// What the start-up scan found, one line per finding, for the operator.
 struct ScanReport {
   struct Finding {
@@ -170,6 +177,23 @@ class ServoBus {
   /// its old values, marked stale; the result is then Partial, without a message (the feedback
   /// says which): this runs every control tick and must not allocate.
   virtual BusResult read_feedback(double now_s) = 0;
+
+  /// One control cycle: the goals (an empty span: none, e.g. torque off), then a read of every
+  /// servo's feedback stamped `now_s`. A bus that can sends both in one write to the port (one
+  /// USB transfer) and waits once; this default calls write_goals() then read_feedback(), and
+  /// skips the read after a write that faulted. Must not allocate, as read_feedback().
+  virtual CycleResult cycle(std::span<const double> goal_deg, double now_s) {
+    CycleResult r;
+    if (!goal_deg.empty()) {
+      r.write = write_goals(goal_deg);
+      if (r.write->status == BusStatus::Fault) {
+        r.read = {BusStatus::Fault, {}};
+        return r;
+      }
+    }
+    r.read = read_feedback(now_s);
+    return r;
+  }
 
   /// The state of every module after the last read_feedback().
   virtual std::span<const ServoFeedback> feedback() const = 0;

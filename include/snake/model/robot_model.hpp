@@ -32,6 +32,18 @@ struct ModuleSpec {
   double max_deg = 90.0;
 };
 
+/// One serial bus of the robot and the modules it carries (a profile's `[[bus]]` table). Long
+/// snakes, or high rates, split their modules over several ports; each runs its cycle at once.
+struct BusSpec {
+  /// The serial port; empty: the one given on the command line (`--port`).
+  std::string port;
+  int baud = 1000000;
+  double protocol_version = 2.0;  ///< 2.0 (X-series) or 1.0 (AX, MX in 1.0)
+  /// Indices into RobotModel::modules (0 = head), in the order the bus addresses them. Servo ids
+  /// are unique within a bus; two buses may use the same ids.
+  std::vector<std::size_t> modules;
+};
+
 /// A robot profile: everything about the hardware, loaded once from robots/*.toml and immutable.
 /// Internal units are SI except angles, which stay in degrees (the unit operators tune in).
 struct RobotModel {
@@ -59,13 +71,24 @@ struct RobotModel {
   double temperature_limit_c = 70.0;  ///< console's own limit, below the firmware's
   double current_limit_ma = 1500.0;
 
+  /// The first (or only) bus's protocol and baud rate, kept in step with buses[0].
   double protocol_version = 2.0;
   int baud = 1000000;
+  /// The buses and the modules each carries. Empty (profiles built in code, a profile with one
+  /// `[bus]` table): one bus of every module at `baud` and `protocol_version` (bus_layout()).
+  std::vector<BusSpec> buses;
 
   std::size_t module_count() const { return modules.size(); }
 
   /// The role of module `index` in the given orientation.
   Axis axis_of(std::size_t index, Orientation orientation) const;
+
+  /// `buses`, or the single bus every module is on when it is empty. Never empty for a robot
+  /// with modules.
+  std::vector<BusSpec> bus_layout() const;
+  /// The same robot seen from one of its buses: only that bus's modules, in its order, and its
+  /// baud rate, protocol and port (one bus). What each bus's own driver is built on.
+  RobotModel part_for_bus(const BusSpec& bus) const;
 
   /// Servo angle (degrees) that realises joint angle `joint_deg` on module `index`.
   double joint_to_servo_deg(std::size_t index, double joint_deg) const;
