@@ -196,6 +196,9 @@ struct ServoModelInfo {
   ServoFactory factory;
   ServoFeatures features;
   ServoMotor motor;
+  /// The Dynamixel protocol the model speaks on the console's bus: 2.0 (X-series) or 1.0 (AX,
+  /// MX in 1.0). A robot profile's `[bus] protocol` must match its servo model's.
+  double protocol_version = 2.0;
 
   // ---- Derived facts (the profile loader's view) ---------------------------------------------
 
