@@ -1,6 +1,6 @@
-// The Dynamixel bus's per-tick cycles and whole-bus writes (torque, goals, Bus Watchdog); the scan
-// is in dynamixel_scan.cpp, reboot and reconnect steps in dynamixel_recovery.cpp. (Slightly over
-// 500 lines: the FAST and SYNC_READ cycles and their fallback are one mechanism.)
+// The Dynamixel bus's transactions and whole-bus writes (torque, goals, Bus Watchdog); the
+// per-cycle feedback read is in dynamixel_feedback.cpp, the scan in dynamixel_scan.cpp, reboot
+// and reconnect steps in dynamixel_recovery.cpp.
 #include "snake/bus/dynamixel_bus.hpp"
 
 #include <algorithm>
@@ -17,10 +17,6 @@ namespace {
 namespace xs = dxl2::xseries;
 using namespace dynamixel_detail;
 
-/// After a FAST reply goes missing, SYNC_READ for this many cycles before trying FAST again, so a
-/// bus with a silent servo does not pay for a failed FAST read every cycle.
-constexpr int kFastBackoffCycles = 100;
-constexpr double kMovingDegS = 1.5;
 constexpr double kWatchdogUnitS = 0.02;
 constexpr int kMaxWatchdogUnits = 127;
 
@@ -65,9 +61,10 @@ double DynamixelBus::reply_timeout_s(std::size_t reply_bytes, std::size_t replie
 
 double DynamixelBus::wire_time_per_cycle_s() const {
   const std::size_t n = ids_.size();
+  const std::size_t length = compact_ ? kCompactFastLength : kBlockLength;
   const std::size_t write = 14 + 5 * n;  // SYNC_WRITE of 4-byte goals
   const std::size_t request = 14 + n;    // FAST_SYNC_READ instruction
-  const std::size_t reply = 8 + n * (kBlockLength + 4);
+  const std::size_t reply = 8 + n * (length + 4);
   return wire_s(write + request + reply);
 }
 
@@ -82,6 +79,7 @@ BusResult DynamixelBus::fault(std::string message) {
 bool DynamixelBus::send() {
   if (!usable()) return false;
   const TransportStatus status = transport_->write(tx_);
+  if (status == TransportStatus::Ok) health_.bytes_sent += tx_.size();
   return status == TransportStatus::Ok;
 }
 
@@ -97,6 +95,7 @@ bool DynamixelBus::drain(double quiet_s, double max_s) {
       return false;
     }
     if (n == 0) break;
+    health_.bytes_received += n;
     parser_.feed(std::span<const std::uint8_t>(rx_.data(), n),
                  [&](const dxl2::PacketView&) { ++health_.stray_replies; });
   }
@@ -151,9 +150,15 @@ BusResult DynamixelBus::write_one_once(std::size_t module, dxl2::ControlItem ite
   for (std::size_t i = 0; i < item.size && i < 4; ++i) {
     bytes[i] = static_cast<std::uint8_t>(value >> (8 * i));
   }
+  return write_bytes_once(
+      module, item.address,
+      std::span<const std::uint8_t>(bytes.data(), std::min<std::size_t>(item.size, 4)));
+}
+
+BusResult DynamixelBus::write_bytes_once(std::size_t module, std::uint16_t address,
+                                         std::span<const std::uint8_t> bytes) {
   tx_.clear();
-  if (!dxl2::encode_write(ids_[module], item.address,
-                          std::span<const std::uint8_t>(bytes.data(), item.size), tx_)) {
+  if (!dxl2::encode_write(ids_[module], address, bytes, tx_)) {
     return {BusStatus::Fault, "cannot encode a write"};
   }
   std::uint8_t error = 0;
@@ -169,10 +174,16 @@ BusResult DynamixelBus::write_one_once(std::size_t module, dxl2::ControlItem ite
   if (!answered) return {BusStatus::Partial, "no reply from id " + std::to_string(ids_[module])};
   if (dxl2::status_error(error) != dxl2::StatusError::None) {
     return {BusStatus::Partial, "id " + std::to_string(ids_[module]) + " refused a write to " +
-                                    std::to_string(item.address) + ": " +
+                                    std::to_string(address) + ": " +
                                     dxl2::describe_status_error(error)};
   }
   return BusResult::success();
+}
+
+bool DynamixelBus::indirect_able(std::size_t module) const {
+  if (!options_.compact_feedback) return false;
+  const ServoModelInfo* model = servo_model_numbered(info_[module].model_number);
+  return model != nullptr && model->features.indirect_addressing;
 }
 
 BusResult DynamixelBus::sync_write(dxl2::ControlItem item,
@@ -314,191 +325,11 @@ BusResult DynamixelBus::set_bus_watchdog(double timeout_s) {
 
 BusResult DynamixelBus::write_goals(std::span<const double> goal_deg) {
   if (!health_.connected) return {BusStatus::Fault, "the bus is not open"};
-  const std::size_t n = std::min(goal_deg.size(), ids_.size());
-  // Defence in depth: the loop never produces one, but a non-finite goal must never become a
-  // tick value (the conversion would be undefined).
-  for (std::size_t m = 0; m < n; ++m) {
-    if (!std::isfinite(goal_deg[m])) {
-      return {BusStatus::Fault,
-              "goal of module " + std::to_string(m) + " is not a finite number: no goals sent"};
-    }
-  }
-  data_.clear();
-  for (std::size_t m = 0; m < n; ++m) {
-    const std::uint32_t ticks = xunits::goal_ticks(robot_.joint_to_servo_deg(m, goal_deg[m]));
-    for (int i = 0; i < 4; ++i) data_.push_back(static_cast<std::uint8_t>(ticks >> (8 * i)));
-  }
-  tx_.clear();
-  if (!dxl2::encode_sync_write(xs::kGoalPosition.address, 4,
-                               std::span<const std::uint8_t>(ids_.data(), n), data_, tx_)) {
-    return {BusStatus::Fault, "cannot encode the goals"};
-  }
+  const BusResult encoded = encode_goals(goal_deg);
+  if (!encoded.ok()) return encoded;
   if (!transact(0, 0.0, [](const dxl2::PacketView&) { return false; })) {
     return fault("writing goals failed: " + transport_name_);
   }
-  return BusResult::success();
-}
-
-void DynamixelBus::apply_block(std::size_t module, std::uint8_t error,
-                               std::span<const std::uint8_t> data, double now_s) {
-  ServoFeedback& f = feedback_[module];
-  const ModuleSpec& spec = robot_.modules[module];
-  answered_[module] = 1;
-  const std::int32_t ticks = dxl2::decode_i32(data, kPositionOffset);
-  raw_ticks_[module] = ticks;
-  if (!plausible_ticks(ticks)) {
-    // Not a reading: nothing of it is kept, and the last good values stay marked stale.
-    f.implausible = true;
-    f.stale = true;
-    return;
-  }
-  f.implausible = false;
-  // The same address is a current on most models and a load on others: the table says which.
-  const std::int16_t load_or_current = dxl2::decode_i16(data, kCurrentOffset);
-  const ServoModelInfo* model = servo_model_numbered(info_[module].model_number);
-  if (model != nullptr && !model->has_current_sensor) {
-    f.current_sensed = false;
-    f.current_ma = 0.0;
-    f.load_percent = model->load_percent(load_or_current).value_or(0.0);
-  } else {
-    f.current_sensed = true;
-    f.current_ma = xunits::current_ma(load_or_current);
-  }
-  f.velocity_deg_s = xunits::velocity_deg_s(dxl2::decode_i32(data, kVelocityOffset)) *
-                     static_cast<double>(spec.direction);
-  f.position_deg = robot_.servo_to_joint_deg(module, xunits::ticks_to_deg(ticks));
-  f.voltage_v = xunits::voltage_v(dxl2::decode_u16(data, kVoltageOffset));
-  f.temperature_c = data[kTemperatureOffset];
-  f.moving = std::abs(f.velocity_deg_s) > kMovingDegS;
-  f.alert = dxl2::has_alert(error);
-  if (f.alert) {
-    ++f.alerts;
-  } else {
-    f.hardware_error = 0;  // cleared by a reboot
-  }
-  f.stale = false;
-  f.ever_read = true;
-  f.last_ok_s = now_s;
-}
-
-void DynamixelBus::mark_missing(std::size_t module) {
-  feedback_[module].stale = true;
-  ++feedback_[module].timeouts;
-}
-
-BusResult DynamixelBus::read_block_fast(double now_s) {
-  tx_.clear();
-  if (!dxl2::encode_fast_sync_read(kBlockAddress, kBlockLength, ids_, tx_)) {
-    return {BusStatus::Fault, "cannot encode FAST_SYNC_READ"};
-  }
-  bool got_packet = false;
-  const std::size_t reply_bytes = 8 + ids_.size() * (kBlockLength + 4);
-  if (!transact(1, reply_timeout_s(reply_bytes, 1), [&](const dxl2::PacketView& p) {
-        if (!p.is_fast_status() || !dxl2::split_fast_status(p, kBlockLength, blocks_)) {
-          return false;
-        }
-        got_packet = true;
-        for (std::size_t b = 0; b < blocks_.size(); ++b) {
-          const dxl2::FastStatusBlock& block = blocks_[b];
-          if (!block.crc_ok) {
-            // Its id is untrusted: blame the servo in that place of the request, if they line up.
-            if (blocks_.size() == ids_.size()) ++feedback_[b].crc_errors;
-            continue;
-          }
-          const std::size_t m = module_of(block.id);
-          if (m < ids_.size() && block.data.size() == kBlockLength && !answered_[m]) {
-            apply_block(m, block.error, block.data, now_s);
-          }
-        }
-        return true;
-      })) {
-    return fault("the bus failed: " + transport_name_);
-  }
-  // No message: this runs every tick, and a message longer than the string's small buffer would
-  // allocate.
-  if (!got_packet) return {BusStatus::Partial, {}};
-  return BusResult::success();
-}
-
-BusResult DynamixelBus::read_block_sync(double now_s) {
-  tx_.clear();
-  if (!dxl2::encode_sync_read(kBlockAddress, kBlockLength, ids_, tx_)) {
-    return {BusStatus::Fault, "cannot encode SYNC_READ"};
-  }
-  const std::size_t reply_bytes = ids_.size() * (kStatusOverhead + kBlockLength);
-  if (!transact(ids_.size(), reply_timeout_s(reply_bytes, ids_.size()),
-                [&](const dxl2::PacketView& p) {
-                  if (p.is_fast_status() || p.params().size() != kBlockLength) return false;
-                  const std::size_t m = module_of(p.id);
-                  // A second reply from one id is not a reading of another servo.
-                  if (m >= ids_.size() || answered_[m]) return false;
-                  apply_block(m, p.error(), p.params(), now_s);
-                  return true;
-                })) {
-    return fault("the bus failed: " + transport_name_);
-  }
-  return BusResult::success();
-}
-
-BusResult DynamixelBus::read_block_once(double now_s) {
-  std::fill(answered_.begin(), answered_.end(), 0);
-  const BusResult r = using_fast_sync_read() ? read_block_fast(now_s) : read_block_sync(now_s);
-  if (r.status == BusStatus::Fault) return r;
-  for (std::size_t n = 0; n < ids_.size(); ++n) {
-    if (!answered_[n]) mark_missing(n);
-  }
-  return r;
-}
-
-void DynamixelBus::read_hardware_errors() {
-  for (std::size_t n = 0; n < ids_.size(); ++n) {
-    if (!answered_[n] || !feedback_[n].alert) continue;
-    if (read_one(n, xs::kHardwareErrorStatus, data_).ok() && !data_.empty()) {
-      feedback_[n].hardware_error = data_[0];
-      // An error listed in Shutdown has made the firmware clear Torque Enable: the flag says
-      // so (the console never changes Shutdown from the model's factory value).
-      const ServoModelInfo* model = servo_model_numbered(info_[n].model_number);
-      const std::uint8_t shutdown = model != nullptr ? model->factory.shutdown : 0x34;
-      if ((data_[0] & shutdown) != 0) feedback_[n].torque_enabled = false;
-    }
-  }
-}
-
-BusResult DynamixelBus::read_feedback(double now_s) {
-  last_now_s_ = now_s;
-  if (!health_.connected) return {BusStatus::Fault, "the bus is not connected"};
-  std::fill(answered_.begin(), answered_.end(), 0);
-  BusResult r;
-  bool done = false;
-  bool fast_lost = false;
-  if (using_fast_sync_read()) {
-    r = read_block_fast(now_s);
-    if (r.status == BusStatus::Fault) return r;
-    done = r.ok();
-    fast_lost = !done;
-    if (fast_lost) fast_backoff_ = kFastBackoffCycles;
-  }
-  if (!done) {
-    if (fast_backoff_ > 0) --fast_backoff_;
-    std::fill(answered_.begin(), answered_.end(), 0);
-    r = read_block_sync(now_s);
-    if (r.status == BusStatus::Fault) return r;
-    // Every servo answered the SYNC_READ: the FAST reply was lost to noise or a late reply, not
-    // to a silent servo, so FAST is tried again next cycle instead of 100 slower cycles.
-    const bool everyone = std::find(answered_.begin(), answered_.end(), 0) == answered_.end();
-    if (fast_lost && everyone) fast_backoff_ = 0;
-  }
-  std::vector<std::uint8_t>& missing = missing_;
-  missing.clear();
-  for (std::size_t n = 0; n < ids_.size(); ++n) {
-    if (!answered_[n]) {
-      mark_missing(n);
-      missing.push_back(ids_[n]);
-    }
-  }
-  read_hardware_errors();
-  // Which servos are missing is in their feedback (stale); a message would allocate every tick.
-  if (!missing.empty()) return {BusStatus::Partial, {}};
   return BusResult::success();
 }
 

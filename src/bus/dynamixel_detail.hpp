@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -28,6 +29,48 @@ inline constexpr std::size_t kVoltageOffset = kTable.present_input_voltage.addre
 inline constexpr std::size_t kTemperatureOffset =
     kTable.present_temperature.address - kBlockAddress;
 static_assert(kBlockAddress == 126 && kBlockLength == 21, "the X-series feedback block");
+
+/// Compact feedback: the items the loop needs mapped into Indirect Data 1.., so one read returns
+/// only them. The fast part is read every cycle: Present Position, Present Current and Present
+/// Input Voltage (a servo that answers is powered, so a voltage of 0 says its mapping is gone:
+/// after a brown-out reboot Indirect Data is plain storage again, and its zeros would pass for
+/// a position). The slow part follows it and is read with it every slow_feedback_period_s and
+/// after an Alert: Present Temperature, Hardware Error Status, Present Velocity.
+struct IndirectSlot {
+  ControlItem item;
+  std::size_t offset;  ///< where the item's bytes start in Indirect Data
+};
+inline constexpr IndirectSlot kCompactPosition{kTable.present_position, 0};
+inline constexpr IndirectSlot kCompactCurrent{kTable.present_current, 4};
+inline constexpr IndirectSlot kCompactVoltage{kTable.present_input_voltage, 6};
+inline constexpr IndirectSlot kCompactTemperature{kTable.present_temperature, 8};
+inline constexpr IndirectSlot kCompactHardwareError{kTable.hardware_error_status, 9};
+inline constexpr IndirectSlot kCompactVelocity{kTable.present_velocity, 10};
+inline constexpr std::array<IndirectSlot, 6> kCompactSlots{
+    kCompactPosition,    kCompactCurrent,       kCompactVoltage,
+    kCompactTemperature, kCompactHardwareError, kCompactVelocity};
+inline constexpr std::uint16_t kCompactFastLength = 8;
+inline constexpr std::uint16_t kCompactFullLength = 14;
+inline constexpr std::uint16_t kCompactAddress = kTable.indirect_data_1.address;
+static_assert(kCompactFullLength <= kTable.indirect_count, "the layout fits Indirect Data 1..28");
+
+/// The Indirect Address values the compact layout needs, Indirect Address 1 first: each slot's
+/// item bytes in order, little-endian pairs, as written to address 168 in one WRITE.
+inline std::array<std::uint8_t, 2 * kCompactFullLength> compact_indirect_addresses() {
+  std::array<std::uint8_t, 2 * kCompactFullLength> out{};
+  for (const IndirectSlot& slot : kCompactSlots) {
+    for (std::size_t b = 0; b < slot.item.size; ++b) {
+      const auto address = static_cast<std::uint16_t>(slot.item.address + b);
+      out[2 * (slot.offset + b)] = static_cast<std::uint8_t>(address & 0xFF);
+      out[2 * (slot.offset + b) + 1] = static_cast<std::uint8_t>(address >> 8);
+    }
+  }
+  return out;
+}
+
+/// Indirect Address 1..14 as one span of the table (read and written whole).
+inline constexpr ControlItem kIndirectMap{kTable.indirect_address_1.address,
+                                          2 * kCompactFullLength};
 
 inline constexpr std::size_t kStatusOverhead = 11;  ///< header, id, LEN, 0x55, ERR, CRC
 inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
@@ -103,6 +146,7 @@ bool DynamixelBus::transact(std::size_t expected, double timeout_s, OnStatus&& o
     std::size_t n = 0;
     const TransportStatus status = transport_->read(rx_, dynamixel_detail::micros(remaining), n);
     if (status == TransportStatus::Disconnected || status == TransportStatus::Error) return false;
+    health_.bytes_received += n;
     parser_.feed(std::span<const std::uint8_t>(rx_.data(), n), [&](const dxl2::PacketView& p) {
       if (accepted < expected && on_status(p)) {
         ++accepted;

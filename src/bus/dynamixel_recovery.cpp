@@ -87,6 +87,7 @@ std::optional<BusResult> DynamixelBus::step_reboot(double now_s) {
       return std::nullopt;
     case Advance::Done:
       feedback_[m].torque_enabled = false;
+      update_layout();  // its Indirect Address were set up again with the rest
       return finish(BusResult::success());
     case Advance::Failed:
     case Advance::Fault:
@@ -169,6 +170,7 @@ bool DynamixelBus::try_reconnect(double now_s) {
         reconnect_job_ = make_job(next, true, true, false);
       } else {
         finish_scan(reconnect_report_);
+        update_layout();
         reconnect_phase_ = ReconnectPhase::FirstRead;
       }
       break;

@@ -244,6 +244,7 @@ BusResult DynamixelBus::configure() {
     if (r.status == BusStatus::Fault) return r;
     if (!r.ok() && result.ok()) result = r;
   }
+  update_layout();
   return result;
 }
 
@@ -285,6 +286,11 @@ bool DynamixelBus::applies(const ServoJob& job, Step step) const {
     case Step::WriteProfileVelocity:
     case Step::WriteProfileAcceleration:
       return job.configure;
+    case Step::ReadIndirect:
+      return job.configure && indirect_able(job.module);
+    case Step::WriteIndirect:
+    case Step::VerifyIndirect:
+      return job.configure && indirect_able(job.module) && !info.mapped;
     case Step::ReadPosition:
     case Step::WriteGoal:
       return job.hold;
@@ -370,6 +376,29 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
       r = write_one_once(m, xs::kProfileAcceleration,
                          xunits::profile_acceleration_units(robot_.max_joint_accel_deg_s2));
       break;
+    // Compact feedback: Indirect Address 1..14 read first (a previous run may have left them
+    // right: nothing written), else written in one WRITE and read back.
+    case Step::ReadIndirect:
+    case Step::VerifyIndirect: {
+      if (job.step == Step::ReadIndirect) info.unmapped_why.clear();
+      r = read_one_once(m, kIndirectMap, data_);
+      const auto want = compact_indirect_addresses();
+      if (r.ok()) {
+        info.mapped = std::equal(want.begin(), want.end(), data_.begin(), data_.end());
+        if (!info.mapped && job.step == Step::VerifyIndirect && info.unmapped_why.empty()) {
+          info.unmapped_why = "its Indirect Address 1..14 read back otherwise than written";
+        }
+      } else if (job.step == Step::VerifyIndirect && info.unmapped_why.empty()) {
+        info.unmapped_why = "reading its Indirect Address back: " + r.message;
+      }
+      break;
+    }
+    case Step::WriteIndirect: {
+      const auto want = compact_indirect_addresses();
+      r = write_bytes_once(m, kIndirectMap.address, want);
+      if (!r.ok()) info.unmapped_why = "the Indirect Address write: " + r.message;
+      break;
+    }
     case Step::ReadPosition:
       r = read_one_once(m, xs::kPresentPosition, data_);
       if (r.ok()) {
@@ -398,8 +427,11 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
   if (lost && ++job.attempts < kScanAttempts) return Advance::Working;
   // What the scan only reads is not worth failing a servo for: an unknown mode is written anyway.
   // Torque Enable unknown: configure() switches that servo off before any EEPROM write.
+  // A servo that cannot be mapped is read the long way (126..146), not failed.
   const bool optional = job.step == Step::ReadReturnDelay || job.step == Step::ReadMode ||
-                        job.step == Step::ReadTorque || job.step == Step::ReadGoal;
+                        job.step == Step::ReadTorque || job.step == Step::ReadGoal ||
+                        job.step == Step::ReadIndirect || job.step == Step::WriteIndirect ||
+                        job.step == Step::VerifyIndirect;
   if (!r.ok() && !optional) {
     job.result = r;
     job.step = Step::Done;

@@ -46,6 +46,7 @@ struct Options {
   double drop = 0.0;
   double corrupt = 0.0;
   std::vector<int> silent;
+  std::vector<int> mismapped;
   std::optional<double> unplug_after_s;
   double unplug_for_s = 2.0;
   std::vector<int> overheat;
@@ -89,6 +90,7 @@ std::string fault_summary(const Options& o) {
   if (o.drop > 0.0) add(fmt::format("drop {:g}", o.drop));
   if (o.corrupt > 0.0) add(fmt::format("corrupt {:g}", o.corrupt));
   if (!o.silent.empty()) add("silent ids " + id_ranges(o.silent));
+  if (!o.mismapped.empty()) add("mismapped ids " + id_ranges(o.mismapped));
   if (!o.overheat.empty()) add("overheating ids " + id_ranges(o.overheat));
   if (o.unplug_after_s) {
     add(fmt::format("unplugged at {:g} s for {:g} s", *o.unplug_after_s, o.unplug_for_s));
@@ -117,6 +119,10 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   cli.add_option("--corrupt", o.corrupt, "probability that a servo reply arrives damaged")
       ->check(CLI::Range(0.0, 1.0));
   cli.add_option("--silent", o.silent, "servo ids that never answer (they still obey)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 252));
+  cli.add_option("--mismap", o.mismapped,
+                 "servo ids that store every Indirect Address written one byte further on")
       ->delimiter(',')
       ->check(CLI::Range(0, 252));
   CLI::Option* unplug = cli.add_option("--unplug-after", o.unplug_after_s,
@@ -179,6 +185,9 @@ int run(const Options& o) {
   servos.faults.drop_probability = o.drop;
   servos.faults.corrupt_probability = o.corrupt;
   for (int id : o.silent) servos.faults.silent_ids.push_back(static_cast<std::uint8_t>(id));
+  for (int id : o.mismapped) {
+    servos.faults.mismapped_ids.push_back(static_cast<std::uint8_t>(id));
+  }
   sim::ChainConfig config = SimBus::chain_config(robot, servos);
   config.start_s = 0.0;  // the emulator's clock: seconds since it started
   sim::SimulatedServoChain chain(std::move(config));

@@ -144,6 +144,26 @@ bool SimulatedServoChain::is_silent(std::uint8_t id) const {
          faults_.silent_ids.end();
 }
 
+bool SimulatedServoChain::mismaps(std::uint8_t id, std::uint16_t address) const {
+  const ControlTable& t = kXSeriesControlTable;
+  return address >= t.indirect_address_1.address && address < t.indirect_data_1.address &&
+         std::find(faults_.mismapped_ids.begin(), faults_.mismapped_ids.end(), id) !=
+             faults_.mismapped_ids.end();
+}
+
+std::span<const std::uint8_t> SimulatedServoChain::mismapped(std::uint16_t address,
+                                                             std::span<const std::uint8_t> data) {
+  mismap_.assign(data.begin(), data.end());
+  // Each 2-byte Indirect Address (they start at an even offset from Indirect Address 1) + 1.
+  const std::size_t first = (address - kXSeriesControlTable.indirect_address_1.address) % 2;
+  for (std::size_t i = first; i + 1 < mismap_.size(); i += 2) {
+    const auto v = static_cast<std::uint16_t>(dxl2::decode_u16(mismap_, i) + 1);
+    mismap_[i] = static_cast<std::uint8_t>(v & 0xFF);
+    mismap_[i + 1] = static_cast<std::uint8_t>(v >> 8);
+  }
+  return mismap_;
+}
+
 double SimulatedServoChain::uniform() {
   return static_cast<double>(rng_() >> 11) * 0x1.0p-53;
 }
@@ -223,9 +243,10 @@ void SimulatedServoChain::handle_unicast(const dxl2::PacketView& packet, Simulat
       std::uint8_t error = with_error(target, StatusError::DataLength);
       if (params.size() >= 3) {
         const std::uint16_t address = dxl2::decode_u16(params);
-        error = packet.instruction == Instruction::Write
-                    ? target.write(address, params.subspan(2))
-                    : target.reg_write(address, params.subspan(2));
+        std::span<const std::uint8_t> data = params.subspan(2);
+        if (mismaps(id, address)) data = mismapped(address, data);
+        error = packet.instruction == Instruction::Write ? target.write(address, data)
+                                                         : target.reg_write(address, data);
       }
       if (target.status_return_level() >= 2) add_status(id, target, error, {});
       break;

@@ -140,6 +140,11 @@ BusResult SimBus::read_feedback(double now_s) {
   return bus_->read_feedback(now_s);
 }
 
+CycleResult SimBus::cycle(std::span<const double> goal_deg, double now_s) {
+  catch_up(now_s);
+  return bus_->cycle(goal_deg, now_s);
+}
+
 bool SimBus::start_reboot(std::size_t module, double now_s, std::string& why) {
   catch_up(now_s);
   return bus_->start_reboot(module, now_s, why);

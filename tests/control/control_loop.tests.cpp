@@ -246,7 +246,8 @@ TEST_CASE("Rising temperature derates the amplitude and stops the gait before th
   CHECK(derated > 0.6 * full);
   rig.bus.chain().servo(3)->set_ambient_c(66.0);
   rig.bus.chain().servo(3)->set_temperature_c(66.0);
-  rig.tick(2);
+  // Temperature is a slow item of the compact feedback: read every 0.1 s (10 ticks).
+  rig.tick(11);
   CHECK(rig.loop.state() == MotionState::Stopping);
   CHECK_THAT(std::string(rig.loop.reason()), Contains("stopping before the firmware cuts torque"));
   rig.tick(30);

@@ -105,7 +105,11 @@ TEST_CASE("A latched STOP survives unplugging and re-plugging the adapter", "[co
   rig.bus.set_plugged_in(false);
   rig.tick(20);
   rig.bus.set_plugged_in(true);
-  rig.tick(80);
+  // The reconnect is one transaction per tick (each servo scanned, configured, its feedback
+  // mapping checked): wait for it rather than for a number of ticks, then some more.
+  for (int k = 0; k < 400 && !rig.bus.health().connected; ++k) rig.tick();
+  REQUIRE(rig.bus.health().connected);
+  rig.tick(10);
   CHECK(rig.loop.state() == MotionState::EStop);
   rig.send(command(ActionId::MotionArm));
   rig.send(command(ActionId::MotionStart));

@@ -280,6 +280,8 @@ TEST_CASE("An overheating servo raises its alert within a cycle and reboot clear
   // Decoded in the cycle that saw the alert unless that extra read was lost.
   for (int tick = 0; tick < 5 && !has_overheating(hot); ++tick) console.tick();
   CHECK(has_overheating(hot));
+  // Temperature is a slow item of the compact feedback: a new Alert brings it in the next cycle.
+  for (int tick = 0; tick < 5 && hot.temperature_c <= 80.0; ++tick) console.tick();
   CHECK(hot.temperature_c > 80.0);
   for (std::size_t n = 0; n < 16; ++n) {
     if (n != 5) CHECK_FALSE(console.feedback(n).alert);

@@ -36,6 +36,16 @@ struct DynamixelBusOptions {
   bool fix_return_delay = false;
   /// Use FAST_SYNC_READ where every servo supports it (X430/X540 firmware 45 and later).
   bool allow_fast_sync_read = true;
+  /// Compact feedback: map the items the loop needs into the Indirect Data area at start-up, so
+  /// that each cycle reads 8 bytes per servo (position, current, voltage) instead of 21, and 14
+  /// (with temperature, hardware error, velocity) every `slow_feedback_period_s` and after an
+  /// Alert. Off, or on models without indirect addressing: Present Current..Present
+  /// Temperature (126..146) every cycle, as the vendor SDK's examples read.
+  bool compact_feedback = true;
+  double slow_feedback_period_s = 0.1;
+  /// cycle() sends the goals' SYNC_WRITE and the read request in one write to the port (one USB
+  /// transfer); off: two writes, as a loop of the vendor SDK's GroupSyncWrite and GroupSyncRead.
+  bool one_write_per_cycle = true;
 };
 
 /// Dynamixel Protocol 2.0 servos (X-series) over a Transport: the real hardware path, also used
@@ -70,6 +80,10 @@ class DynamixelBus : public ServoBus {
   /// Refuses (Fault, nothing sent) a goal that is not finite.
   BusResult write_goals(std::span<const double> goal_deg) override;
   BusResult read_feedback(double now_s) override;
+  /// The goals' SYNC_WRITE and the read request in one write to the port (one_write_per_cycle),
+  /// the reply awaited once; a non-finite goal is refused (nothing of it sent) and the read
+  /// still happens.
+  CycleResult cycle(std::span<const double> goal_deg, double now_s) override;
   std::span<const ServoFeedback> feedback() const override { return feedback_; }
   /// Blocking: start_reboot() and step_reboot() run to the end on the bus clock.
   BusResult reboot(std::size_t module) override;
@@ -105,8 +119,14 @@ class DynamixelBus : public ServoBus {
     return fast_supported_ && options_.allow_fast_sync_read && fast_backoff_ <= 0;
   }
 
-  /// Seconds one write + read cycle occupies the wire at this baud (the physical limit).
+  /// Seconds one write + read cycle occupies the wire at this baud (the physical limit), for
+  /// the layout in use (a fast cycle, for compact feedback).
   double wire_time_per_cycle_s() const;
+  /// Whether cycles read the compact Indirect Data layout (false: 126..146).
+  bool using_compact_feedback() const { return compact_; }
+  /// What each cycle reads and why, for the log: "each cycle: FAST_SYNC_READ of 8 bytes per
+  /// servo ...", or the reason compact feedback is off.
+  std::string feedback_plan() const override;
 
  private:
   struct ServoInfo {
@@ -117,6 +137,9 @@ class DynamixelBus : public ServoBus {
     std::uint8_t operating_mode = 0;
     int torque = -1;  ///< Torque Enable as the scan read it: 1, 0, or -1 unknown
     std::optional<std::int32_t> goal_ticks;  ///< Goal Position of a servo found holding
+    /// Its Indirect Address 1..14 were read back as the compact layout needs them.
+    bool mapped = false;
+    std::string unmapped_why;  ///< why not, when the mapping was tried and failed
   };
 
   /// One servo's scan, configuration or post-REBOOT setup, one transaction per advance().
@@ -130,6 +153,9 @@ class DynamixelBus : public ServoBus {
     WriteReturnDelay,
     WriteProfileVelocity,
     WriteProfileAcceleration,
+    ReadIndirect,    ///< compact feedback: is the layout there already (a previous run)?
+    WriteIndirect,   ///< then written in one WRITE
+    VerifyIndirect,  ///< and read back: a servo that stores something else is not trusted
     ReadPosition,
     WriteGoal,
     Done,
@@ -174,16 +200,40 @@ class DynamixelBus : public ServoBus {
   BusResult read_one_once(std::size_t module, dxl2::ControlItem item,
                           std::vector<std::uint8_t>& data);
   BusResult write_one_once(std::size_t module, dxl2::ControlItem item, std::uint32_t value);
+  BusResult write_bytes_once(std::size_t module, std::uint16_t address,
+                             std::span<const std::uint8_t> bytes);
+  /// Whether `module`'s servo takes the compact layout (the option, its model's table).
+  bool indirect_able(std::size_t module) const;
   BusResult sync_write(dxl2::ControlItem item, const std::vector<std::uint32_t>& values);
   BusResult sync_write_all(dxl2::ControlItem item, std::uint32_t value);
-  BusResult read_block_fast(double now_s);
-  BusResult read_block_sync(double now_s);
+  /// What one cycle's read asks every servo for.
+  struct ReadPlan {
+    std::uint16_t address = 0;
+    std::uint16_t length = 0;
+    bool compact = false;
+    bool full = true;  ///< compact: the slow items too
+  };
+  ReadPlan plan_read(double now_s) const;
+  /// `keep_tx`: tx_ already holds the goals' SYNC_WRITE, sent in the same write.
+  BusResult read_block_fast(const ReadPlan& plan, double now_s, bool keep_tx);
+  BusResult read_block_sync(const ReadPlan& plan, double now_s, bool keep_tx);
   /// One read of every servo's block (FAST or SYNC_READ), no fallback: one transaction.
   BusResult read_block_once(double now_s);
+  /// read_feedback(), with tx_ already holding the goals when `keep_tx`.
+  BusResult read_feedback_after(double now_s, bool keep_tx);
+  /// Encodes the goals' SYNC_WRITE into tx_ (cleared first); Fault with nothing encoded for a
+  /// goal that is not finite.
+  BusResult encode_goals(std::span<const double> goal_deg);
   void apply_block(std::size_t module, std::uint8_t error, std::span<const std::uint8_t> data,
-                   double now_s);
+                   const ReadPlan& plan, double now_s);
+  /// Compact feedback on when every servo is mapped (after configure, a reconnect, a reboot).
+  void update_layout();
+  /// Whether the compact layout is wanted for these servos (the option, every model able).
+  bool compact_wanted(std::string* why = nullptr) const;
   void mark_missing(std::size_t module);
-  void read_hardware_errors();
+  /// A READ of Hardware Error Status from each servo whose status had the Alert bit (`only_new`:
+  /// only those whose error is not known yet).
+  void read_hardware_errors(bool only_new = false);
   /// Reads Torque Enable of every servo back (after the SYNC_WRITE of it; written and read again
   /// while some do not agree) and sets ServoFeedback::torque_enabled from what each reported;
   /// the ids that did not confirm `on` go to `unconfirmed`.
@@ -233,7 +283,13 @@ class DynamixelBus : public ServoBus {
   std::vector<std::uint8_t> missing_;
   std::vector<std::int32_t> raw_ticks_;  ///< per module, the last Present Position received
   bool fast_supported_ = false;
-  int fast_backoff_ = 0;  ///< cycles left on SYNC_READ after a lost FAST reply
+  int fast_backoff_ = 0;
+  bool compact_ = false;  ///< cycles read the compact Indirect Data layout
+  bool full_due_ = true;  ///< the next compact read takes the slow items too (new layout, Alert)
+  double last_full_s_ = -1e9;  ///< when the slow items were last read
+  std::string layout_why_;     ///< why compact feedback is off, when it was wanted
+  bool mapping_lost_ = false;  ///< a compact read found a servo's mapping gone  ///< cycles left on
+                               ///< SYNC_READ after a lost FAST reply
   /// The latest time the caller passed (read_feedback, try_reconnect, step_reboot): stamps of
   /// readings taken inside other calls (set_torque) use it, so every stamp is on the caller's
   /// clock and never in its future.

@@ -146,7 +146,11 @@ struct BusHealth {
   /// Good packets that answered nothing asked (a late reply of an earlier transaction, a
   /// foreign one): discarded, never taken for a reading.
   std::uint64_t stray_replies = 0;
-  std::uint64_t faults = 0;  ///< write failures and disconnects
+  std::uint64_t faults = 0;          ///< write failures and disconnects
+  std::uint64_t bytes_sent = 0;      ///< to the port, every packet
+  std::uint64_t bytes_received = 0;  ///< from the port, whatever arrived
+  /// Times what a cycle reads changed (ServoBus::feedback_plan() says what it reads now).
+  std::uint64_t layout_changes = 0;
   bool connected = false;
   std::uint64_t reconnects = 0;
 };
@@ -181,12 +185,12 @@ class ServoBus {
   /// One control cycle: the goals (an empty span: none, e.g. torque off), then a read of every
   /// servo's feedback stamped `now_s`. A bus that can sends both in one write to the port (one
   /// USB transfer) and waits once; this default calls write_goals() then read_feedback(), and
-  /// skips the read after a write that faulted. Must not allocate, as read_feedback().
+  /// skips the read after a write that lost the bus. Must not allocate, as read_feedback().
   virtual CycleResult cycle(std::span<const double> goal_deg, double now_s) {
     CycleResult r;
     if (!goal_deg.empty()) {
       r.write = write_goals(goal_deg);
-      if (r.write->status == BusStatus::Fault) {
+      if (r.write->status == BusStatus::Fault && !health().connected) {
         r.read = {BusStatus::Fault, {}};
         return r;
       }
@@ -296,6 +300,8 @@ class ServoBus {
 
   /// What the operator sees in the status bar: "DRY RUN: 16 simulated servos" or the port.
   virtual std::string describe() const = 0;
+  /// What each cycle reads from the servos, for the log at start-up (empty: nothing to say).
+  virtual std::string feedback_plan() const { return {}; }
   virtual bool simulated() const = 0;
   /// Where the body is on the ground, for a bus that models it (the dry run's locomotion
   /// model), refreshed by read_feedback(); nullptr for real servos.

@@ -26,6 +26,10 @@ struct ChainFaults {
   std::vector<std::uint8_t> silent_ids;
   /// Seconds added once per request before its first reply (an adapter's latency).
   double extra_latency_s = 0.0;
+  /// Servos that store every Indirect Address written to them one byte further on (a firmware
+  /// or control table that maps differently): what they return through Indirect Data is not
+  /// what was asked, and a read-back of the mapping shows it.
+  std::vector<std::uint8_t> mismapped_ids;
 };
 
 /// How a SimulatedServoChain starts.
@@ -149,6 +153,10 @@ class SimulatedServoChain {
   void schedule();
   bool hears(const SimulatedServo& servo) const;
   bool is_silent(std::uint8_t id) const;
+  /// ChainFaults::mismapped_ids: whether a write at `address` to `id` is stored off by one.
+  bool mismaps(std::uint8_t id, std::uint16_t address) const;
+  std::span<const std::uint8_t> mismapped(std::uint16_t address,
+                                          std::span<const std::uint8_t> data);
   double uniform();
 
   std::vector<SimulatedServo> servos_;
@@ -165,6 +173,7 @@ class SimulatedServoChain {
   std::vector<Outgoing> outgoing_;
   std::deque<QueuedReply> replies_;
   std::vector<std::uint8_t> scratch_;
+  std::vector<std::uint8_t> mismap_;
 };
 
 }  // namespace snake::sim

@@ -66,6 +66,7 @@ class SimBus : public ServoBus {
     return bus_->write_goals(goal_deg);
   }
   BusResult read_feedback(double now_s) override;
+  CycleResult cycle(std::span<const double> goal_deg, double now_s) override;
   std::span<const ServoFeedback> feedback() const override { return bus_->feedback(); }
   BusResult reboot(std::size_t module) override { return bus_->reboot(module); }
   bool start_reboot(std::size_t module, double now_s, std::string& why) override;
@@ -88,6 +89,7 @@ class SimBus : public ServoBus {
   void close() override { bus_->close(); }
   BusHealth health() const override { return bus_->health(); }
   std::string describe() const override;
+  std::string feedback_plan() const override { return bus_->feedback_plan(); }
   bool simulated() const override { return true; }
   /// The locomotion model's newest sample (SimBusOptions::locomotion), else nullptr.
   const WorldSample* world() const override;
