@@ -214,7 +214,10 @@ ScanReport ControlLoop::start(double now_s) {
   if (bus_.health().connected) {
     const BusResult configured = bus_.configure();
     if (!configured.ok()) core_.note(EventKind::Warning, configured.message, now_s);
-    bus_.read_feedback(now_s);
+    const std::string plan = bus_.feedback_plan();
+    if (!plan.empty()) core_.note(EventKind::Info, bus_.describe() + ": " + plan, now_s);
+    layout_changes_ = bus_.health().layout_changes;
+    last_read_ = bus_.read_feedback(now_s).status;
     holding = adopt_holding(now_s);
   }
   if (scan_.blocks_arming()) {
@@ -278,18 +281,17 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
   in.commands = std::span<const Command>(tick_commands_.data(), n);
   take_teach_sequence(now_s);
 
-  // Read.
-  if (!in.estop) {
-    const BusResult read = bus_.read_feedback(now_s);
-    in.read = read.status;
-  }
+  // The feedback is what the previous tick's cycle read, right after its goals went out (goals
+  // and read request leave in one write: ServoBus::cycle). The tick decides at once, a stop
+  // included, without waiting on the wire first.
+  in.read = last_read_;
   in.connected = bus_.health().connected;
   if (in.read == BusStatus::Fault || !in.connected) {
     in.reconnected = bus_.try_reconnect(now_s);  // bounded work per call
     if (in.reconnected) {
       scan_in_force_ = &bus_.last_scan();
       in.connected = bus_.health().connected;
-      bus_.read_feedback(now_s);
+      last_read_ = bus_.read_feedback(now_s).status;
     }
   }
   in.feedback = bus_.feedback();
@@ -312,6 +314,11 @@ void ControlLoop::tick(double now_s, double period_s, double late_s) {
   // Update, then write.
   const BusRequests& requests = core_.update(in);
   carry_out(requests, now_s);
+  if (const std::uint64_t changes = bus_.health().layout_changes; changes != layout_changes_) {
+    // Rare (a servo lost its feedback mapping): the message may allocate.
+    layout_changes_ = changes;
+    core_.note(EventKind::Warning, bus_.describe() + ": " + bus_.feedback_plan(), now_s);
+  }
   if (core_.quit_requested()) quit_requested_.store(true, std::memory_order_release);
   publish(now_s, late_s);
   ++tick_;
@@ -334,10 +341,16 @@ void ControlLoop::carry_out(const BusRequests& r, double now_s) {
     if (ok) reboot_module_ = *r.reboot;
   }
   for (std::size_t i = 0; i < r.servo_count; ++i) carry_out(r.servo[i], now_s);
-  // Asked for, and still wanted after the torque result (a refused arming takes it back).
-  if (r.write_goals && core_.torque_on() && bus_.health().connected) {
-    core_.write_result(bus_.write_goals(core_.goal_deg()), now_s);
+  // The cycle: the goals, when asked for and still wanted after the torque result (a refused
+  // arming takes them back), and the read the next tick decides on.
+  if (!bus_.health().connected) {
+    last_read_ = BusStatus::Fault;
+    return;
   }
+  const bool goals = r.write_goals && core_.torque_on();
+  const CycleResult cycle = bus_.cycle(goals ? core_.goal_deg() : std::span<const double>(), now_s);
+  if (cycle.write) core_.write_result(*cycle.write, now_s);
+  last_read_ = cycle.read.status;
 }
 
 void ControlLoop::let_go_after_failed_arming() {

@@ -204,6 +204,10 @@ class ControlLoop {
   std::uint64_t tick_ = 0;
   double start_s_ = 0.0;
   bool started_ = false;
+  /// The status of the read of the last cycle (the feedback the next tick decides on).
+  BusStatus last_read_ = BusStatus::Ok;
+  /// BusHealth::layout_changes when the feedback plan was last logged.
+  std::uint64_t layout_changes_ = 0;
   std::uint64_t overruns_ = 0;
   std::atomic<double> heartbeat_s_{0.0};
   std::atomic<MotionState> published_state_{MotionState::Disarmed};
