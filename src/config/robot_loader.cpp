@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <limits>
-#include <map>
 
+#include "bus_reader.hpp"
 #include "friction_reader.hpp"
 #include "snake/model/servo_model.hpp"
 #include "toml_reader.hpp"
@@ -14,26 +14,17 @@ namespace {
 
 using config::TableReader;
 
-const std::vector<std::string> kBaudRates = {"9600",    "57600",   "115200",  "1000000",
-                                             "2000000", "3000000", "4000000", "4500000"};
-
-bool baud_supported(std::int64_t baud) {
-  const std::string b = std::to_string(baud);
-  for (const std::string& s : kBaudRates) {
-    if (s == b) return true;
-  }
-  return false;
-}
-
 std::vector<std::string> servo_model_names() {
   std::vector<std::string> names;
   for (const ServoModelInfo& m : known_servo_models()) names.emplace_back(m.name);
   return names;
 }
 
-void read_servo(TableReader& root, RobotModel& robot, Diagnostics& diags, const std::string& path) {
+/// [servo]; returns the servo model when it is a known one (the buses must speak its protocol).
+std::optional<ServoModelInfo> read_servo(TableReader& root, RobotModel& robot, Diagnostics& diags,
+                                         const std::string& path) {
   const toml::table* t = root.table("servo", true);
-  if (t == nullptr) return;
+  if (t == nullptr) return std::nullopt;
   TableReader r(*t, "[servo]", path, diags);
   const auto model = r.choice("model", true, servo_model_names());
   const auto info = model ? find_servo_model(*model) : std::nullopt;
@@ -52,23 +43,7 @@ void read_servo(TableReader& root, RobotModel& robot, Diagnostics& diags, const 
   const double max_current = info && info->has_current_sensor ? info->max_current_ma : 1e5;
   if (auto v = r.number("current_limit_ma", true, 1.0, max_current)) robot.current_limit_ma = *v;
   r.finish();
-}
-
-void read_bus(TableReader& root, RobotModel& robot, Diagnostics& diags, const std::string& path) {
-  const toml::table* t = root.table("bus", true);
-  if (t == nullptr) return;
-  TableReader r(*t, "[bus]", path, diags);
-  if (auto v = r.number("protocol", true, 2.0, 2.0)) robot.protocol_version = *v;
-  if (auto v = r.integer("baud", true, 9600, 4500000)) {
-    if (baud_supported(*v)) {
-      robot.baud = static_cast<int>(*v);
-    } else {
-      r.error_at(*t->get("baud"), "'baud' in [bus] is " + std::to_string(*v) +
-                                      "; Dynamixel X-series support 9600, 57600, 115200, "
-                                      "1000000, 2000000, 3000000, 4000000, 4500000");
-    }
-  }
-  r.finish();
+  return info;
 }
 
 /// [ground]: the modules' friction on the reference floor (a terrain file replaces it in the dry
@@ -83,31 +58,24 @@ void read_ground(TableReader& root, RobotModel& robot, Diagnostics& diags,
   r.finish();
 }
 
-void read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
-                  const std::string& path) {
+/// [[module]]; returns the array (for locating the bus checks' errors). Servo ids are checked
+/// per bus (read_buses): two buses may reuse them.
+const toml::array* read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
+                                const std::string& path) {
   const toml::array* modules = root.table_array("module", true);
-  if (modules == nullptr) return;
+  if (modules == nullptr) return nullptr;
   // One SYNC_WRITE of 4-byte goals (14 + 5 per servo bytes) must fit a 1024-byte packet.
   if (modules->size() > 202) {
     root.error(
         "a robot has at most 202 modules: one Dynamixel SYNC_WRITE carries at most 202 "
         "goals");
   }
-  std::map<std::int64_t, std::size_t> first_with_id;
   std::size_t index = 0;
   for (const toml::node& node : *modules) {
     const toml::table& t = *node.as_table();
     TableReader r(t, "[[module]] #" + std::to_string(index), path, diags);
     ModuleSpec m;
-    if (auto id = r.integer("id", true, 0, 252)) {
-      m.servo_id = static_cast<int>(*id);
-      auto [it, inserted] = first_with_id.emplace(*id, index);
-      if (!inserted) {
-        r.error_at(*t.get("id"), "duplicate servo id " + std::to_string(*id) + " in module " +
-                                     std::to_string(index) + " (already used by module " +
-                                     std::to_string(it->second) + ")");
-      }
-    }
+    if (auto id = r.integer("id", true, 0, 252)) m.servo_id = static_cast<int>(*id);
     if (auto v = r.number("zero_offset_deg", true, -180.0, 180.0)) m.zero_offset_deg = *v;
     if (auto v = r.integer("direction", true, -1, 1)) {
       if (*v == 0) {
@@ -127,6 +95,7 @@ void read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
     robot.modules.push_back(m);
     ++index;
   }
+  return modules;
 }
 
 }  // namespace
@@ -134,7 +103,18 @@ void read_modules(TableReader& root, RobotModel& robot, Diagnostics& diags,
 Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& path) {
   Loaded<RobotModel> out;
   auto doc = config::parse_toml(text, path, out.diagnostics);
-  if (!doc) return out;
+  if (!doc) {
+    // TOML itself refuses a [bus] table next to [[bus]] tables; say what the profile means.
+    for (Diagnostic& d : out.diagnostics) {
+      if (d.message.ends_with("table 'bus' as array-of-tables") ||
+          d.message.ends_with("array 'bus' as table")) {
+        d.message =
+            "[bus] and [[bus]] cannot both appear: write one [bus] table (one bus carrying every "
+            "module) or [[bus]] tables (one per serial port)";
+      }
+    }
+    return out;
+  }
 
   RobotModel robot;
   robot.source_path = path;
@@ -191,10 +171,10 @@ Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& pat
   if (auto v = r.choice("stop_policy", true, {"hold", "limp"})) {
     robot.stop_policy = *v == "hold" ? StopPolicy::Hold : StopPolicy::Limp;
   }
-  read_servo(r, robot, diags, path);
-  read_bus(r, robot, diags, path);
+  const auto servo = read_servo(r, robot, diags, path);
   read_ground(r, robot, diags, path);
-  read_modules(r, robot, diags, path);
+  const toml::array* module_tables = read_modules(r, robot, diags, path);
+  config::read_buses(r, robot, module_tables, servo, diags, path);
   r.finish();
 
   for (ModuleSpec& m : robot.modules) {

@@ -74,8 +74,9 @@ struct RobotModel {
   /// The first (or only) bus's protocol and baud rate, kept in step with buses[0].
   double protocol_version = 2.0;
   int baud = 1000000;
-  /// The buses and the modules each carries. Empty (profiles built in code, a profile with one
-  /// `[bus]` table): one bus of every module at `baud` and `protocol_version` (bus_layout()).
+  /// The buses and the modules each carries: a loaded profile has one per `[[bus]]`, or one of
+  /// every module for its `[bus]` table. Empty (profiles built in code): one bus of every module
+  /// at `baud` and `protocol_version` (bus_layout()).
   std::vector<BusSpec> buses;
 
   std::size_t module_count() const { return modules.size(); }
