@@ -174,8 +174,9 @@ bool read_module_entry(TableReader& r, const toml::node& entry, std::size_t modu
   }
   if (last >= module_count) {
     r.error_at(entry, where + " lists module " + std::to_string(last) + ", but the profile has " +
-                          std::to_string(module_count) + " modules (0 to " +
-                          std::to_string(module_count == 0 ? 0 : module_count - 1) + ")");
+                          (module_count == 0 ? std::string("no modules")
+                                             : std::to_string(module_count) + " modules (0 to " +
+                                                   std::to_string(module_count - 1) + ")"));
     return false;
   }
   for (std::size_t m = first; m <= last; ++m) out.push_back(m);

@@ -169,6 +169,40 @@ TEST_CASE("snake16 is the paper's robot", "[config]") {
   CHECK(robot.friction_across == 0.5);
 }
 
+TEST_CASE("snake32 is snake16's modules, twice as many, on two buses", "[config][bus]") {
+  const Loaded<RobotModel> loaded = load_robot_file(kRoot + "/robots/snake32.toml");
+  for (const Diagnostic& d : loaded.diagnostics) INFO(format_diagnostic(d));
+  REQUIRE(loaded.ok());
+  const RobotModel& robot = *loaded.value;
+  const RobotModel short_one = snake16();
+  REQUIRE(robot.module_count() == 32);
+  CHECK(robot.module_length_m == short_one.module_length_m);
+  CHECK(robot.module_radius_m == short_one.module_radius_m);
+  CHECK(robot.module_footprint_m == short_one.module_footprint_m);
+  CHECK(robot.module_mass_kg == short_one.module_mass_kg);
+  CHECK(robot.servo_model == short_one.servo_model);
+  CHECK(robot.even_module_axis == short_one.even_module_axis);
+  // Servo ids 1..32, head first: unique over the whole robot, not only per bus.
+  for (std::size_t m = 0; m < 32; ++m) CHECK(robot.modules[m].servo_id == static_cast<int>(m) + 1);
+  REQUIRE(robot.buses.size() == 2);
+  const std::vector<std::string> ports = {"/dev/ttyUSB0", "/dev/ttyUSB1"};
+  for (std::size_t b = 0; b < 2; ++b) {
+    INFO("bus " << b);
+    const BusSpec& bus = robot.buses[b];
+    CHECK(bus.port == ports[b]);
+    CHECK(bus.baud == 4000000);
+    CHECK(bus.protocol_version == 2.0);
+    REQUIRE(bus.modules.size() == 16);
+    for (std::size_t i = 0; i < 16; ++i) CHECK(bus.modules[i] == 16 * b + i);
+    // Each bus's own driver sees 16 modules at 4 Mbps.
+    const RobotModel half = robot.part_for_bus(bus);
+    CHECK(half.module_count() == 16);
+    CHECK(half.modules.front().servo_id == static_cast<int>(16 * b) + 1);
+    CHECK(half.baud == 4000000);
+  }
+  CHECK(robot.baud == 4000000);
+}
+
 TEST_CASE("The shipped terrains: the reference floor, a slippery one, an anisotropic one",
           "[config][terrain]") {
   auto terrain = [](const std::string& name) {
