@@ -1,6 +1,8 @@
 #include "snake/serial/latency_timer.hpp"
 #include "snake/serial/port_list.hpp"
 
+#include "../temp_dir.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -194,10 +196,122 @@ TEST_CASE("The port list text shows usb ids and the latency warning", "[serial]"
   const auto lines = snake::format_port_list({u2d2, uart});
   REQUIRE(lines.size() == 3);
   CHECK(lines[0] ==
-        "/dev/ttyUSB0  USB <-> Serial Converter  [usb 0403:6014, FTDI, serial FT4TCRKE, latency "
-        "timer 16 ms]");
+        "/dev/ttyUSB0  FTDI FT232H, the U2D2's chip: a U2D2, or usable for Dynamixel with a "
+        "half-duplex converter -- USB <-> Serial Converter  [usb 0403:6014, FTDI, serial FT4TCRKE, "
+        "latency timer 16 ms]");
   CHECK(lines[1] ==
         "  warning: USB latency timer of ttyUSB0 is 16 ms (caps the loop near 60 Hz); fix: echo 1 "
         "| sudo tee /sys/bus/usb-serial/devices/ttyUSB0/latency_timer");
   CHECK(lines[2] == "/dev/ttyS0    ttyS0");
+}
+
+namespace {
+
+/// A fake sysfs root in a temporary folder: `timers` maps tty names to latency_timer contents.
+struct FakeTree {
+  snake::test::TempDir dir{"snake-sysfs"};
+  void timer(const std::string& tty, const std::string& contents) const {
+    const auto folder = dir.path / "bus/usb-serial/devices" / tty;
+    std::filesystem::create_directories(folder);
+    std::ofstream(folder / "latency_timer") << contents;
+  }
+  std::string root() const { return dir.path.string(); }
+};
+
+snake::PortInfo usb_port(const std::string& path, const std::string& usb_id,
+                         const std::string& product) {
+  snake::PortInfo p;
+  p.path = path;
+  p.description = product;
+  p.product = product;
+  p.usb_id = usb_id;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("The Dynamixel adapters are known by USB vendor:product", "[serial][adapters]") {
+  using snake::adapter_kind;
+  // A U2D2 that says so in its product string; the same chip under FTDI's default string may be
+  // a U2D2 or a bare FT232H, and the line says both.
+  CHECK(adapter_kind(usb_port("/dev/ttyUSB0", "0403:6014", "U2D2")) == "U2D2 (Dynamixel adapter)");
+  CHECK(adapter_kind(usb_port("/dev/ttyUSB0", "0403:6014", "USB <-> Serial Converter")) ==
+        "FTDI FT232H, the U2D2's chip: a U2D2, or usable for Dynamixel with a half-duplex "
+        "converter");
+  const std::vector<std::pair<std::string, std::string>> ftdi = {{"0403:6001", "FT232R"},
+                                                                 {"0403:6010", "FT2232"},
+                                                                 {"0403:6011", "FT4232"},
+                                                                 {"0403:6015", "FT-X"}};
+  for (const auto& [id, chip] : ftdi) {
+    INFO(id);
+    CHECK(adapter_kind(usb_port("/dev/ttyUSB1", id, "")) ==
+          "FTDI " + chip + ": usable for Dynamixel with a half-duplex converter");
+    CHECK(snake::is_ftdi(usb_port("/dev/ttyUSB1", id, "")));
+  }
+  CHECK(adapter_kind(usb_port("/dev/ttyACM0", "2f5d:2202", "OpenRB-150")) ==
+        "ROBOTIS OpenRB-150 (Dynamixel controller board): a USB-to-Dynamixel bridge only with "
+        "pass-through firmware");
+  CHECK_THAT(*adapter_kind(usb_port("/dev/ttyACM1", "0483:5740", "")),
+             Catch::StartsWith("STM32 virtual COM port, as on a ROBOTIS OpenCR"));
+  // "U2D2" in the product string of another chip names nothing: the id decides.
+  CHECK_FALSE(adapter_kind(usb_port("/dev/ttyUSB2", "10c4:ea60", "U2D2")).has_value());
+  // Anything else is not an adapter: a CP2102, another FTDI product, a UART, a port with no id.
+  CHECK_FALSE(adapter_kind(usb_port("/dev/ttyUSB2", "10c4:ea60", "CP2102 USB to UART")));
+  CHECK_FALSE(adapter_kind(usb_port("/dev/ttyUSB3", "0403:6002", "")));
+  CHECK_FALSE(snake::is_ftdi(usb_port("/dev/ttyUSB2", "10c4:ea60", "")));
+  snake::PortInfo uart;
+  uart.path = "/dev/ttyS0";
+  CHECK_FALSE(adapter_kind(uart));
+  CHECK_FALSE(snake::is_ftdi(uart));
+}
+
+TEST_CASE("The port list marks the adapters and prints their latency timers from sysfs",
+          "[serial][adapters]") {
+  const FakeTree sys;
+  sys.timer("ttyUSB0", "16\n");
+  sys.timer("ttyUSB2", "1\n");
+  snake::PortInfo u2d2 = usb_port("/dev/ttyUSB0", "0403:6014", "U2D2");
+  u2d2.manufacturer = "FTDI";
+  u2d2.serial_number = "FT4TCRKE";
+  const snake::PortInfo ft232r = usb_port("/dev/ttyUSB1", "0403:6001", "FT232R USB UART");
+  const snake::PortInfo ftx = usb_port("/dev/ttyUSB2", "0403:6015", "FT230X Basic UART");
+  const snake::PortInfo cp2102 = usb_port("/dev/ttyUSB3", "10c4:ea60", "CP2102 USB to UART");
+  const snake::PortInfo openrb = usb_port("/dev/ttyACM0", "2f5d:2202", "OpenRB-150");
+  snake::PortInfo uart;
+  uart.path = "/dev/ttyS0";
+  uart.description = "ttyS0";
+  const auto lines = snake::format_port_list({u2d2, ft232r, ftx, cp2102, openrb, uart}, sys.root());
+  REQUIRE(lines.size() == 7);
+  CHECK(lines[0] ==
+        "/dev/ttyUSB0  U2D2 (Dynamixel adapter) -- U2D2  [usb 0403:6014, FTDI, serial FT4TCRKE, "
+        "latency timer 16 ms]");
+  // The warning names the fake tree's file: the timer was read there.
+  CHECK(lines[1] ==
+        "  warning: USB latency timer of ttyUSB0 is 16 ms (caps the loop near 60 Hz); "
+        "fix: echo 1 | sudo tee " +
+            sys.root() + "/bus/usb-serial/devices/ttyUSB0/latency_timer");
+  // An FTDI chip without the sysfs file: its timer is unknown, not absent.
+  CHECK(lines[2] ==
+        "/dev/ttyUSB1  FTDI FT232R: usable for Dynamixel with a half-duplex converter -- FT232R "
+        "USB UART  [usb 0403:6001, latency timer: unknown]");
+  // At 1 ms there is nothing to fix.
+  CHECK(lines[3] ==
+        "/dev/ttyUSB2  FTDI FT-X: usable for Dynamixel with a half-duplex converter -- FT230X "
+        "Basic UART  [usb 0403:6015, latency timer 1 ms]");
+  // Not an adapter: listed, unmarked, and no timer line for a chip that has none.
+  CHECK(lines[4] == "/dev/ttyUSB3  CP2102 USB to UART  [usb 10c4:ea60]");
+  CHECK(lines[5] ==
+        "/dev/ttyACM0  ROBOTIS OpenRB-150 (Dynamixel controller board): a USB-to-Dynamixel "
+        "bridge only with pass-through firmware -- OpenRB-150  [usb 2f5d:2202]");
+  CHECK(lines[6] == "/dev/ttyS0    ttyS0");
+}
+
+TEST_CASE("A timer list_ports read is the one printed, over the sysfs tree", "[serial][adapters]") {
+  const FakeTree sys;
+  sys.timer("ttyUSB0", "16\n");
+  snake::PortInfo u2d2 = usb_port("/dev/ttyUSB0", "0403:6014", "U2D2");
+  u2d2.latency_timer_ms = 1;  // read when listed; the tree's 16 is not asked for
+  const auto lines = snake::format_port_list({u2d2}, sys.root());
+  REQUIRE(lines.size() == 1);
+  CHECK_THAT(lines[0], Catch::EndsWith("[usb 0403:6014, latency timer 1 ms]"));
 }
