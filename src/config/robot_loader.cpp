@@ -103,18 +103,7 @@ const toml::array* read_modules(TableReader& root, RobotModel& robot, Diagnostic
 Loaded<RobotModel> load_robot_text(std::string_view text, const std::string& path) {
   Loaded<RobotModel> out;
   auto doc = config::parse_toml(text, path, out.diagnostics);
-  if (!doc) {
-    // TOML itself refuses a [bus] table next to [[bus]] tables; say what the profile means.
-    for (Diagnostic& d : out.diagnostics) {
-      if (d.message.ends_with("table 'bus' as array-of-tables") ||
-          d.message.ends_with("array 'bus' as table")) {
-        d.message =
-            "[bus] and [[bus]] cannot both appear: write one [bus] table (one bus carrying every "
-            "module) or [[bus]] tables (one per serial port)";
-      }
-    }
-    return out;
-  }
+  if (!doc) return out;
 
   RobotModel robot;
   robot.source_path = path;

@@ -20,6 +20,32 @@
 
 namespace snake::config {
 
+namespace {
+
+/// toml++'s "cannot redefine existing table 'bus' as array-of-tables" (or "existing array 'bus'
+/// as table") says how the parser sees it; the writer of a file wrote [bus] and [[bus]] both.
+std::string explain_table_clash(std::string message) {
+  constexpr std::string_view kHeader = "Error while parsing table header: ";
+  constexpr std::string_view kTable = "cannot redefine existing table '";
+  constexpr std::string_view kArray = "cannot redefine existing array '";
+  std::string_view m = message;
+  if (!m.starts_with(kHeader)) return message;
+  m.remove_prefix(kHeader.size());
+  const bool table_first = m.starts_with(kTable);
+  if (!table_first && !m.starts_with(kArray)) return message;
+  static_assert(kTable.size() == kArray.size());
+  m.remove_prefix(kTable.size());
+  const auto quote = m.find('\'');
+  if (quote == std::string_view::npos) return message;
+  const std::string key(m.substr(0, quote));
+  const std::string_view rest = m.substr(quote);
+  if (rest != (table_first ? "' as array-of-tables" : "' as table")) return message;
+  return "[" + key + "] and [[" + key + "]] cannot both appear: write one [" + key +
+         "] table or [[" + key + "]] tables";
+}
+
+}  // namespace
+
 std::optional<toml::table> parse_toml(std::string_view text, const std::string& path,
                                       Diagnostics& diags) {
   try {
@@ -30,6 +56,7 @@ std::optional<toml::table> parse_toml(std::string_view text, const std::string& 
     // toml++ prefixes what went wrong with where it was in its grammar; the position says that.
     constexpr std::string_view kNoise = "Error while parsing key-value pair: ";
     if (message.starts_with(kNoise)) message.erase(0, kNoise.size());
+    message = explain_table_clash(std::move(message));
     diags.push_back({path, begin.line > 0 ? static_cast<int>(begin.line) : 1,
                      begin.column > 0 ? static_cast<int>(begin.column) : 1, std::move(message)});
     return std::nullopt;

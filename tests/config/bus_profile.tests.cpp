@@ -6,7 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <fstream>
+
+#include "../temp_dir.hpp"
 #include "diagnostic_text.hpp"
+#include "snake/config/file_check.hpp"
 #include "snake/config/robot_loader.hpp"
 
 using namespace snake;
@@ -256,10 +260,10 @@ TEST_CASE("[bus] and [[bus]] cannot both appear, and bus must be one or the othe
           "[config][bus]") {
   CHECK(bus_errors("[bus]\nprotocol = 2.0\nbaud = 1000000\n" + kTwoBuses) ==
         Errors{"r.toml:38:1: error: [bus] and [[bus]] cannot both appear: write one [bus] table "
-               "(one bus carrying every module) or [[bus]] tables (one per serial port)"});
+               "or [[bus]] tables"});
   CHECK(bus_errors(kTwoBuses + "[bus]\nprotocol = 2.0\nbaud = 1000000\n") ==
         Errors{"r.toml:44:1: error: [bus] and [[bus]] cannot both appear: write one [bus] table "
-               "(one bus carrying every module) or [[bus]] tables (one per serial port)"});
+               "or [[bus]] tables"});
   CHECK(
       errors_of(load_robot_text(edit(unique_ids(), "[servo]", "bus = []\n\n[servo]"), "r.toml")) ==
       Errors{"r.toml:13:7: error: 'bus' in the top level must be one [bus] table or [[bus]] "
@@ -268,4 +272,14 @@ TEST_CASE("[bus] and [[bus]] cannot both appear, and bus must be one or the othe
         Errors{"r.toml:13:7: error: 'bus' in the top level must be one [bus] table or [[bus]] "
                "tables, not an integer"});
   CHECK(one_bus_errors("") == Errors{"r.toml:1:1: error: missing key 'bus' in the top level"});
+}
+
+TEST_CASE("The file check says the same of [bus] next to [[bus]]", "[config][bus]") {
+  const test::TempDir dir("snake-bus-clash");
+  const std::string path = dir.file("r.toml");
+  std::ofstream(path) << kModules << "[bus]\nprotocol = 2.0\nbaud = 1000000\n" << kTwoBuses;
+  const FileCheck check = check_file(path);
+  CHECK(messages(check.diagnostics) ==
+        Errors{path + ":38:1: error: [bus] and [[bus]] cannot both appear: write one [bus] table "
+                      "or [[bus]] tables"});
 }
