@@ -139,10 +139,16 @@ void check_ids(TableReader& root, const RobotModel& robot, const toml::array* mo
   }
 }
 
+/// A module a bus lists, and the entry that lists it (for locating a module listed twice).
+struct Listed {
+  std::size_t module;
+  const toml::node* entry;
+};
+
 /// One module entry of a [[bus]]'s `modules`: an index or an "a-b" range, appended to `out`;
 /// false when it is in error.
 bool read_module_entry(TableReader& r, const toml::node& entry, std::size_t module_count,
-                       std::vector<std::size_t>& out) {
+                       std::vector<Listed>& out) {
   const std::string where = "'modules' in " + r.context();
   std::size_t first = 0;
   std::size_t last = 0;
@@ -179,7 +185,7 @@ bool read_module_entry(TableReader& r, const toml::node& entry, std::size_t modu
                                                    std::to_string(module_count - 1) + ")"));
     return false;
   }
-  for (std::size_t m = first; m <= last; ++m) out.push_back(m);
+  for (std::size_t m = first; m <= last; ++m) out.push_back({m, &entry});
   return true;
 }
 
@@ -209,20 +215,20 @@ void read_bus_array(TableReader& root, const toml::array& tables, RobotModel& ro
     if (auto v = read_baud(r)) bus.baud = *v;
     const toml::array* list = r.array("modules", true);
     if (list == nullptr) every_list_read = false;
-    std::vector<std::size_t> listed;
+    std::vector<Listed> listed;
     if (list != nullptr) {
       for (const toml::node& entry : *list) {
         if (!read_module_entry(r, entry, n, listed)) every_list_read = false;
       }
     }
-    for (std::size_t m : listed) {
+    for (const auto& [m, entry] : listed) {
       if (bus_of[m] == b) {
-        r.error_at(*t.get("modules"),
+        r.error_at(*entry,
                    "'modules' in " + r.context() + " lists module " + std::to_string(m) + " twice");
       } else if (bus_of[m]) {
-        r.error_at(*t.get("modules"), "module " + std::to_string(m) + " is on [[bus]] #" +
-                                          std::to_string(*bus_of[m]) + " and on " + r.context() +
-                                          ": a module is on exactly one bus");
+        r.error_at(*entry, "module " + std::to_string(m) + " is on [[bus]] #" +
+                               std::to_string(*bus_of[m]) + " and on " + r.context() +
+                               ": a module is on exactly one bus");
       } else {
         bus_of[m] = b;
         bus.modules.push_back(m);

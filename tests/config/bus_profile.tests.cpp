@@ -171,10 +171,10 @@ TEST_CASE("A module on no bus or on two buses is an error naming it", "[config][
         Errors{"r.toml:31:6: error: module 3 (servo id 2) is on no bus: add it to the 'modules' of "
                "a [[bus]]"});
   CHECK(bus_errors(edit(kTwoBuses, "modules = [2, 3]", "modules = [1, 2, 3]")) ==
-        Errors{"r.toml:43:11: error: module 1 is on [[bus]] #0 and on [[bus]] #1: a module is on "
+        Errors{"r.toml:43:12: error: module 1 is on [[bus]] #0 and on [[bus]] #1: a module is on "
                "exactly one bus"});
   CHECK(bus_errors(edit(kTwoBuses, "modules = [\"0-1\"]", "modules = [\"0-1\", 1]")) ==
-        Errors{"r.toml:39:11: error: 'modules' in [[bus]] #0 lists module 1 twice"});
+        Errors{"r.toml:39:19: error: 'modules' in [[bus]] #0 lists module 1 twice"});
 }
 
 TEST_CASE("Module indices out of range and malformed ranges are located", "[config][bus]") {
