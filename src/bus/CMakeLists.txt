@@ -2,5 +2,8 @@
 # streaming parser (pure: no I/O, no threads, no clock) and the Dynamixel bus over any Transport.
 # Devices (serial ports, ptys) live in serial/, simulated servos in sim/.
 add_library(snake_bus protocol.cpp status_parser.cpp dynamixel_bus.cpp dynamixel_scan.cpp
-                      dynamixel_recovery.cpp dynamixel_inspect.cpp transport.cpp)
-target_link_libraries(snake_bus PUBLIC snake_core snake_model PRIVATE snake_warnings)
+                      dynamixel_recovery.cpp dynamixel_inspect.cpp transport.cpp multi_bus.cpp
+                      multi_bus_ops.cpp)
+# MultiBus runs each bus's cycle on a worker thread of its own.
+find_package(Threads REQUIRED)
+target_link_libraries(snake_bus PUBLIC snake_core snake_model Threads::Threads PRIVATE snake_warnings)
