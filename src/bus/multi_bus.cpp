@@ -199,24 +199,28 @@ CycleResult MultiBus::run(Job job, std::span<const double> goal_deg, double now_
       with_goals = false;  // a refused write still reads every part
     } else {
       out.write = BusResult::success();
-      for (Part& part : parts_) {
-        for (std::size_t i = 0; i < part.modules.size(); ++i) {
-          part.goals[i] = goal_deg[part.modules[i]];
-        }
-      }
     }
   }
+  const std::span<const double> goals = with_goals ? goal_deg : std::span<const double>();
   if (options_.parallel) {
-    run_parallel(job, with_goals, now_s, out);
+    run_parallel(job, goals, now_s, out);
   } else {
-    run_sequential(job, with_goals, now_s, out);
+    run_sequential(job, goals, now_s, out);
   }
   return out;
 }
 
-void MultiBus::run_sequential(Job job, bool with_goals, double now_s, CycleResult& out) {
+void MultiBus::split_goals(std::size_t p, std::span<const double> goal_deg) {
+  Part& part = parts_[p];
+  for (std::size_t i = 0; i < part.modules.size(); ++i) part.goals[i] = goal_deg[part.modules[i]];
+}
+
+void MultiBus::run_sequential(Job job, std::span<const double> goal_deg, double now_s,
+                              CycleResult& out) {
+  const bool with_goals = !goal_deg.empty();
   for (std::size_t p = 0; p < parts_.size(); ++p) {
     Part& part = parts_[p];
+    if (with_goals) split_goals(p, goal_deg);
     const std::span<const double> goals =
         with_goals ? std::span<const double>(part.goals) : std::span<const double>();
     CycleResult r;
@@ -230,13 +234,18 @@ void MultiBus::run_sequential(Job job, bool with_goals, double now_s, CycleResul
   }
 }
 
-void MultiBus::run_parallel(Job job, bool with_goals, double now_s, CycleResult& out) {
+void MultiBus::run_parallel(Job job, std::span<const double> goal_deg, double now_s,
+                            CycleResult& out) {
+  const bool with_goals = !goal_deg.empty();
   const auto deadline = after(options_.deadline_s);
   std::unique_lock<std::mutex> lock(mutex_);
   for (std::size_t p = 0; p < parts_.size(); ++p) {
     Worker& w = *workers_[p];
     w.this_cycle = !w.in_flight;
-    if (w.in_flight) continue;  // still on a late cycle: silent this cycle too
+    // Still on a late cycle: silent this cycle too, and its goals (which that cycle may still be
+    // encoding) are left alone.
+    if (w.in_flight) continue;
+    if (with_goals) split_goals(p, goal_deg);
     w.job = job;
     w.with_goals = with_goals;
     w.now_s = now_s;

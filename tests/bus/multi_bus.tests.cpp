@@ -390,6 +390,8 @@ class LatchedPart : public ServoBus {
     cv_.notify_all();
   }
   int reads() const { return reads_.load(); }
+  /// The goals of the latest write (read once the part is idle).
+  const std::vector<double>& written() const { return written_; }
 
   ScanReport open() override {
     health_.connected = true;
@@ -397,12 +399,14 @@ class LatchedPart : public ServoBus {
   }
   BusResult configure() override { return {}; }
   BusResult set_torque(bool) override { return {}; }
-  BusResult write_goals(std::span<const double>) override { return {}; }
+  BusResult write_goals(std::span<const double> goal_deg) override {
+    wait_while_held();
+    // Read only now, as a SYNC_WRITE encodes them: the goals it was given must still be there.
+    written_.assign(goal_deg.begin(), goal_deg.end());
+    return {};
+  }
   BusResult read_feedback(double now_s) override {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait(lock, [this] { return !held_; });
-    }
+    wait_while_held();
     for (ServoFeedback& f : feedback_) {
       f.position_deg = 10.0 * now_s;
       f.last_ok_s = now_s;
@@ -422,7 +426,13 @@ class LatchedPart : public ServoBus {
   bool simulated() const override { return true; }
 
  private:
+  void wait_while_held() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return !held_; });
+  }
+
   std::vector<ServoFeedback> feedback_;
+  std::vector<double> written_;
   BusHealth health_;
   std::mutex mutex_;
   std::condition_variable cv_;
@@ -465,7 +475,10 @@ TEST_CASE("A bus that misses the deadline is a silent bus and its late reading i
 
   // The cycle of 2.0: bus B never answers in time.
   late->hold();
-  CHECK(bus.read_feedback(2.0).status == BusStatus::Partial);
+  const CycleResult second = bus.cycle(std::vector<double>(4, 2.0), 2.0);
+  CHECK(second.read.status == BusStatus::Partial);
+  REQUIRE(second.write);
+  CHECK(second.write->ok());  // a late write is on its way, as one to a silent servo
   CHECK(bus.feedback()[0].last_ok_s == 2.0);
   CHECK(bus.feedback()[2].stale);
 
@@ -480,10 +493,13 @@ TEST_CASE("A bus that misses the deadline is a silent bus and its late reading i
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // B's worker ends its job
     quick->release();
   });
-  const BusResult third = bus.read_feedback(3.0);
+  const CycleResult third = bus.cycle(std::vector<double>(4, 3.0), 3.0);
   helper.join();
   REQUIRE(late->reads() == 2);
-  CHECK(third.status == BusStatus::Partial);
+  CHECK(third.read.status == BusStatus::Partial);
+  // B wrote the goals of its own cycle: the next cycle's never touched them under it.
+  CHECK(late->written() == std::vector<double>(2, 2.0));
+  CHECK(quick->written() == std::vector<double>(2, 3.0));
   for (std::size_t m = 0; m < 2; ++m) {
     CHECK_FALSE(bus.feedback()[m].stale);
     CHECK(bus.feedback()[m].last_ok_s == 3.0);

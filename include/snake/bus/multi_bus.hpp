@@ -159,8 +159,10 @@ class MultiBus : public ServoBus {
 
   /// The cycle machinery of cycle(), read_feedback() and write_goals().
   CycleResult run(Job job, std::span<const double> goal_deg, double now_s);
-  void run_sequential(Job job, bool with_goals, double now_s, CycleResult& out);
-  void run_parallel(Job job, bool with_goals, double now_s, CycleResult& out);
+  void run_sequential(Job job, std::span<const double> goal_deg, double now_s, CycleResult& out);
+  void run_parallel(Job job, std::span<const double> goal_deg, double now_s, CycleResult& out);
+  /// Part `p`'s share of the robot's goals into its buffer (only while no worker uses it).
+  void split_goals(std::size_t p, std::span<const double> goal_deg);
   /// Why goals cannot go out ("" when they can; allocates only when they cannot).
   std::string refuse_goals(std::span<const double> goal_deg) const;
   void merge_part(std::size_t p, Job job, CycleResult&& r, CycleResult& out);
