@@ -125,6 +125,22 @@ TEST_CASE("A robot on two buses opens as one: every servo found, findings named 
   CHECK(rig.bus.last_scan().servos_found == 8);
 }
 
+TEST_CASE("A servo found holding is reported at the robot's module number", "[bus][multi]") {
+  const bool parallel = GENERATE(false, true);
+  TwoBuses rig(parallel);
+  // Module 5 (bus B, id 2) holds a pose from an earlier run; module 1 (bus A, id 2) is limp.
+  const std::uint8_t on = 1;
+  REQUIRE(rig.servo(5).write(dxl2::xseries::kTorqueEnable.address, {&on, 1}) == 0);
+  const ScanReport scan = rig.bus.open();
+  REQUIRE(scan.servos.size() == 8);
+  CHECK(scan.holding(5));
+  CHECK(scan.servos[5].goal_deg.has_value());
+  CHECK_FALSE(scan.holding(1));
+  CHECK(scan.servos[1].torque == 0);
+  CHECK(rig.bus.feedback()[5].torque_enabled);
+  CHECK_FALSE(rig.bus.feedback()[1].torque_enabled);
+}
+
 TEST_CASE("A missing servo's finding names its bus and the robot's module number", "[bus][multi]") {
   TwoBuses rig(false, {3});  // bus B has no id 3: the robot's module 6
   const ScanReport scan = rig.bus.open();
