@@ -73,9 +73,76 @@ ServoModelInfo make(const Entry& e) {
   return m;
 }
 
+/// The facts that differ between the Protocol 1.0 models (e-manual, 12 V).
+struct Protocol1Entry {
+  std::string_view name;
+  std::uint16_t number;
+  bool ax;  // AX: 1024 positions over 300 deg; MX: 4096 over 360 deg
+  std::uint8_t temperature_limit_c;
+  std::uint16_t max_voltage;  // 0.1 V; the minimum is 6.0 V on all of them
+  std::uint8_t baud_rate_code;
+  double no_load_rpm;
+  double stall_current_ma;
+  double stall_torque_nm;
+};
+
+constexpr std::array<Protocol1Entry, 5> kProtocol1Entries{{
+    {"ax-12a", 12, true, 70, 140, 1, 59.0, 1500.0, 1.5},
+    {"ax-18a", 18, true, 75, 140, 1, 97.0, 2200.0, 1.8},
+    {"mx-28", 29, false, 80, 160, 34, 55.0, 1400.0, 2.5},
+    {"mx-64", 310, false, 80, 160, 34, 63.0, 4100.0, 6.0},
+    {"mx-106", 320, false, 80, 160, 34, 45.0, 5200.0, 8.4},
+}};
+
+ServoModelInfo make_protocol1(const Protocol1Entry& e) {
+  ServoModelInfo m;
+  m.name = e.name;
+  m.model_number = e.number;
+  m.protocol_version = 1.0;
+  m.items = kProtocol1ControlTable;
+  if (!e.ax) m.items.indirect_data_1 = m.items.indirect_address_1 = {74, 0};  // MX: up to 73
+  m.units.ticks_per_rev = e.ax ? 1024.0 * 360.0 / 300.0 : 4096.0;  // AX: 0.293 deg per unit
+  m.units.centre_tick = e.ax ? 512 : 2048;
+  m.units.velocity_rpm_per_unit = e.ax ? 0.111 : 0.114;
+  m.units.accel_rev_min2_per_unit = 0.0;
+  m.units.current_ma_per_unit = 0.0;
+  m.units.load_percent_per_unit = 0.1;
+  m.units.bus_watchdog_s_per_unit = 0.0;
+  m.units.pwm_percent_per_unit = 0.0;
+  m.ranges.position_max_ticks = e.ax ? 1023 : 4095;
+  m.ranges.extended_position_ticks = m.ranges.position_max_ticks;
+  m.ranges.velocity_limit_max = 1023;
+  m.ranges.present_current_abs_max = 1023;  // Present Load magnitude, 0.1 %
+  m.ranges.voltage_limit_min = 60;
+  m.ranges.voltage_limit_max = e.max_voltage;
+  m.ranges.temperature_limit_max = 150;
+  m.ranges.bus_watchdog_max = 0;
+  m.ranges.pwm_limit_max = 0;
+  m.ranges.profile_max = 1023;
+  m.factory.baud_rate_code = e.baud_rate_code;
+  m.factory.operating_mode = 0;
+  m.factory.temperature_limit_c = e.temperature_limit_c;
+  m.factory.max_voltage_limit = e.max_voltage;
+  m.factory.min_voltage_limit = 60;
+  m.factory.shutdown = 0x24;  // overload, overheating
+  m.features.fast_read_min_firmware = 0;
+  m.features.indirect_addressing = false;
+  m.features.bus_watchdog = false;
+  m.features.operating_modes = 0;
+  m.motor.no_load_rpm = e.no_load_rpm;
+  m.motor.stall_current_ma = e.stall_current_ma;
+  m.motor.stall_torque_nm = e.stall_torque_nm;
+  m.firmware_temperature_limit_c = e.temperature_limit_c;
+  m.has_current_sensor = false;
+  m.max_current_ma = 0.0;
+  m.no_load_speed_deg_s = e.no_load_rpm * 6.0;
+  return m;
+}
+
 std::vector<ServoModelInfo> build() {
   std::vector<ServoModelInfo> models;
   for (const Entry& e : kEntries) models.push_back(make(e));
+  for (const Protocol1Entry& e : kProtocol1Entries) models.push_back(make_protocol1(e));
   return models;
 }
 

@@ -173,7 +173,8 @@ TEST_CASE("Every robot profile problem is reported at once", "[config]") {
             "r.toml:12:15: error: 'stop_policy' in the top level is 'coast'; expected one of "
             "'hold', 'limp'",
             "r.toml:15:9: error: 'model' in [servo] is 'xm430'; expected one of 'xm430-w350', "
-            "'xm430-w210', 'xm540-w270', 'xl430-w250'",
+            "'xm430-w210', 'xm540-w270', 'xl430-w250', 'ax-12a', 'ax-18a', 'mx-28', 'mx-64', "
+            "'mx-106'",
             "r.toml:21:8: error: 'baud' in [bus] is 12345; Dynamixel X-series support 9600, "
             "57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000",
             "r.toml:26:13: error: 'direction' in [[module]] #0 must be 1 or -1",

@@ -603,6 +603,7 @@ TEST_CASE("Without a configured boot time a servo ignores the bus for its model'
 
 TEST_CASE("Every model of the servo-model table is simulated with its own factory table", "[sim]") {
   for (const snake::ServoModelInfo& m : snake::servo_models()) {
+    if (m.protocol_version != 2.0) continue;  // Protocol 1.0 models: servo_chain_protocol1
     CAPTURE(m.name);
     SimulatedServoConfig config = quick_config();
     config.model = m.name;

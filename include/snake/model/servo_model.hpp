@@ -97,6 +97,76 @@ struct ControlTable {
 /// The X-series layout, for code that needs the addresses as constants (switch labels).
 inline constexpr ControlTable kXSeriesControlTable{};
 
+/// The Protocol 1.0 layout (AX-12A, AX-18A, MX series in 1.0), in the same struct: an item keeps
+/// its meaning, only its place and size change. Items Protocol 1.0 lacks have size 0 (Operating
+/// Mode, Hardware Error Status, Bus Watchdog, indirect addressing). Renamed items:
+/// min/max_position_limit are the CW/CCW Angle Limits (6, 8; both 0 is wheel mode),
+/// profile_velocity is Moving Speed (32), present_current is Present Load (40) and
+/// present_velocity Present Speed (38), both sign-magnitude (bit 10 the direction, see
+/// dxl1::decode_signed10). end() is the first address past the AX table (50).
+constexpr ControlTable protocol1_control_table() {
+  ControlTable t;
+  constexpr ControlItem none{0, 0};
+  t.model_number = {0, 2};
+  t.model_information = none;
+  t.firmware_version = {2, 1};
+  t.id = {3, 1};
+  t.baud_rate = {4, 1};          ///< bps = 2000000 / (value + 1): 1 = 1 Mbps
+  t.return_delay_time = {5, 1};  ///< 2 us units, factory 250
+  t.drive_mode = none;
+  t.operating_mode = none;
+  t.secondary_id = none;
+  t.protocol_type = none;
+  t.homing_offset = none;
+  t.moving_threshold = none;
+  t.min_position_limit = {6, 2};  ///< CW Angle Limit
+  t.max_position_limit = {8, 2};  ///< CCW Angle Limit
+  t.temperature_limit = {11, 1};
+  t.min_voltage_limit = {12, 1};  ///< 0.1 V, one byte
+  t.max_voltage_limit = {13, 1};
+  t.pwm_limit = none;
+  t.current_limit = none;
+  t.velocity_limit = none;
+  t.status_return_level = {16, 1};
+  t.shutdown = {18, 1};  ///< Alarm Shutdown: error bits that cut torque (factory 0x24)
+  t.torque_enable = {24, 1};
+  t.led = {25, 1};
+  t.goal_position = {30, 2};
+  t.profile_velocity = {32, 2};  ///< Moving Speed; 0 = the motor's maximum
+  t.present_position = {36, 2};
+  t.present_velocity = {38, 2};  ///< Present Speed, sign-magnitude
+  t.present_current = {40, 2};   ///< Present Load, sign-magnitude, 0.1 %
+  t.present_input_voltage = {42, 1};
+  t.present_temperature = {43, 1};
+  t.registered_instruction = {44, 1};
+  t.moving = {46, 1};
+  t.hardware_error_status = none;
+  t.velocity_i_gain = none;
+  t.velocity_p_gain = none;
+  t.position_d_gain = none;
+  t.position_i_gain = none;
+  t.position_p_gain = none;
+  t.feedforward_2nd_gain = none;
+  t.feedforward_1st_gain = none;
+  t.bus_watchdog = none;
+  t.goal_pwm = none;
+  t.goal_current = none;
+  t.goal_velocity = none;
+  t.profile_acceleration = none;
+  t.realtime_tick = none;
+  t.moving_status = none;
+  t.present_pwm = none;
+  t.velocity_trajectory = none;
+  t.position_trajectory = none;
+  t.backup_ready = none;
+  t.indirect_address_1 = {50, 0};
+  t.indirect_data_1 = {50, 0};
+  t.indirect_count = 0;
+  t.ram_start = 24;
+  return t;
+}
+inline constexpr ControlTable kProtocol1ControlTable = protocol1_control_table();
+
 /// What address 126 reports.
 enum class LoadSensing {
   CurrentMilliamps,  ///< Present Current, `current_ma_per_unit` mA per unit
