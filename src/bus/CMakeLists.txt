@@ -1,7 +1,7 @@
-# bus: the ServoBus interface and what sits behind it: the Dynamixel Protocol 2.0 codec and
-# streaming parser (pure: no I/O, no threads, no clock) and the Dynamixel bus over any Transport.
+# bus: the ServoBus interface and what sits behind it: the Dynamixel Protocol 2.0 and 1.0 codecs and
+# streaming parsers (pure: no I/O, no threads, no clock) and the Dynamixel buses over any Transport.
 # Devices (serial ports, ptys) live in serial/, simulated servos in sim/.
 add_library(snake_bus protocol.cpp status_parser.cpp dynamixel_bus.cpp dynamixel_scan.cpp
                       dynamixel_recovery.cpp dynamixel_inspect.cpp transport.cpp
-                      protocol1.cpp)
+                      protocol1.cpp protocol1_bus.cpp protocol1_feedback.cpp protocol1_scan.cpp)
 target_link_libraries(snake_bus PUBLIC snake_core snake_model PRIVATE snake_warnings)

@@ -62,7 +62,9 @@ SimulatedServoChain::SimulatedServoChain(ChainConfig config)
       rng_(config.seed),
       now_s_(config.start_s),
       last_rx_s_(config.start_s),
-      line_free_s_(config.start_s) {
+      line_free_s_(config.start_s),
+      protocol1_(config.protocol_version == 1.0) {
+  if (protocol1_) prepare_protocol1(config);
   servos_.reserve(config.servos.size());
   for (std::size_t i = 0; i < config.servos.size(); ++i) {
     SimulatedServoConfig servo = config.servos[i];
@@ -86,6 +88,10 @@ void SimulatedServoChain::advance(double now_s) {
 
 void SimulatedServoChain::feed(std::span<const std::uint8_t> bytes, double now_s) {
   if (bytes.empty()) return;
+  if (protocol1_) {
+    feed_protocol1(bytes, now_s);
+    return;
+  }
   if (inter_byte_timeout_s_ > 0.0 && parser_.buffered() > 0 &&
       now_s - last_rx_s_ > inter_byte_timeout_s_) {
     parser_.reset();
@@ -400,7 +406,8 @@ void SimulatedServoChain::schedule() {
     }
     if (uniform() < faults_.corrupt_probability) {
       // From the byte after the instruction on, so the packet still frames and its CRC fails.
-      constexpr std::size_t kFirst = dxl2::kPrefixBytes + 1;
+      // Protocol 1.0: from the error byte on (its packets are shorter).
+      const std::size_t kFirst = protocol1_ ? 4 : dxl2::kPrefixBytes + 1;
       const std::size_t at =
           kFirst + static_cast<std::size_t>(rng_() % (reply.bytes.size() - kFirst));
       reply.bytes[at] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));

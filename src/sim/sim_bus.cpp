@@ -69,6 +69,7 @@ sim::ChainConfig SimBus::chain_config(const RobotModel& robot, const SimBusOptio
                                                 options.initial_spread_deg);
   sim::ChainConfig config;
   config.baud_bps = robot.baud;
+  config.protocol_version = robot.protocol_version;
   config.seed = options.seed;
   config.faults = options.faults;
   // The profile's model, whatever it is: never a silent stand-in (a profile may only name models
@@ -116,16 +117,31 @@ SimBus::SimBus(const RobotModel& robot, sim::ChainConfig chain_config, Dynamixel
   VirtualClock& clock = *clock_;
   sim::SimulatedServoChain& chain = *chain_;
   const bool& plugged = *plugged_;
-  bus_ = std::make_unique<DynamixelBus>(
-      robot,
-      [&chain, &clock, &plugged](std::string& error) -> std::unique_ptr<Transport> {
-        if (!plugged) {
-          error = "the simulated adapter is unplugged";
-          return nullptr;
-        }
-        return std::make_unique<Loopback>(chain, clock, plugged);
-      },
-      [&clock] { return clock.now_s; }, bus);
+  TransportOpener opener = [&chain, &clock,
+                            &plugged](std::string& error) -> std::unique_ptr<Transport> {
+    if (!plugged) {
+      error = "the simulated adapter is unplugged";
+      return nullptr;
+    }
+    return std::make_unique<Loopback>(chain, clock, plugged);
+  };
+  BusClock bus_clock = [&clock] { return clock.now_s; };
+  if (chain.protocol_version() == 1.0) {
+    auto p1 = std::make_unique<Protocol1Bus>(robot, std::move(opener), std::move(bus_clock), bus);
+    protocol1_ = p1.get();
+    bus_ = std::move(p1);
+  } else {
+    auto p2 = std::make_unique<DynamixelBus>(robot, std::move(opener), std::move(bus_clock), bus);
+    dynamixel_ = p2.get();
+    bus_ = std::move(p2);
+  }
+}
+
+DynamixelBus& SimBus::dynamixel() {
+  if (dynamixel_ == nullptr) {
+    throw std::logic_error("SimBus::dynamixel(): this dry run speaks Protocol 1.0");
+  }
+  return *dynamixel_;
 }
 
 void SimBus::catch_up(double now_s) {

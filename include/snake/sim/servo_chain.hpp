@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "snake/bus/protocol.hpp"
+#include "snake/bus/protocol1.hpp"
 #include "snake/bus/status_parser.hpp"
 #include "snake/sim/simulated_servo.hpp"
 
@@ -44,6 +45,10 @@ struct ChainConfig {
   /// firmware does after 1.5 ms; 0 disables it.
   double inter_byte_timeout_s = 1.5e-3;
   ChainFaults faults;
+  /// 2.0: the servos speak Protocol 2.0 (X-series). 1.0: they speak Protocol 1.0 and each
+  /// SimulatedServoConfig::model must be a Protocol 1.0 model of the table (AX, MX in 1.0);
+  /// see SimulatedServoChain for how those are simulated.
+  double protocol_version = 2.0;
 };
 
 /// A config with one default servo per id (each taking `base` with its id set).
@@ -89,6 +94,21 @@ struct ChainCounters {
 /// left out (the reply has fewer blocks than ids asked for, so the controller sees which is
 /// missing by the ids); servos with firmware before 45 do not take part in FAST reads at all
 /// (no FAST reply when none can). A dropped reply is lost but keeps its wire time.
+///
+/// Protocol 1.0 (ChainConfig::protocol_version 1.0, protocol1_chain.cpp): each servo's mechanism
+/// is the X-series simulation of the XL430-W250 (a load sensor, 1.5 N m, 57 rpm: the AX-12A's
+/// figures), so positions, loads and temperatures follow the same physics, and
+/// SimulatedServo::present_position_ticks() and the config's initial_position_ticks stay in its
+/// 4096-per-turn ticks. In front of it sits the model's Protocol 1.0 control table (0..49 on AX,
+/// 0..73 on MX): Model Number, ID, Return Delay Time, Torque Enable, LED, Goal Position (checked
+/// against the Angle Limits: an angle limit error), Moving Speed, Present Position, Speed, Load
+/// (sign-magnitude), Voltage, Temperature and Moving map onto the mechanism, the other items are
+/// stored. The status error byte carries input voltage, overheating and overload from the
+/// mechanism's hardware errors (latched until the simulator restarts: there is no REBOOT). PING,
+/// READ, WRITE, SYNC_WRITE and (MX only) BULK_READ are served, others get an instruction error.
+/// A BULK_READ is answered in order until the first servo that does not answer: each servo
+/// waits for the reply before its own, as the firmware does. Broadcast PING is not answered;
+/// two servos with one id answer together, which the controller receives garbled.
 class SimulatedServoChain {
  public:
   explicit SimulatedServoChain(ChainConfig config);
@@ -127,7 +147,19 @@ class SimulatedServoChain {
   /// Seconds `bytes` bytes take on this bus (8N1: 10 bits each).
   double wire_time_s(std::size_t bytes) const;
 
+  /// The protocol the servos speak (ChainConfig::protocol_version).
+  double protocol_version() const { return protocol1_ ? 1.0 : 2.0; }
+  /// The Protocol 1.0 model servo `index` (bus order) presents, or nullptr on a 2.0 chain.
+  const ServoModelInfo* protocol1_model(std::size_t index) const;
+  /// Protocol 1.0: the request parser's counters.
+  const dxl1::ParserStats& protocol1_request_stats() const { return parser1_.stats(); }
+
  private:
+  /// What a Protocol 1.0 servo has beyond its mechanism: its model and its own control table.
+  struct Protocol1Face {
+    const ServoModelInfo* model = nullptr;
+    std::vector<std::uint8_t> table;
+  };
   /// One reply a servo builds for the request being handled.
   struct Outgoing {
     std::uint8_t id = 0;
@@ -151,6 +183,19 @@ class SimulatedServoChain {
   bool is_silent(std::uint8_t id) const;
   double uniform();
 
+  // Protocol 1.0 (protocol1_chain.cpp).
+  void prepare_protocol1(ChainConfig& config);
+  void feed_protocol1(std::span<const std::uint8_t> bytes, double now_s);
+  void handle1(const dxl1::PacketView& packet);
+  void sync1(std::size_t index);
+  std::uint8_t read1(std::size_t index, std::uint8_t address, std::uint8_t length,
+                     std::vector<std::uint8_t>& out);
+  std::uint8_t write1(std::size_t index, std::uint8_t address, std::span<const std::uint8_t> data);
+  std::uint8_t state_error1(std::size_t index) const;
+  void add_status1(std::size_t index, std::uint8_t error, std::span<const std::uint8_t> params,
+                   bool garbled = false);
+  std::size_t index_of(std::uint8_t id, std::size_t from = 0) const;
+
   std::vector<SimulatedServo> servos_;
   int baud_bps_;
   std::optional<std::uint8_t> baud_code_;  // nothing: a rate no Baud Rate value gives
@@ -165,6 +210,9 @@ class SimulatedServoChain {
   std::vector<Outgoing> outgoing_;
   std::deque<QueuedReply> replies_;
   std::vector<std::uint8_t> scratch_;
+  bool protocol1_ = false;
+  std::vector<Protocol1Face> faces_;  // per servo, bus order (Protocol 1.0 only)
+  dxl1::PacketParser parser1_;
 };
 
 }  // namespace snake::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "snake/bus/dynamixel_bus.hpp"
+#include "snake/bus/protocol1_bus.hpp"
 #include "snake/bus/servo_bus.hpp"
 #include "snake/model/robot_model.hpp"
 #include "snake/sim/servo_chain.hpp"
@@ -47,7 +48,9 @@ struct SimBusOptions {
 /// stall current), which heats it. The
 /// DynamixelBus talks bytes, through a loopback, to a SimulatedServoChain; time is virtual,
 /// driven by the caller's clock plus the wire time of each transaction, so that a run is
-/// deterministic under its seed and never waits. Called from the control thread only.
+/// deterministic under its seed and never waits. A robot whose protocol_version is 1.0 gets a
+/// Protocol1Bus in front of servos that speak Protocol 1.0 instead. Called from the control
+/// thread only.
 class SimBus : public ServoBus {
  public:
   explicit SimBus(const RobotModel& robot, SimBusOptions options = {});
@@ -92,8 +95,11 @@ class SimBus : public ServoBus {
   /// The locomotion model's newest sample (SimBusOptions::locomotion), else nullptr.
   const WorldSample* world() const override;
 
-  /// The Dynamixel bus in front of the simulated servos.
-  DynamixelBus& dynamixel() { return *bus_; }
+  /// The Protocol 2.0 bus in front of the simulated servos; throws std::logic_error on a
+  /// Protocol 1.0 robot (see protocol1()).
+  DynamixelBus& dynamixel();
+  /// The Protocol 1.0 bus in front of the simulated servos, or nullptr on a Protocol 2.0 robot.
+  Protocol1Bus* protocol1() { return protocol1_; }
   /// The simulated servos, for fault injection and tests.
   sim::SimulatedServoChain& chain() { return *chain_; }
   /// Unplugs (false) or re-plugs (true) the simulated adapter.
@@ -117,7 +123,9 @@ class SimBus : public ServoBus {
   std::unique_ptr<VirtualClock> clock_;
   std::unique_ptr<sim::SimulatedServoChain> chain_;
   std::unique_ptr<bool> plugged_;
-  std::unique_ptr<DynamixelBus> bus_;
+  std::unique_ptr<ServoBus> bus_;  // the DynamixelBus or the Protocol1Bus below
+  DynamixelBus* dynamixel_ = nullptr;
+  Protocol1Bus* protocol1_ = nullptr;
   std::unique_ptr<World> world_;  // nullptr without the locomotion model
 };
 
