@@ -1,6 +1,7 @@
 // snake-servo-sim: simulated Dynamixel X-series servos behind a pseudo-terminal, so that
 // snake-console (--port LINK), its tests and its benchmarks drive the real serial code path
-// without hardware; any model of the servo-model table (--model), Bus Watchdog included. Parses the
+// without hardware; any model of the servo-model table (--model), Bus Watchdog included, or
+// servos speaking Protocol 1.0 (--protocol 1: AX, MX in 1.0). Parses the
 // command line, builds the servo chain from the robot profile and hands it to the ServoEmulator
 // loop.
 
@@ -43,6 +44,7 @@ struct Options {
   std::string robot = "robots/snake16.toml";
   std::optional<int> baud;
   std::optional<std::string> model;
+  std::optional<int> protocol;
   double drop = 0.0;
   double corrupt = 0.0;
   std::vector<int> silent;
@@ -112,6 +114,11 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
                  "servo model to simulate, from the servo-model table (default: the robot "
                  "profile's)")
       ->check(CLI::IsMember(models));
+  cli.add_option("--protocol", o.protocol,
+                 "the protocol the servos speak: 2 (X-series) or 1 (Protocol 1.0: AX, MX; the "
+                 "model, from --model or the profile, must be a Protocol 1.0 one); default: the "
+                 "robot profile's")
+      ->check(CLI::IsMember({1, 2}));
   cli.add_option("--drop", o.drop, "probability that a servo reply is lost")
       ->check(CLI::Range(0.0, 1.0));
   cli.add_option("--corrupt", o.corrupt, "probability that a servo reply arrives damaged")
@@ -162,13 +169,21 @@ int run(const Options& o) {
   // A profile other than the console's is how a model mismatch is tested; the servos' Bus
   // Watchdog and REBOOT timing come with the model (sim/simulated_servo.hpp).
   if (o.model) robot.servo_model = *o.model;
-  if (robot.protocol_version != 2.0 || servo_model_named(robot.servo_model) == nullptr) {
+  if (o.protocol) robot.protocol_version = *o.protocol == 1 ? 1.0 : 2.0;
+  const ServoModelInfo* model = servo_model_named(robot.servo_model);
+  if (model == nullptr || model->protocol_version != robot.protocol_version) {
     std::string known;
-    for (const ServoModelInfo& m : servo_models())
-      known += (known.empty() ? "" : ", ") + std::string(m.name);
+    for (const ServoModelInfo& m : servo_models()) {
+      if (m.protocol_version == robot.protocol_version)
+        known += (known.empty() ? "" : ", ") + std::string(m.name);
+    }
     std::cerr << "snake-servo-sim: error: " << robot.source_path << ": servo model '"
-              << robot.servo_model << "' (protocol " << robot.protocol_version
-              << ") is not simulated: " << known << " (protocol 2.0) are\n";
+              << robot.servo_model << "' does not speak protocol " << robot.protocol_version << ": "
+              << known << " do\n";
+    return kUsageError;
+  }
+  if (robot.protocol_version == 1.0 && !o.log_sync_writes.empty()) {
+    std::cerr << "snake-servo-sim: error: --log-sync-writes logs Protocol 2.0 goals only\n";
     return kUsageError;
   }
   if (o.baud) robot.baud = *o.baud;
@@ -225,9 +240,10 @@ int run(const Options& o) {
   std::vector<int> ids;
   for (const ModuleSpec& m : robot.modules) ids.push_back(m.servo_id);
   const std::string faults = fault_summary(o);
-  fmt::print("snake-servo-sim: {} servos (ids {}, {}) at {} baud on {}, linked at {}{}{}\n",
-             ids.size(), id_ranges(ids), robot.servo_model, robot.baud, emulator.slave_path(),
-             o.link, faults.empty() ? "" : "; faults: ", faults);
+  fmt::print("snake-servo-sim: {} servos (ids {}, {}{}) at {} baud on {}, linked at {}{}{}\n",
+             ids.size(), id_ranges(ids), robot.servo_model,
+             robot.protocol_version == 1.0 ? ", Protocol 1.0" : "", robot.baud,
+             emulator.slave_path(), o.link, faults.empty() ? "" : "; faults: ", faults);
   std::fflush(stdout);
 
   const int status = emulator.serve(g_stop, wait_mask);
