@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -215,4 +216,68 @@ TEST_CASE("P1.0 round trip: every encoded packet parses back to itself", "[proto
   CHECK(params[0] == hex("1E 02 01 00 02 02 FF 03 03 00 00"));
   CHECK(dxl1::instruction_name(dxl1::Instruction::BulkRead) == "BULK_READ");
   CHECK(dxl1::instruction_name(static_cast<dxl1::Instruction>(0x77)) == "UNKNOWN");
+}
+
+TEST_CASE("P1.0 parser smoke: random bytes around good packets, whole or in chunks",
+          "[protocol1]") {
+  // Deterministic (a fixed seed): garbage never crashes it, the byte accounting always holds,
+  // every good packet planted in the garbage is found, and the chunking never changes what
+  // comes out.
+  std::uint64_t state = 0x9E3779B97F4A7C15ULL;
+  auto next = [&] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return state;
+  };
+  int false_packets = 0;
+  for (int round = 0; round < 2000; ++round) {
+    std::vector<std::uint8_t> stream;
+    std::vector<std::vector<std::uint8_t>> planted;
+    for (int part = 0; part < 4; ++part) {
+      const std::size_t garbage = next() % 12;
+      for (std::size_t i = 0; i < garbage; ++i) {
+        stream.push_back(static_cast<std::uint8_t>(next() % 3 == 0 ? 0xFF : next()));
+      }
+      std::vector<std::uint8_t> params(next() % 6);
+      for (std::uint8_t& b : params) b = static_cast<std::uint8_t>(next() % 0xFE);
+      const std::size_t at = stream.size();
+      REQUIRE(dxl1::encode_status(static_cast<std::uint8_t>(next() % 0xFE), 0, params, stream));
+      planted.emplace_back(stream.begin() + static_cast<std::ptrdiff_t>(at), stream.end());
+    }
+    // A false header in the garbage waits for up to 259 bytes: the line going on with zeros
+    // completes it (and it fails its checksum) so every planted packet behind it comes out.
+    stream.insert(stream.end(), dxl1::kMaxPacketBytes, 0x00);
+    dxl1::PacketParser whole;
+    std::vector<std::vector<std::uint8_t>> a;
+    whole.feed(stream,
+               [&](const dxl1::PacketView& p) { a.emplace_back(p.raw.begin(), p.raw.end()); });
+    dxl1::PacketParser chunked;
+    std::vector<std::vector<std::uint8_t>> b;
+    for (std::size_t at = 0; at < stream.size();) {
+      const std::size_t n = std::min<std::size_t>(1 + next() % 7, stream.size() - at);
+      chunked.feed(std::span<const std::uint8_t>(stream.data() + at, n),
+                   [&](const dxl1::PacketView& p) { b.emplace_back(p.raw.begin(), p.raw.end()); });
+      at += n;
+    }
+    CHECK(a == b);
+    // A false header in the garbage whose one-byte checksum happens to match (1 in 256) is a
+    // packet too, and swallows what it covers: Protocol 1.0's own weakness, counted, not failed.
+    const bool false_packet = std::any_of(a.begin(), a.end(), [&](const auto& raw) {
+      return std::find(planted.begin(), planted.end(), raw) == planted.end();
+    });
+    if (false_packet) {
+      ++false_packets;
+    } else {
+      CHECK(a == planted);
+    }
+    for (const auto& raw : a) {
+      CHECK(raw.size() == 4u + raw[3]);
+      CHECK(dxl1::checksum(std::span<const std::uint8_t>(raw).subspan(2, raw.size() - 3)) ==
+            raw.back());
+    }
+    const auto& s = whole.stats();
+    CHECK(s.bytes_in == s.packet_bytes + s.garbage_bytes + whole.buffered());
+  }
+  CHECK(false_packets < 40);  // 2 %: a handful of false headers per round, 1 in 256 each
 }
