@@ -3,5 +3,6 @@
 # Devices (serial ports, ptys) live in serial/, simulated servos in sim/.
 add_library(snake_bus protocol.cpp status_parser.cpp dynamixel_bus.cpp dynamixel_scan.cpp
                       dynamixel_recovery.cpp dynamixel_inspect.cpp transport.cpp
-                      protocol1.cpp protocol1_bus.cpp protocol1_feedback.cpp protocol1_scan.cpp)
+                      protocol1.cpp protocol1_bus.cpp protocol1_feedback.cpp protocol1_scan.cpp
+                      protocol1_inspect.cpp)
 target_link_libraries(snake_bus PUBLIC snake_core snake_model PRIVATE snake_warnings)

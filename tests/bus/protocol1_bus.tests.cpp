@@ -559,3 +559,38 @@ TEST_CASE("P1 bus: the dry run of a Protocol 1.0 robot runs a Protocol1Bus", "[p
   CHECK(sim.chain().protocol_version() == 1.0);
   CHECK(sim.chain().protocol1_model(0)->name == "ax-12a");
 }
+
+TEST_CASE("P1 bus: servo.inspect lists the Protocol 1.0 table in the program's units",
+          "[protocol1][bus]") {
+  const RobotModel r = p1_robot(2);
+  Rig rig(r, p1_chain(r));
+  rig.bus.open();
+  std::string why;
+  CHECK_FALSE(rig.bus.start_inspect(7, 0.0, why));
+  CHECK_THAT(why, Contains("no module 7"));
+  REQUIRE(rig.bus.start_inspect(1, 0.0, why));
+  ServoDetails details;
+  std::optional<BusResult> done;
+  for (int step = 0; step < 5 && !done; ++step) done = rig.bus.step_inspect(0.5, details);
+  REQUIRE(done.has_value());
+  REQUIRE(done->ok());
+  CHECK(details.ok);
+  CHECK(details.module == 1);
+  auto value = [&](std::string_view name) {
+    for (std::size_t i = 0; i < details.count; ++i) {
+      if (details.values[i].name == name) return details.values[i].value;
+    }
+    FAIL("no " << name);
+    return 0.0;
+  };
+  CHECK(value("Model Number") == 12.0);
+  CHECK(value("ID") == 2.0);
+  CHECK(value("Baud Rate") == 1000000.0);
+  CHECK_THAT(value("CW Angle Limit"), WithinAbs(-150.0, 1e-9));
+  CHECK_THAT(value("CCW Angle Limit"), WithinAbs(1023 * 300.0 / 1024.0 - 150.0, 1e-9));
+  CHECK(value("Temperature Limit") == 70.0);
+  CHECK(value("Alarm Shutdown") == 36.0);
+  CHECK_THAT(value("Present Voltage"), WithinAbs(12.0, 1e-9));
+  CHECK_THAT(value("Present Position"), WithinAbs(rig.bus.feedback()[1].position_deg, 0.3));
+  CHECK(details.count == 22);
+}

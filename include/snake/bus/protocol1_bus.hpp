@@ -68,6 +68,10 @@ class Protocol1Bus : public ServoBus {
   BusResult ping(std::size_t module, PingReply& reply) override;
   BusResult set_led(std::size_t module, bool on) override;
   BusResult set_servo_torque(std::size_t module, bool on) override;
+  /// Reads the whole Protocol 1.0 table (0..49 on AX, 0..73 on MX) in one READ, a lost reply
+  /// asked again up to twice; the detail view lists it under the e-manual's names.
+  bool start_inspect(std::size_t module, double now_s, std::string& why) override;
+  std::optional<BusResult> step_inspect(double now_s, ServoDetails& details) override;
   /// One open attempt per reconnect_interval_s, then one short transaction per call (torque
   /// off, then each servo's scan steps, then one read of every servo).
   bool try_reconnect(double now_s) override;
@@ -179,6 +183,13 @@ class Protocol1Bus : public ServoBus {
   double wire_busy_until_s_ = 0.0;
   BusHealth health_;
   ScanReport last_scan_;
+
+  // servo.inspect (protocol1_inspect.cpp).
+  void fill_details(std::size_t module, double now_s, ServoDetails& details) const;
+  bool inspecting_ = false;
+  std::size_t inspect_module_ = 0;
+  int inspect_attempts_ = 0;
+  std::vector<std::uint8_t> inspect_image_;
 
   ReconnectPhase reconnect_phase_ = ReconnectPhase::Idle;
   ServoJob reconnect_job_;
