@@ -317,8 +317,9 @@ bool Protocol1Bus::start_reboot(std::size_t module, double now_s, std::string& w
     why = "the bus is not open";
   } else {
     why = "servo id " + std::to_string(ids_[module]) +
-          " speaks Protocol 1.0, which has no REBOOT: to clear an overload or overheating, let "
-          "it cool, then switch its torque on again (servo.torque) or power-cycle it";
+          " speaks Protocol 1.0, which has no REBOOT: to clear an overload or overheating, "
+          "remove its cause (let it cool), then switch its torque on again (servo.torque, or "
+          "arm); a power cycle clears it too";
   }
   return false;
 }

@@ -198,7 +198,12 @@ std::uint8_t SimulatedServoChain::write1(std::size_t index, std::uint8_t address
         get16(face.table, t.profile_velocity.address) * m.units.velocity_rpm_per_unit;
     write_x(s, kX.profile_velocity, std::lround(rpm / kXUnits.velocity_rpm_per_unit));
   }
-  if (covers(t.torque_enable)) write_x(s, kX.torque_enable, face.table[t.torque_enable.address]);
+  if (covers(t.torque_enable)) {
+    // Protocol 1.0 has no REBOOT: switching torque on again clears an overload or overheating
+    // (it comes back at once if its cause remains).
+    if (face.table[t.torque_enable.address] == 1) s.clear_hardware_errors();
+    write_x(s, kX.torque_enable, face.table[t.torque_enable.address]);
+  }
   // In wheel mode Goal Position has no effect (the Moving Speed would turn the wheel).
   if (covers(t.goal_position) && !wheel) write_x(s, kX.goal_position, mechanism_ticks(m, goal));
   return 0;

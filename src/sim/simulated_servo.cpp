@@ -371,4 +371,10 @@ void SimulatedServo::inject_hardware_error(std::uint8_t bits) {
   sync_table();
 }
 
+void SimulatedServo::clear_hardware_errors() {
+  table_[xs.hardware_error_status.address] = 0;
+  overload_s_ = 0.0;
+  sync_table();
+}
+
 }  // namespace snake::sim

@@ -387,6 +387,23 @@ TEST_CASE("P1 bus: an overload cuts torque: the error bit reaches the feedback",
   CHECK(rig.bus.feedback()[3].torque_enabled);
 }
 
+TEST_CASE("P1 bus: torque on again clears an overload (there is no REBOOT)", "[protocol1][bus]") {
+  const RobotModel r = p1_robot(2);
+  Rig rig(r, p1_chain(r));
+  rig.bus.open();
+  REQUIRE(rig.bus.set_torque(true).ok());
+  rig.servo(2).inject_hardware_error(0x20);
+  rig.tick(0.1);
+  REQUIRE_FALSE(rig.bus.feedback()[1].torque_enabled);
+  REQUIRE(rig.bus.feedback()[1].alert);
+  REQUIRE(rig.bus.set_servo_torque(1, true).ok());
+  CHECK(rig.servo(2).torque_enabled());
+  CHECK(rig.tick(0.2).ok());
+  CHECK(rig.bus.feedback()[1].hardware_error == 0);
+  CHECK_FALSE(rig.bus.feedback()[1].alert);
+  CHECK(rig.bus.feedback()[1].torque_enabled);
+}
+
 TEST_CASE("P1 bus: a servo of another model is an Error finding that blocks arming",
           "[protocol1][bus]") {
   const RobotModel r = p1_robot(4);

@@ -104,7 +104,8 @@ struct ChainCounters {
 /// against the Angle Limits: an angle limit error), Moving Speed, Present Position, Speed, Load
 /// (sign-magnitude), Voltage, Temperature and Moving map onto the mechanism, the other items are
 /// stored. The status error byte carries input voltage, overheating and overload from the
-/// mechanism's hardware errors (latched until the simulator restarts: there is no REBOOT). PING,
+/// mechanism's hardware errors, which a write of Torque Enable 1 clears (there is no REBOOT; a
+/// lasting cause latches them again at once). PING,
 /// READ, WRITE, SYNC_WRITE and (MX only) BULK_READ are served, others get an instruction error.
 /// A BULK_READ is answered in order until the first servo that does not answer: each servo
 /// waits for the reply before its own, as the firmware does. Broadcast PING is not answered;

@@ -207,6 +207,10 @@ class SimulatedServo {
   /// Latches Hardware Error Status bits (dxl2::HardwareError), as the firmware would on detecting
   /// them: torque is cleared when one is listed in Shutdown.
   void inject_hardware_error(std::uint8_t bits);
+  /// Clears the latched hardware errors without a reboot: what a Protocol 1.0 servo does when
+  /// its torque is switched on again (its errors are its present state, SimulatedServoChain).
+  /// A condition that lasts latches again at the next step().
+  void clear_hardware_errors();
 
  private:
   void load_defaults(std::uint8_t id, std::uint8_t baud_code, std::uint8_t return_delay_2us,
