@@ -297,6 +297,30 @@ Diagnostics resolve_sequence_gaits(SequenceSpec& spec, const std::vector<GaitSpe
   return out;
 }
 
+namespace {
+
+/// The one length of every keyframe's `angles` in a sequence document, when they agree.
+std::optional<std::size_t> keyframe_modules(const toml::table& doc) {
+  std::optional<std::size_t> modules;
+  const toml::array* phases = doc["phase"].as_array();
+  if (phases == nullptr) return std::nullopt;
+  for (const toml::node& phase : *phases) {
+    const toml::table* p = phase.as_table();
+    const toml::array* keyframes = p != nullptr ? (*p)["keyframe"].as_array() : nullptr;
+    if (keyframes == nullptr) continue;
+    for (const toml::node& keyframe : *keyframes) {
+      const toml::table* k = keyframe.as_table();
+      const toml::array* angles = k != nullptr ? (*k)["angles"].as_array() : nullptr;
+      if (angles == nullptr) continue;
+      if (modules && *modules != angles->size()) return std::nullopt;
+      modules = angles->size();
+    }
+  }
+  return modules;
+}
+
+}  // namespace
+
 Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count,
                                   Axis even_module_axis) {
   namespace fs = std::filesystem;
@@ -332,6 +356,13 @@ Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_cou
     if (!doc) continue;
     // A sequence says so; a gait is told by its [vertical]/[lateral] tables, and has no kind.
     if (doc->contains("kind")) {
+      // Keyframes for another robot are not an error of the file: it is not this robot's.
+      if (const auto modules = keyframe_modules(*doc); modules && *modules != module_count) {
+        library.skipped.push_back(path + ": keyframes for " + std::to_string(*modules) +
+                                  " modules, the robot has " + std::to_string(module_count) +
+                                  ": not loaded");
+        continue;
+      }
       Loaded<SequenceSpec> s = load_sequence_text(*text, path, module_count, even_module_axis);
       out.diagnostics.insert(out.diagnostics.end(), s.diagnostics.begin(), s.diagnostics.end());
       if (s.value && claim(s.value->name, "sequence", path)) {

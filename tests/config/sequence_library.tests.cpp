@@ -72,10 +72,22 @@ TEST_CASE("The folder's sequences are loaded for the robot given", "[config][seq
   test::TempDir dir("snake-seq-robot");
   write(dir.file("wave.toml"), kWaveGait);
   write(dir.file("steps.toml"), kSequence);
-  // Keyframes of six angles do not fit a robot of sixteen modules.
-  CHECK(relative(load_gait_dir(dir.path.string(), 16).diagnostics, dir) ==
-        Errors{"steps.toml:28:12: error: 'angles' in [[phase.keyframe]] #1 of [[phase]] #2 has 6 "
-               "angles; the robot has 16 modules (one angle each, head first)"});
+  // Keyframes of six angles are another robot's: a robot of sixteen modules runs the folder's
+  // gaits and says which sequences it left out (the shipped stairs and snake32, issue 13).
+  const Loaded<GaitLibrary> sixteen = load_gait_dir(dir.path.string(), 16);
+  REQUIRE(sixteen.ok());
+  CHECK(sixteen.value->sequences.empty());
+  CHECK(sixteen.value->gaits.size() == 1);
+  REQUIRE(sixteen.value->skipped.size() == 1);
+  CHECK(sixteen.value->skipped[0] ==
+        dir.file("steps.toml") + ": keyframes for 6 modules, the robot has 16: not loaded");
+  // Keyframes that disagree among themselves are a mistake in the file, whatever the robot.
+  write(dir.file("steps.toml"), kSequence +
+                                    "  [[phase.keyframe]]\n  name = \"again\"\n  move_s = 1.0\n"
+                                    "  angles = [0, 0, 0, 0, 0]\n");
+  CHECK_FALSE(load_gait_dir(dir.path.string(), 16).ok());
+  CHECK_FALSE(load_gait_dir(dir.path.string(), 6).ok());
+  write(dir.file("steps.toml"), kSequence);
   const Loaded<GaitLibrary> lateral = load_gait_dir(dir.path.string(), 6, Axis::Lateral);
   REQUIRE(lateral.ok());
   // Even modules lateral: head's vertical module is module 1.
@@ -159,7 +171,7 @@ TEST_CASE("check_file (--check) tells a sequence by its kind and checks it again
   CHECK(check_file(dir.file("bad.toml"), RunTarget{nullptr, &six, {}}).diagnostics.empty());
   const Loaded<GaitSpec> wave = load_gait_text(kWaveGait, "wave.toml");
   REQUIRE(wave.ok());
-  const GaitLibrary gaits{{*wave.value}, {}};
+  const GaitLibrary gaits{{*wave.value}, {}, {}};
   const FileCheck bad = check_file(dir.file("bad.toml"), RunTarget{&gaits, &six, {}});
   CHECK(bad.kind == FileKind::Sequence);
   CHECK(relative(bad.diagnostics, dir) ==
@@ -185,7 +197,7 @@ TEST_CASE("check_file (--check) of a keymap knows the folder's sequences and the
   REQUIRE(wave.ok());
   const Loaded<SequenceSpec> steps = load_sequence_text(kSequence, "steps.toml", 6);
   REQUIRE(steps.ok());
-  const GaitLibrary library{{*wave.value}, {*steps.value}};
+  const GaitLibrary library{{*wave.value}, {*steps.value}, {}};
   auto check = [&](const std::string& binding) {
     const std::string path = dir.file("k.toml");
     std::ofstream(path) << "schema = 1\nname = \"test\"\n[[bind]]\nkey = \"space\"\n"

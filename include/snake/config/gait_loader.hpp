@@ -33,6 +33,10 @@ Loaded<SequenceSpec> load_sequence_text(std::string_view text, const std::string
 struct GaitLibrary {
   std::vector<GaitSpec> gaits;
   std::vector<SequenceSpec> sequences;
+  /// Sequences of the folder written for another number of modules (every keyframe's `angles`
+  /// one length, not the robot's): not loaded, one line each for the operator. The shipped
+  /// stairs are keyframes of the 16-module robot; a 32-module profile still runs every gait.
+  std::vector<std::string> skipped;
 
   const GaitSpec* find(std::string_view name) const;
   const SequenceSpec* find_sequence(std::string_view name) const;
