@@ -1,5 +1,5 @@
 # app: the snake-console executable; command line (CLI11) and wiring, nothing else.
-add_executable(snake-console main.cpp command_line.cpp file_locator.cpp session.cpp headless_run.cpp
+add_executable(snake-console main.cpp bus_factory.cpp command_line.cpp file_locator.cpp session.cpp headless_run.cpp
                              console_run.cpp reports.cpp gamepad_link.cpp sequence_report.cpp
                              fit_command.cpp evaluate_command.cpp)
 target_compile_definitions(snake-console PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"

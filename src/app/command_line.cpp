@@ -137,9 +137,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--seed", o.seed, "seed for the simulated servos")
       ->check(unsigned_integer())
       ->capture_default_str();
-  cli.add_option("--port", o.port,
-                 "serial port of the servo bus (or the emulator's link); without it, a dry run "
-                 "against simulated servos");
+  cli.add_option("--port", o.ports,
+                 "serial port of the servo bus (or the emulator's link); once per bus of a "
+                 "profile with several [[bus]] (in its order; a bus's own 'port' otherwise); "
+                 "without it, a dry run against simulated servos")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("PORT");
   cli.add_option("--baud", o.baud, "bus baud rate (default: the robot profile's)")
       ->check(CLI::IsMember({9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000}));
   cli.add_flag("--fix-return-delay", o.fix_return_delay,
@@ -218,6 +222,14 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "snake-console: error: " << e.what() << "\n\n" << cli.help();
     return {std::nullopt, 2};
+  }
+  if (!o.ports.empty()) o.port = o.ports.front();
+  for (const std::string& port : o.ports) {
+    if (port.empty()) {
+      std::cerr << "snake-console: error: --port needs a serial port, e.g. /dev/ttyUSB0\n\n"
+                << cli.help();
+      return {std::nullopt, 2};
+    }
   }
   if (o.fast && o.port) {
     std::cerr << "snake-console: error: --fast is for dry runs: real servos keep real time\n\n"

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "bus_factory.hpp"
 #include "console_run.hpp"
 #include "evaluate_command.hpp"
 #include "file_locator.hpp"
@@ -170,28 +171,6 @@ SimBusOptions sim_bus_options(const app::Options& o, const std::optional<Terrain
   return options;
 }
 
-/// The servos the console drives: real ones (or the emulator) on --port, else simulated ones
-/// (`sim`).
-std::unique_ptr<ServoBus> make_bus(const RobotModel& robot, const app::Options& o,
-                                   const SimBusOptions& sim) {
-  if (o.port) {
-    const std::string port = *o.port;
-    const int baud = o.baud.value_or(robot.baud);
-    DynamixelBusOptions options;
-    options.fix_return_delay = o.fix_return_delay;
-    // The process's one clock: the loop's time base too, so reply deadlines and readings agree.
-    return std::make_unique<DynamixelBus>(
-        robot,
-        [port, baud](std::string& error) -> std::unique_ptr<Transport> {
-          OpenResult<Transport> opened = open_transport(port, baud);
-          if (!opened) error = opened.error.message;
-          return std::move(opened.transport);
-        },
-        &process_seconds, options);
-  }
-  return std::make_unique<SimBus>(robot, sim);
-}
-
 /// --evaluate: the gaits named (none: every gait of the library), each with --set applied.
 int evaluate(const app::Options& o, const RobotModel& robot, const GaitLibrary& library,
              const SimBusOptions& sim) {
@@ -334,13 +313,27 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
       return kUsageError;
     }
   }
-  if (o.baud) robot.value->baud = *o.baud;
-  const std::unique_ptr<ServoBus> bus = make_bus(*robot.value, o, sim_bus_options(o, terrain));
+  if (o.baud) {
+    robot.value->baud = *o.baud;
+    for (BusSpec& b : robot.value->buses) b.baud = *o.baud;
+  }
+  std::vector<std::string> ports;
+  if (o.port) {
+    std::string why;
+    ports = app::bus_ports(*robot.value, o.ports, why);
+    if (ports.empty()) {
+      fmt::print(stderr, "snake-console: error: {}\n", why);
+      return kUsageError;
+    }
+  }
+  const std::unique_ptr<ServoBus> bus =
+      o.port ? app::make_serial_bus(*robot.value, ports, o.fix_return_delay)
+             : app::make_dry_run_bus(*robot.value, sim_bus_options(o, terrain));
   // Findings about the adapter go to the log with the scan's (an FTDI latency timer of 16 ms
   // caps the loop near 60 Hz).
-  std::vector<std::string> notes;
-  if (o.port) {
-    if (auto warning = latency_warning(*o.port)) notes.push_back(*warning);
+  std::vector<std::string> notes = gaits.value->skipped;
+  for (const std::string& port : ports) {
+    if (auto warning = latency_warning(port)) notes.push_back(*warning);
   }
 
   app::HeadlessRunConfig config;

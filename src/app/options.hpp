@@ -35,6 +35,7 @@ struct Options {
   std::uint64_t seed = 1;
 
   std::optional<std::string> port;  ///< real servos (or the emulator) here; none = dry run
+  std::vector<std::string> ports;   ///< every --port, one per bus (port is the first)
   std::optional<int> baud;          ///< overrides the robot profile's
   bool fix_return_delay = false;
   bool list_ports = false;

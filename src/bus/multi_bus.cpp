@@ -392,4 +392,20 @@ std::string MultiBus::describe() const {
   return all;
 }
 
+std::string MultiBus::feedback_plan() const {
+  std::string all;
+  for (std::size_t p = 0; p < parts_.size(); ++p) {
+    bool in_flight = false;
+    if (options_.parallel) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      in_flight = workers_[p]->in_flight;
+    }
+    // A part is touched by its worker only while a job is in flight.
+    const std::string plan = in_flight ? "busy with a late cycle" : parts_[p].bus->feedback_plan();
+    if (plan.empty()) continue;
+    all += (all.empty() ? "" : "; ") + prefix(p) + plan;
+  }
+  return all;
+}
+
 }  // namespace snake

@@ -49,6 +49,7 @@ struct Options {
   double corrupt = 0.0;
   std::vector<int> silent;
   std::vector<int> mismapped;
+  std::optional<std::size_t> bus;  ///< 1-based: serve only this bus of the profile
   std::optional<double> unplug_after_s;
   double unplug_for_s = 2.0;
   std::vector<int> overheat;
@@ -151,6 +152,10 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
   cli.add_option("--log-sync-writes", o.log_sync_writes,
                  "benchmarks: log each Goal Position SYNC_WRITE to this file (CLOCK_MONOTONIC "
                  "ns when received, then the goal ticks)");
+  cli.add_option("--bus", o.bus,
+                 "serve only the servos of this bus of a profile with several [[bus]] (1 = the "
+                 "first), at its baud rate: one snake-servo-sim per link")
+      ->check(CLI::Range(1, 64));
   cli.add_option("--log-torque", o.log_torque,
                  "log each servo's Torque Enable to this file: one line per servo at start, "
                  "then one per change (seconds since start, id, 0 or 1)");
@@ -172,6 +177,20 @@ int run(const Options& o) {
     return kUsageError;
   }
   RobotModel& robot = *loaded.value;
+  const std::vector<BusSpec> layout = robot.bus_layout();
+  if (layout.size() > 1 && !o.bus) {
+    std::cerr << "snake-servo-sim: error: " << robot.source_path << " has " << layout.size()
+              << " buses: serve each with its own snake-servo-sim and --bus N\n";
+    return kUsageError;
+  }
+  if (o.bus) {
+    if (*o.bus > layout.size()) {
+      std::cerr << "snake-servo-sim: error: --bus " << *o.bus << ": " << robot.source_path
+                << " has " << layout.size() << (layout.size() == 1 ? " bus\n" : " buses\n");
+      return kUsageError;
+    }
+    robot = robot.part_for_bus(layout[*o.bus - 1]);
+  }
   // A profile other than the console's is how a model mismatch is tested; the servos' Bus
   // Watchdog and REBOOT timing come with the model (sim/simulated_servo.hpp).
   if (o.model) robot.servo_model = *o.model;

@@ -13,3 +13,7 @@ add_test(NAME "cli: keyframe sequences" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
 # The dry run's body on the ground: --evaluate, terrain files, the heat knobs, the recording's
 # world columns (issue 12).
 add_test(NAME "cli: locomotion and --evaluate" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/locomotion.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+# Robots over several buses (snake32 on two emulators, one unplugged) and Protocol 1.0 servos
+# (issue 13).
+add_test(NAME "cli: several buses and Protocol 1.0"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/buses.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})

@@ -126,6 +126,8 @@ class MultiBus : public ServoBus {
   BusHealth health() const override;
   /// Every part's, joined: "/dev/ttyUSB0 + /dev/ttyUSB1".
   std::string describe() const override;
+  /// Every part's, prefixed by its bus; a part busy with a late cycle says so.
+  std::string feedback_plan() const override;
   /// True only when every part is simulated.
   bool simulated() const override { return simulated_; }
   /// nullptr: a part's world is the body of that part's modules only, never the robot's.
@@ -203,7 +205,7 @@ class MultiBus : public ServoBus {
   std::optional<std::size_t> inspect_part_;
 
   // Parallel mode: guarded by mutex_ (the Worker fields), the caller waits on done_.
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable done_;
   std::vector<std::unique_ptr<Worker>> workers_;
 };
