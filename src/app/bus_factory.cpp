@@ -8,6 +8,7 @@
 #include "snake/bus/protocol1_bus.hpp"
 #include "snake/core/process_clock.hpp"
 #include "snake/serial/open_transport.hpp"
+#include "snake/sim/split_sim_bus.hpp"
 
 namespace snake::app {
 namespace {
@@ -83,17 +84,7 @@ std::unique_ptr<ServoBus> make_serial_bus(const RobotModel& robot,
 
 std::unique_ptr<ServoBus> make_dry_run_bus(const RobotModel& robot, const SimBusOptions& options) {
   if (robot.bus_layout().size() == 1) return std::make_unique<SimBus>(robot, options);
-  MultiBusOptions multi;
-  multi.parallel = false;  // virtual time: deterministic, nothing to wait for
-  return std::make_unique<MultiBus>(
-      robot,
-      [&options](const RobotModel& part, std::size_t bus) {
-        SimBusOptions own = options;
-        own.seed = options.seed + 1000003 * bus;
-        own.locomotion = false;
-        return std::make_unique<SimBus>(part, own);
-      },
-      multi);
+  return std::make_unique<SplitSimBus>(robot, options);
 }
 
 }  // namespace snake::app

@@ -25,10 +25,8 @@ std::unique_ptr<ServoBus> make_serial_bus(const RobotModel& robot,
                                           const std::vector<std::string>& ports,
                                           bool fix_return_delay);
 
-/// The dry run: one SimBus; a robot over several buses gets a SimBus per bus behind a MultiBus
-/// (one after another on the loop's thread, deterministic), so that the rehearsal goes through
-/// the same split as the robot. Each bus's servos are seeded apart. A split dry run has no
-/// locomotion model: the world view needs the body whole (see the README).
+/// The dry run: one SimBus, or a SplitSimBus for a robot over several buses (a SimBus per bus
+/// behind a MultiBus, one body on the ground over all of them).
 std::unique_ptr<ServoBus> make_dry_run_bus(const RobotModel& robot, const SimBusOptions& options);
 
 }  // namespace snake::app
