@@ -377,6 +377,9 @@ BusHealth MultiBus::health() const {
     h.stray_replies += ph.stray_replies;
     h.faults += ph.faults;
     h.reconnects += ph.reconnects;
+    h.bytes_sent += ph.bytes_sent;
+    h.bytes_received += ph.bytes_received;
+    h.layout_changes += ph.layout_changes;
     h.connected = h.connected && ph.connected;
   }
   h.timeouts += deadline_misses_;

@@ -380,3 +380,21 @@ TEST_CASE("A bus layout that does not carry every module once is refused", "[bus
   one.push_back(std::make_unique<SimBus>(part));
   CHECK_THROWS_AS(MultiBus(r, std::move(one), options(false)), std::invalid_argument);
 }
+
+TEST_CASE("The robot's health adds up every bus's bytes and layout changes", "[bus][multi]") {
+  for (const bool parallel : {false, true}) {
+    DYNAMIC_SECTION("parallel: " << parallel) {
+      TwoBuses two(parallel);
+      two.open_and_read();
+      for (int i = 0; i < 5; ++i) two.read();
+      const BusHealth whole = two.bus.health();
+      const BusHealth a = two.sims[0]->health();
+      const BusHealth b = two.sims[1]->health();
+      CHECK(a.bytes_sent > 0);
+      CHECK(whole.bytes_sent == a.bytes_sent + b.bytes_sent);
+      CHECK(whole.bytes_received == a.bytes_received + b.bytes_received);
+      CHECK(whole.layout_changes == a.layout_changes + b.layout_changes);
+      CHECK(whole.layout_changes >= 2);  // compact feedback came on at configure, on each bus
+    }
+  }
+}
