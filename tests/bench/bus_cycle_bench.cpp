@@ -1,17 +1,45 @@
 // Bus cycles per second over the real serial path: snake-servo-sim on a pseudo-terminal, the
-// DynamixelBus over open_transport as snake-console builds it, one write_goals + read_feedback
-// cycle after another with no pause. Prints, per baud rate: the cycles per second achieved, the
-// wire-time limit (1 / DynamixelBus::wire_time_per_cycle_s(): bytes x 10 bits / baud) and their
-// ratio. The emulator times its replies by the wire, so the ratio is what the host (pty, poll
-// wake-ups, the bus's own work) costs on top of the wire.
+// DynamixelBus over open_transport as snake-console builds it, one cycle after another with no
+// pause, in three loops per baud rate:
+//   vendor      compact_feedback off, two writes: SYNC_WRITE of the goals, then FAST_SYNC_READ of
+//               Present Current..Present Temperature (126..146), as a loop of the vendor SDK's
+//               GroupSyncWrite::txPacket() and GroupFastSyncRead::txRxPacket() does;
+//   ours        compact_feedback on, one write per cycle: DynamixelBus::cycle(goals, now), the
+//               goals and the read request of the Indirect Data in one write to the port;
+//   compact-2w  compact_feedback on but two writes (write_goals() then read_feedback()): what
+//               each of the two changes gives on its own.
 //
-// Usage: bus_cycle_bench [SECONDS [BAUD...]]   (default: 3 s at 1000000 and 4000000 baud)
+// Per loop it prints: cycles/s; fresh pos+current/s (cycles whose read was Ok and gave every
+// servo's position and current stamped with that cycle); bytes sent + received per cycle (the
+// BusHealth counters over the run, so retries and the slow items every 0.1 s are in); the wire
+// limit of those bytes, 1 / (bytes x 10 bits / baud); cycles/s / that limit; CPU microseconds per
+// cycle. Then, per baud, ours' fresh pos+current/s over the vendor loop's.
+//
+// CPU is this process's only (CLOCK_PROCESS_CPUTIME_ID over the measured cycles, divided by
+// them): the emulator is another process and its CPU is not counted. It is the bus's own cost
+// per cycle (encoding, the port's system calls, decoding), the same work snake-console's tick
+// does in its cycle.
+//
+// The emulator times its replies by the wire, so limit ratios below 1 are what the host (pty,
+// poll wake-ups, the bus's own work) costs on top of the wire. Wall-clock numbers: run on an
+// otherwise idle machine; --runs 3 takes the median of three runs (each its own emulator), the
+// loops interleaved run by run so that a busy moment of a shared machine is shared out.
+//
+// Usage: bus_cycle_bench [--runs N] [--loops vendor,ours,compact-2w] [SECONDS [BAUD...]]
+//        (default: 1 run of 3 s of every loop at 1000000 and 4000000 baud)
 
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,26 +53,58 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct Result {
-  int baud = 0;
-  std::size_t servos = 0;
-  bool fast = false;
-  double cycles_per_s = 0.0;
-  double limit_per_s = 0.0;
-  long incomplete = 0;
+struct Loop {
+  const char* name;
+  bool compact;
+  bool one_write;
 };
 
-bool bench(const RobotModel& profile, int baud, double seconds, Result& result) {
+constexpr Loop kLoops[] = {
+    {"vendor", false, false},
+    {"ours", true, true},
+    {"compact-2w", true, false},
+};
+
+/// One run of one loop.
+struct Run {
+  double cycles_per_s = 0.0;
+  double fresh_per_s = 0.0;
+  double bytes_per_cycle = 0.0;
+  double cpu_us_per_cycle = 0.0;
+  long cycles = 0;
+  long incomplete = 0;
+  bool compact = false;  ///< what the bus actually read (compact feedback may be refused)
+  bool fast = false;
+  std::string plan;
+};
+
+double cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::optional<Run> bench(const RobotModel& profile, int baud, const Loop& loop, double seconds) {
   testing::EmulatorProcess sim(SNAKE_SERVO_SIM, {"--baud", std::to_string(baud)});
   if (!sim.ok()) {
     std::fprintf(stderr, "bus_cycle_bench: %s\n", sim.error().c_str());
-    return false;
+    return std::nullopt;
   }
   RobotModel robot = profile;
   robot.baud = baud;
   const std::string port = sim.link();
   const auto start = Clock::now();
   auto now_s = [start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  DynamixelBusOptions options;
+  options.compact_feedback = loop.compact;
+  options.one_write_per_cycle = loop.one_write;
   DynamixelBus bus(
       robot,
       [port, baud](std::string& error) -> std::unique_ptr<Transport> {
@@ -52,12 +112,12 @@ bool bench(const RobotModel& profile, int baud, double seconds, Result& result) 
         if (!opened) error = opened.error.message;
         return std::move(opened.transport);
       },
-      now_s);
+      now_s, options);
   const ScanReport scan = bus.open();
   if (!scan.all_found()) {
     std::fprintf(stderr, "bus_cycle_bench: %zu of %zu servos found at %d baud\n", scan.servos_found,
                  scan.servos_expected, baud);
-    return false;
+    return std::nullopt;
   }
   // On a loaded machine a reply may come too late; each step is asked for again.
   BusResult ready = bus.configure();
@@ -67,7 +127,7 @@ bool bench(const RobotModel& profile, int baud, double seconds, Result& result) 
   if (!ready.ok()) {
     std::fprintf(stderr, "bus_cycle_bench: setting up the servos at %d baud: %s\n", baud,
                  ready.message.c_str());
-    return false;
+    return std::nullopt;
   }
 
   // The servos follow a slow wave, so the emulator's physics has work to do as on a robot.
@@ -76,39 +136,126 @@ bool bench(const RobotModel& profile, int baud, double seconds, Result& result) 
     for (std::size_t n = 0; n < goals.size(); ++n) {
       goals[n] = 20.0 * std::sin(6.0 * t + 0.5 * static_cast<double>(n));
     }
-    bus.write_goals(goals);
-    return bus.read_feedback(now_s()).ok();
+    BusResult read;
+    if (loop.one_write) {
+      read = bus.cycle(goals, t).read;
+    } else {
+      bus.write_goals(goals);
+      read = bus.read_feedback(t);
+    }
+    if (!read.ok()) return false;
+    // Fresh: every servo's position and current came in this cycle (stamped with its time).
+    for (const ServoFeedback& f : bus.feedback()) {
+      if (f.stale || f.last_ok_s != t) return false;
+    }
+    return true;
   };
   const double warm_up_until = now_s() + std::min(0.2, seconds);
   while (now_s() < warm_up_until) cycle(now_s());
 
-  long cycles = 0;
+  Run run;
+  long fresh = 0;
+  const BusHealth h0 = bus.health();
+  const double cpu0 = cpu_seconds();
   const double t0 = now_s();
   double t = t0;
   while (t - t0 < seconds) {
-    result.incomplete += cycle(t) ? 0 : 1;
-    ++cycles;
+    if (cycle(t)) {
+      ++fresh;
+    } else {
+      ++run.incomplete;
+    }
+    ++run.cycles;
     t = now_s();
   }
+  const double cpu = cpu_seconds() - cpu0;
+  const BusHealth h1 = bus.health();
+  run.compact = bus.using_compact_feedback();
+  run.fast = bus.using_fast_sync_read();
+  run.plan = bus.feedback_plan();
   bus.set_torque(false);
-  result.baud = baud;
-  result.servos = robot.module_count();
-  result.fast = bus.using_fast_sync_read();
-  result.cycles_per_s = static_cast<double>(cycles) / (t - t0);
-  result.limit_per_s = 1.0 / bus.wire_time_per_cycle_s();
-  return true;
+
+  const double cycles = static_cast<double>(std::max(run.cycles, 1L));
+  run.cycles_per_s = static_cast<double>(run.cycles) / (t - t0);
+  run.fresh_per_s = static_cast<double>(fresh) / (t - t0);
+  run.bytes_per_cycle = static_cast<double>((h1.bytes_sent - h0.bytes_sent) +
+                                            (h1.bytes_received - h0.bytes_received)) /
+                        cycles;
+  run.cpu_us_per_cycle = cpu / cycles * 1e6;
+  return run;
+}
+
+/// The median of each figure over the runs of one loop.
+struct Summary {
+  double cycles_per_s = 0.0;
+  double fresh_per_s = 0.0;
+  double bytes_per_cycle = 0.0;
+  double cpu_us_per_cycle = 0.0;
+  long incomplete = 0;  ///< summed
+  bool compact = true;
+  bool fast = true;
+  std::string plan;
+};
+
+Summary summarize(const std::vector<Run>& runs) {
+  Summary s;
+  std::vector<double> c, f, b, u;
+  for (const Run& r : runs) {
+    c.push_back(r.cycles_per_s);
+    f.push_back(r.fresh_per_s);
+    b.push_back(r.bytes_per_cycle);
+    u.push_back(r.cpu_us_per_cycle);
+    s.incomplete += r.incomplete;
+    s.compact = s.compact && r.compact;
+    s.fast = s.fast && r.fast;
+    s.plan = r.plan;
+  }
+  s.cycles_per_s = median(c);
+  s.fresh_per_s = median(f);
+  s.bytes_per_cycle = median(b);
+  s.cpu_us_per_cycle = median(u);
+  return s;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: bus_cycle_bench [--runs N] [--loops vendor,ours,compact-2w] "
+               "[SECONDS [BAUD...]]\n");
+  return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
+  int runs = 1;
+  std::vector<const Loop*> loops;
+  double seconds = 3.0;
+  bool have_seconds = false;
   std::vector<int> bauds;
-  for (int i = 2; i < argc; ++i) bauds.push_back(std::atoi(argv[i]));
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--runs" && i + 1 < argc) {
+      runs = std::atoi(argv[++i]);
+      if (runs < 1) return usage();
+    } else if (arg == "--loops" && i + 1 < argc) {
+      std::istringstream names(argv[++i]);
+      for (std::string name; std::getline(names, name, ',');) {
+        const auto it = std::find_if(std::begin(kLoops), std::end(kLoops),
+                                     [&](const Loop& l) { return name == l.name; });
+        if (it == std::end(kLoops)) return usage();
+        loops.push_back(it);
+      }
+    } else if (!have_seconds) {
+      seconds = std::atof(arg.c_str());
+      have_seconds = true;
+    } else {
+      bauds.push_back(std::atoi(arg.c_str()));
+    }
+  }
+  if (!(seconds > 0.0)) return usage();
   if (bauds.empty()) bauds = {1000000, 4000000};
-  if (!(seconds > 0.0)) {
-    std::fprintf(stderr, "usage: bus_cycle_bench [SECONDS [BAUD...]]\n");
-    return 2;
+  if (loops.empty()) {
+    for (const Loop& l : kLoops) loops.push_back(&l);
   }
   const Loaded<RobotModel> robot =
       load_robot_file(std::string(SNAKE_SOURCE_DIR) + "/robots/snake16.toml");
@@ -117,15 +264,50 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  std::printf("%-8s %6s %-14s %10s %10s %6s %10s\n", "baud", "servos", "read", "cycles/s",
-              "limit/s", "ratio", "incomplete");
+  std::printf("%d run%s of %g s per loop, %zu servos; %s\n", runs, runs == 1 ? "" : "s (median)",
+              seconds, robot.value->module_count(),
+              "CPU: this process only (the emulator's is separate)");
+  std::printf("%-8s %-10s %-6s %10s %10s %8s %10s %6s %8s %10s\n", "baud", "loop", "read",
+              "cycles/s", "fresh/s", "B/cycle", "limit/s", "ratio", "CPU us", "incomplete");
+  std::vector<std::string> plans;
   for (int baud : bauds) {
-    Result r;
-    if (!bench(*robot.value, baud, seconds, r)) return 1;
-    std::printf("%-8d %6zu %-14s %10.1f %10.1f %6.3f %10ld\n", r.baud, r.servos,
-                r.fast ? "FAST_SYNC_READ" : "SYNC_READ", r.cycles_per_s, r.limit_per_s,
-                r.cycles_per_s / r.limit_per_s, r.incomplete);
+    std::vector<std::vector<Run>> results(loops.size());
+    for (int r = 0; r < runs; ++r) {
+      for (std::size_t l = 0; l < loops.size(); ++l) {
+        const std::optional<Run> run = bench(*robot.value, baud, *loops[l], seconds);
+        if (!run) return 1;
+        results[l].push_back(*run);
+      }
+    }
+    std::optional<double> vendor_fresh;
+    std::optional<double> ours_fresh;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      const Summary s = summarize(results[l]);
+      // The wire limit of the bytes this loop actually moved per cycle, 10 bits a byte.
+      const double limit =
+          s.bytes_per_cycle > 0.0 ? static_cast<double>(baud) / (10.0 * s.bytes_per_cycle) : 0.0;
+      const std::string read = std::string(s.compact ? "ind" : "126") + (s.fast ? "/F" : "/S");
+      std::printf("%-8d %-10s %-6s %10.1f %10.1f %8.1f %10.1f %6.3f %8.1f %10ld\n", baud,
+                  loops[l]->name, read.c_str(), s.cycles_per_s, s.fresh_per_s, s.bytes_per_cycle,
+                  limit, limit > 0.0 ? s.cycles_per_s / limit : 0.0, s.cpu_us_per_cycle,
+                  s.incomplete);
+      if (std::strcmp(loops[l]->name, "vendor") == 0) vendor_fresh = s.fresh_per_s;
+      if (std::strcmp(loops[l]->name, "ours") == 0) ours_fresh = s.fresh_per_s;
+      // What each loop reads, once (the wire figures in it are this first baud's).
+      if (baud == bauds.front()) plans.push_back(std::string(loops[l]->name) + ": " + s.plan);
+    }
+    if (vendor_fresh && ours_fresh && *vendor_fresh > 0.0) {
+      std::printf("%-8d fresh pos+current/s, ours / vendor: %.2fx\n", baud,
+                  *ours_fresh / *vendor_fresh);
+    }
     std::fflush(stdout);
   }
+  std::printf(
+      "  (read: ind = compact Indirect Data, 126 = Present Current..Present Temperature; F = "
+      "FAST_SYNC_READ, S = SYNC_READ at the end of the run. fresh/s: cycles whose read was Ok with "
+      "every servo's position and current of that cycle. B/cycle: bytes sent + received per "
+      "cycle. limit/s: baud / (10 x B/cycle). ratio: cycles/s / limit/s. CPU us: this process's "
+      "CPU time per cycle. incomplete: cycles not fresh, all runs)\n");
+  for (const std::string& p : plans) std::printf("  %s\n", p.c_str());
   return 0;
 }
