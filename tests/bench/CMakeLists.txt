@@ -6,19 +6,22 @@ add_test(NAME "bench: gait frame benchmark runs" COMMAND gait_frame_bench 10 all
 
 # The real serial path's cycle rate against snake-servo-sim, compared with the wire limit of the
 # bytes it moves: the vendor-SDK-style loop (126..146, two writes) against ours (compact feedback,
-# one write per cycle) and compact feedback alone. ctest runs each loop 0.2 s at 1 Mbps.
+# one write per cycle) and compact feedback alone; with --buses, one bus of 16 against two buses
+# of 16 in parallel. ctest runs each 0.2 s at 1 Mbps.
 add_executable(bus_cycle_bench bus_cycle_bench.cpp)
 target_link_libraries(bus_cycle_bench PRIVATE snake_serial snake_config snake_warnings)
 target_compile_definitions(bus_cycle_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
                                                    SNAKE_SERVO_SIM="$<TARGET_FILE:snake-servo-sim>")
 add_dependencies(bus_cycle_bench snake-servo-sim)
 add_test(NAME "bench: bus cycle benchmark runs" COMMAND bus_cycle_bench 0.2 1000000)
+# Two buses of 16 (robots/snake32.toml, a MultiBus, one emulator per bus) against one bus of 16.
+add_test(NAME "bench: two-bus cycle benchmark runs" COMMAND bus_cycle_bench --buses 0.2 1000000)
 
 # The control rate held in real time: snake-console --headless --record against snake-servo-sim
 # (sidewinding, --rate 1000 at 4 Mbps by default); ticks, overruns and freshness from the
 # recording. ctest runs 0.5 s at 100 Hz and 1 Mbps.
 add_executable(bus_rate_bench bus_rate_bench.cpp)
-target_link_libraries(bus_rate_bench PRIVATE snake_warnings)
+target_link_libraries(bus_rate_bench PRIVATE snake_config snake_warnings)
 target_compile_definitions(bus_rate_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
                                                   SNAKE_SERVO_SIM="$<TARGET_FILE:snake-servo-sim>"
                                                   SNAKE_CONSOLE="$<TARGET_FILE:snake-console>")

@@ -1,5 +1,6 @@
 // The control rate held in real time, end to end: the real snake-console, headless, runs
-// sidewinding for SECONDS at --rate RATE against snake-servo-sim at BAUD and records every tick
+// sidewinding for SECONDS at --rate RATE against snake-servo-sim at BAUD (16 servos of
+// robots/snake16.toml unless told otherwise) and records every tick
 // (--record into a temporary folder); the figures come from that recording:
 //   ticks       ticks of the run proper (before the closing ramp to rest), against
 //   expected    SECONDS x RATE (the loop skips a missed deadline rather than catching up);
@@ -10,7 +11,9 @@
 //   fresh       share of ticks whose feedback was fresh for every servo (no stale_N set);
 //   lost        ticks the console ran but could not record (its summary line), or "-".
 //
-// Usage: bus_rate_bench [--runs N] [SECONDS [RATE_HZ@BAUD...]]   (default: 5 s, 1000@4000000)
+// Usage: bus_rate_bench [--runs N] [SECONDS [RATE_HZ@BAUD[:ROBOT]...]]
+//        (default: 5 s, 1000@4000000:snake16). ROBOT: robots/ROBOT.toml; a profile with several
+//        [[bus]] (snake32) gets one snake-servo-sim --bus N per bus and one --port each.
 // Wall-clock numbers: run on an otherwise idle machine. The emulator is a process of its own.
 
 #include <fcntl.h>
@@ -25,6 +28,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -32,6 +36,7 @@
 #include <vector>
 
 #include "../emulator/emulator_process.hpp"
+#include "snake/config/robot_loader.hpp"
 
 namespace {
 
@@ -40,6 +45,7 @@ using namespace std::chrono_literals;
 struct Config {
   int rate_hz = 1000;
   int baud = 4000000;
+  std::string robot = "snake16";  ///< robots/NAME.toml
 };
 
 struct Result {
@@ -197,30 +203,43 @@ Result measure(const Config& c, double seconds) {
     return r;
   }
   const std::string dir = tmpl;
-  const std::string robot = std::string(SNAKE_SOURCE_DIR) + "/robots/snake16.toml";
+  const std::string robot = std::string(SNAKE_SOURCE_DIR) + "/robots/" + c.robot + ".toml";
+  const snake::Loaded<snake::RobotModel> profile = snake::load_robot_file(robot);
+  if (!profile.ok()) {
+    r.error = "cannot load " + robot;
+    std::filesystem::remove_all(dir);
+    return r;
+  }
+  const std::size_t buses = profile.value->bus_layout().size();
   {
-    snake::testing::EmulatorProcess sim(SNAKE_SERVO_SIM,
-                                        {"--robot", robot, "--baud", std::to_string(c.baud)});
-    if (!sim.ok()) {
-      r.error = sim.error();
-      std::filesystem::remove_all(dir);
-      return r;
-    }
+    // One emulator per bus of the profile (--bus N when it has several), one --port each.
+    std::vector<std::unique_ptr<snake::testing::EmulatorProcess>> sims;
     const std::string csv = dir + "/run.csv";
     char duration[32];
     std::snprintf(duration, sizeof duration, "%g", seconds);
-    const int status = run_console({SNAKE_CONSOLE,  "--headless",
-                                    "--robot",      robot,
-                                    "--gaits",      std::string(SNAKE_SOURCE_DIR) + "/gaits",
-                                    "--gait",       "sidewinding",
-                                    "--duration",   duration,
-                                    "--rate",       std::to_string(c.rate_hz),
-                                    "--port",       sim.link(),
-                                    "--baud",       std::to_string(c.baud),
-                                    "--record",     csv,
-                                    "--end",        "disarm",
-                                    "--no-joystick"},
-                                   dir, seconds + 60.0);
+    std::vector<std::string> args = {SNAKE_CONSOLE,  "--headless",
+                                     "--robot",      robot,
+                                     "--gaits",      std::string(SNAKE_SOURCE_DIR) + "/gaits",
+                                     "--gait",       "sidewinding",
+                                     "--duration",   duration,
+                                     "--rate",       std::to_string(c.rate_hz),
+                                     "--baud",       std::to_string(c.baud),
+                                     "--record",     csv,
+                                     "--end",        "disarm",
+                                     "--no-joystick"};
+    for (std::size_t k = 0; k < buses; ++k) {
+      std::vector<std::string> sim_args = {"--robot", robot, "--baud", std::to_string(c.baud)};
+      if (buses > 1) sim_args.insert(sim_args.end(), {"--bus", std::to_string(k + 1)});
+      sims.push_back(std::make_unique<snake::testing::EmulatorProcess>(SNAKE_SERVO_SIM, sim_args));
+      if (!sims.back()->ok()) {
+        r.error = sims.back()->error();
+        sims.clear();
+        std::filesystem::remove_all(dir);
+        return r;
+      }
+      args.insert(args.end(), {"--port", sims.back()->link()});
+    }
+    const int status = run_console(args, dir, seconds + 60.0);
     const std::string errors = slurp(dir + "/console.stderr");
     std::istringstream lines(errors);
     for (std::string l; std::getline(lines, l);) {
@@ -251,7 +270,7 @@ Result measure(const Config& c, double seconds) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bus_rate_bench [--runs N] [SECONDS [RATE_HZ@BAUD...]]\n");
+  std::fprintf(stderr, "usage: bus_rate_bench [--runs N] [SECONDS [RATE_HZ@BAUD[:ROBOT]...]]\n");
   return 2;
 }
 
@@ -272,32 +291,35 @@ int main(int argc, char** argv) {
       have_seconds = true;
     } else {
       Config c;
-      if (std::sscanf(arg.c_str(), "%d@%d", &c.rate_hz, &c.baud) != 2) return usage();
+      char robot[64] = "";
+      const int n = std::sscanf(arg.c_str(), "%d@%d:%63s", &c.rate_hz, &c.baud, robot);
+      if (n < 2) return usage();
+      if (n == 3) c.robot = robot;
       configs.push_back(c);
     }
   }
   if (!(seconds > 0.0)) return usage();
   if (configs.empty()) configs.push_back({});
 
-  std::printf("snake-console --headless, sidewinding, 16 servos of robots/snake16.toml, %g s\n",
-              seconds);
-  std::printf("%8s %9s %7s %8s %8s %9s %9s %10s %8s %6s\n", "rate", "baud", "ticks", "expected",
-              "overran", "late p99", "late max", "achieved", "fresh", "lost");
+  std::printf("snake-console --headless, sidewinding, %g s\n", seconds);
+  std::printf("%8s %9s %-8s %7s %8s %8s %9s %9s %10s %8s %6s\n", "rate", "baud", "robot", "ticks",
+              "expected", "overran", "late p99", "late max", "achieved", "fresh", "lost");
   int status = 0;
   for (const Config& c : configs) {
     for (int run = 0; run < runs; ++run) {
       const Result r = measure(c, seconds);
       if (!r.error.empty()) {
-        std::printf("%5d Hz %9d  n/a: %s\n", c.rate_hz, c.baud, r.error.c_str());
+        std::printf("%5d Hz %9d %-8s  n/a: %s\n", c.rate_hz, c.baud, c.robot.c_str(),
+                    r.error.c_str());
         status = 1;
         continue;
       }
       const double ticks = static_cast<double>(std::max<std::size_t>(r.ticks, 1));
       const std::string lost = r.lost ? std::to_string(*r.lost) : std::string("-");
-      std::printf("%5d Hz %9d %7zu %8zu %7.2f%% %6.3f ms %6.3f ms %7.1f Hz %7.2f%% %6s", c.rate_hz,
-                  c.baud, r.ticks, r.expected, 100.0 * static_cast<double>(r.overran) / ticks,
-                  r.late_p99_ms, r.late_max_ms, r.achieved_hz,
-                  100.0 * static_cast<double>(r.fresh) / ticks, lost.c_str());
+      std::printf("%5d Hz %9d %-8s %7zu %8zu %7.2f%% %6.3f ms %6.3f ms %7.1f Hz %7.2f%% %6s",
+                  c.rate_hz, c.baud, c.robot.c_str(), r.ticks, r.expected,
+                  100.0 * static_cast<double>(r.overran) / ticks, r.late_p99_ms, r.late_max_ms,
+                  r.achieved_hz, 100.0 * static_cast<double>(r.fresh) / ticks, lost.c_str());
       if (r.ended != "running") std::printf("  (ended %s)", r.ended.c_str());
       std::printf("\n");
       if (!r.warning.empty()) std::printf("    console: %s\n", r.warning.c_str());
