@@ -72,6 +72,51 @@ inline std::array<std::uint8_t, 2 * kCompactFullLength> compact_indirect_address
 inline constexpr ControlItem kIndirectMap{kTable.indirect_address_1.address,
                                           2 * kCompactFullLength};
 
+// A servo job's reads, one short transaction each. A reply that comes after its read gave up
+// (a loaded machine, a USB adapter's latency timer) is asked for again, and the servo then
+// answers twice: one of the two arrives after the read was answered, during the job's next
+// transaction. A status packet does not say which read it answers, only the servo's id and the
+// number of bytes, and the bus accepts the first that fits. So no two reads that one job can
+// make have replies of the same length: a late reply of one is discarded by every other as a
+// stray, however late it comes. (Draining the line after a lost reply would only wait a bounded
+// time for an unbounded delay; two reads of one byte in a row, Operating Mode then Torque
+// Enable, took a late mode 3 for torque on and a limp servo for one holding a pose.)
+
+/// Return Delay Time and Operating Mode in one READ: ID, Baud Rate, Return Delay Time, Drive
+/// Mode, Operating Mode (7..11). Five bytes, not the three of 9..11: a PING reply has three.
+inline constexpr ControlItem kSettings{
+    kTable.id.address,
+    static_cast<std::uint16_t>(kTable.operating_mode.address + 1 - kTable.id.address)};
+inline constexpr std::size_t kSettingsReturnDelay =
+    kTable.return_delay_time.address - kSettings.address;
+inline constexpr std::size_t kSettingsOperatingMode =
+    kTable.operating_mode.address - kSettings.address;
+/// The read-back of a written mapping: Indirect Address 1..15, one entry longer than the read
+/// that decided to write it (the first 28 bytes are compared).
+inline constexpr ControlItem kIndirectVerify{kIndirectMap.address,
+                                             static_cast<std::uint16_t>(kIndirectMap.size + 2)};
+/// PING reply parameters: Model Number, Firmware Version.
+inline constexpr std::size_t kPingParams = 3;
+/// Reply lengths of the reads of one job, in step order: PING, settings, Torque Enable, Goal
+/// Position (a scan), Indirect Address and its read-back (configure). Present Position (after
+/// a REBOOT) shares Goal Position's four bytes but never a job: Goal Position is read by scans
+/// only, Present Position by the post-REBOOT setup only (applies()).
+inline constexpr std::array<std::size_t, 6> kJobReads{
+    kPingParams,       kSettings.size,      kTable.torque_enable.size, kTable.goal_position.size,
+    kIndirectMap.size, kIndirectVerify.size};
+constexpr bool all_distinct(const std::array<std::size_t, 6>& lengths) {
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    for (std::size_t j = i + 1; j < lengths.size(); ++j) {
+      if (lengths[i] == lengths[j]) return false;
+    }
+  }
+  return true;
+}
+static_assert(all_distinct(kJobReads), "a late reply of one job read could pass for another's");
+static_assert(kTable.present_position.size == kTable.goal_position.size && kSettings.size == 5 &&
+                  kSettingsReturnDelay == 2 && kSettingsOperatingMode == 4,
+              "the job reads as described above");
+
 inline constexpr std::size_t kStatusOverhead = 11;  ///< header, id, LEN, 0x55, ERR, CRC
 inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
 /// The factory Return Delay Time (500 us): a servo not yet scanned may still have it.

@@ -269,14 +269,16 @@ bool DynamixelBus::applies(const ServoJob& job, Step step) const {
   const ServoInfo& info = info_[job.module];
   switch (step) {
     case Step::Ping:
-    case Step::ReadReturnDelay:
       return job.scan;
-    case Step::ReadMode:
+    // Configure reads the mode again (Return Delay Time with it: one READ, see kSettings).
+    case Step::ReadSettings:
       return job.scan || job.configure;
     case Step::ReadTorque:
       return job.scan;
+    // Goal Position and Present Position have replies of one length: no job reads both (a scan
+    // job is never a hold job; see kJobReads).
     case Step::ReadGoal:
-      return job.scan && info.torque == 1;
+      return job.scan && !job.hold && info.torque == 1;
     // EEPROM: never on a servo with torque on (configure() cuts torque first where it may).
     case Step::WriteMode:
       return job.configure && info.operating_mode != kPositionMode && !holding(job.module);
@@ -293,7 +295,7 @@ bool DynamixelBus::applies(const ServoJob& job, Step step) const {
       return job.configure && indirect_able(job.module) && !info.mapped;
     case Step::ReadPosition:
     case Step::WriteGoal:
-      return job.hold;
+      return job.hold && !job.scan;
     case Step::Done:
       return true;
   }
@@ -337,13 +339,12 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
     case Step::Ping:
       r = ping_once(m);
       break;
-    case Step::ReadReturnDelay:
-      r = read_one_once(m, xs::kReturnDelayTime, data_);
-      if (r.ok()) info.return_delay = data_[0];
-      break;
-    case Step::ReadMode:
-      r = read_one_once(m, xs::kOperatingMode, data_);
-      if (r.ok()) info.operating_mode = data_[0];
+    case Step::ReadSettings:
+      r = read_one_once(m, kSettings, data_);
+      if (r.ok()) {
+        info.return_delay = data_[kSettingsReturnDelay];
+        info.operating_mode = data_[kSettingsOperatingMode];
+      }
       break;
     case Step::ReadTorque:
       r = read_one_once(m, xs::kTorqueEnable, data_);
@@ -377,14 +378,17 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
                          xunits::profile_acceleration_units(robot_.max_joint_accel_deg_s2));
       break;
     // Compact feedback: Indirect Address 1..14 read first (a previous run may have left them
-    // right: nothing written), else written in one WRITE and read back.
+    // right: nothing written), else written in one WRITE and read back (two bytes longer, so
+    // that a late reply of the first read is never taken for the read-back).
     case Step::ReadIndirect:
     case Step::VerifyIndirect: {
-      if (job.step == Step::ReadIndirect) info.unmapped_why.clear();
-      r = read_one_once(m, kIndirectMap, data_);
+      const bool first = job.step == Step::ReadIndirect;
+      if (first) info.unmapped_why.clear();
+      r = read_one_once(m, first ? kIndirectMap : kIndirectVerify, data_);
       const auto want = compact_indirect_addresses();
       if (r.ok()) {
-        info.mapped = std::equal(want.begin(), want.end(), data_.begin(), data_.end());
+        info.mapped =
+            data_.size() >= want.size() && std::equal(want.begin(), want.end(), data_.begin());
         if (!info.mapped && job.step == Step::VerifyIndirect && info.unmapped_why.empty()) {
           info.unmapped_why = "its Indirect Address 1..14 read back otherwise than written";
         }
@@ -428,10 +432,9 @@ DynamixelBus::Advance DynamixelBus::advance(ServoJob& job) {
   // What the scan only reads is not worth failing a servo for: an unknown mode is written anyway.
   // Torque Enable unknown: configure() switches that servo off before any EEPROM write.
   // A servo that cannot be mapped is read the long way (126..146), not failed.
-  const bool optional = job.step == Step::ReadReturnDelay || job.step == Step::ReadMode ||
-                        job.step == Step::ReadTorque || job.step == Step::ReadGoal ||
-                        job.step == Step::ReadIndirect || job.step == Step::WriteIndirect ||
-                        job.step == Step::VerifyIndirect;
+  const bool optional = job.step == Step::ReadSettings || job.step == Step::ReadTorque ||
+                        job.step == Step::ReadGoal || job.step == Step::ReadIndirect ||
+                        job.step == Step::WriteIndirect || job.step == Step::VerifyIndirect;
   if (!r.ok() && !optional) {
     job.result = r;
     job.step = Step::Done;

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <deque>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +55,9 @@ struct Wire {
   /// loaded machine, a USB adapter's latency timer); each reply taken counts one.
   double reply_lag_s = 0.0;
   int lagged_replies = 0;
+  /// Called with every request just before the servos hear it: a test sets the chain's faults
+  /// for that request's replies here (extra_latency_s: a reply made late by a loaded machine).
+  std::function<void(std::span<const std::uint8_t>)> before_request;
   std::deque<std::pair<double, std::vector<std::uint8_t>>> injected;
   std::vector<std::uint8_t> pending;
 
@@ -72,6 +77,7 @@ class WireTransport : public Transport {
     if (!w_.plugged) return TransportStatus::Disconnected;
     w_.written.emplace_back(bytes.begin(), bytes.end());
     w_.now_s += w_.chain.wire_time_s(bytes.size());
+    if (w_.before_request) w_.before_request(bytes);
     w_.chain.feed(bytes, w_.now_s);
     const auto instruction = static_cast<dxl2::Instruction>(bytes[7]);
     if (w_.lose_replies_to == instruction) {

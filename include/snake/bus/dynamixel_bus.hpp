@@ -142,11 +142,12 @@ class DynamixelBus : public ServoBus {
     std::string unmapped_why;  ///< why not, when the mapping was tried and failed
   };
 
-  /// One servo's scan, configuration or post-REBOOT setup, one transaction per advance().
+  /// One servo's scan, configuration or post-REBOOT setup, one transaction per advance(). No
+  /// two reads of one job have replies of the same length (dynamixel_detail.hpp, kJobReads):
+  /// a late reply of one is never taken for another's.
   enum class Step : std::uint8_t {
     Ping,
-    ReadReturnDelay,
-    ReadMode,
+    ReadSettings,  ///< ID..Operating Mode (7..11) in one READ: Return Delay Time and the mode
     ReadTorque,
     ReadGoal,
     WriteMode,
