@@ -1,4 +1,5 @@
-// Facts shared by the two halves of DynamixelBus (dynamixel_bus.cpp, dynamixel_steps.cpp).
+// Facts shared by the parts of DynamixelBus (dynamixel_bus.cpp, dynamixel_feedback.cpp,
+// dynamixel_scan.cpp, dynamixel_recovery.cpp, dynamixel_inspect.cpp).
 #pragma once
 
 #include <algorithm>

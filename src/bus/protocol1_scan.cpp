@@ -11,8 +11,13 @@ namespace snake {
 using namespace protocol1_detail;
 
 namespace {
-/// Model Number (2) and Firmware Version (1): a Protocol 1.0 PING reply carries no data.
-constexpr ControlItem kIdentity{0, 3};
+/// Model Number (2), Firmware Version, ID, Baud Rate and Return Delay Time (1 each): a Protocol
+/// 1.0 PING reply carries no data. Return Delay Time comes with the identity rather than alone:
+/// a 1-byte reply of its own could, come late, pass for the Torque Enable read's (replies carry
+/// no address, only their length tells them apart), and its factory 250 would read as "holding".
+/// The scan's reads now all differ in length: identity 6, angle limits 4, torque 1, goal 2.
+constexpr ControlItem kIdentity{0, 6};
+constexpr std::size_t kReturnDelayAt = 5;
 /// CW and CCW Angle Limit, read together.
 constexpr ControlItem kAngleLimits{6, 4};
 }  // namespace
@@ -198,7 +203,6 @@ bool Protocol1Bus::applies(const ServoJob& job, Step step) const {
   switch (step) {
     case Step::Ping:
     case Step::ReadIdentity:
-    case Step::ReadReturnDelay:
     case Step::ReadAngleLimits:
     case Step::ReadTorque:
       return job.scan;
@@ -253,11 +257,8 @@ Protocol1Bus::Advance Protocol1Bus::advance(ServoJob& job) {
       if (r.ok()) {
         info.model_number = dxl1::decode_u16(data_, 0);
         info.firmware = data_[2];
+        info.return_delay = data_[kReturnDelayAt];
       }
-      break;
-    case Step::ReadReturnDelay:
-      r = read_once(m, t.return_delay_time, data_, kFactoryReturnDelayS);
-      if (r.ok()) info.return_delay = data_[0];
       break;
     case Step::ReadAngleLimits:
       r = read_once(m, kAngleLimits, data_);
@@ -301,8 +302,7 @@ Protocol1Bus::Advance Protocol1Bus::advance(ServoJob& job) {
   const bool lost = !r.ok() && r.message.rfind("no reply", 0) == 0;
   if (lost && ++job.attempts < kScanAttempts) return Advance::Working;
   // Torque Enable unknown: configure() switches that servo off before any EEPROM write.
-  const bool optional = job.step == Step::ReadReturnDelay || job.step == Step::ReadTorque ||
-                        job.step == Step::ReadGoal;
+  const bool optional = job.step == Step::ReadTorque || job.step == Step::ReadGoal;
   if (!r.ok() && !optional) {
     job.result = r;
     // A servo that answered PING but not its identity is not taken for found: its model is

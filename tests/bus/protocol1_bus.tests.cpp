@@ -611,3 +611,27 @@ TEST_CASE("P1 bus: servo.inspect lists the Protocol 1.0 table in the program's u
   CHECK_THAT(value("Present Position"), WithinAbs(rig.bus.feedback()[1].position_deg, 0.3));
   CHECK(details.count == 22);
 }
+
+TEST_CASE("P1 bus: no two reads of one servo's scan have replies of one length",
+          "[protocol1][bus][late]") {
+  // A reply that comes after its read was asked again can arrive during a later read of the same
+  // servo; Protocol 1.0 replies carry no address, so only their length tells them apart. With two
+  // 1-byte reads (Return Delay Time, factory 250, then Torque Enable) a late one made a limp
+  // servo "found holding". Every read of the scan must differ in length from every other.
+  const RobotModel r = p1_robot();
+  Rig rig(r, p1_chain(r));
+  REQUIRE(rig.bus.open().all_found());
+  std::vector<int> lengths;
+  for (const std::vector<std::uint8_t>& p : rig.wire.written) {
+    // READ to id 3: FF FF id LEN 02 address length CHK.
+    if (p.size() == 8 && p[2] == 3 && p[4] == static_cast<std::uint8_t>(dxl1::Instruction::Read)) {
+      lengths.push_back(p[6]);
+    }
+  }
+  INFO("reply lengths of servo 3's scan reads");
+  for (int l : lengths) INFO(l);
+  REQUIRE(lengths.size() >= 3);
+  std::vector<int> sorted = lengths;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
+}

@@ -247,7 +247,7 @@ class DynamixelBus : public ServoBus {
   bool holding(std::size_t module) const { return feedback_[module].torque_enabled; }
   std::size_t module_of(std::uint8_t id) const;
 
-  // Servo jobs (dynamixel_steps.cpp).
+  // Servo jobs (dynamixel_scan.cpp).
   /// A job for `module`; a scan job forgets what was known of the servo first.
   ServoJob make_job(std::size_t module, bool scan, bool configure, bool hold);
   bool applies(const ServoJob& job, Step step) const;

@@ -101,7 +101,6 @@ class Protocol1Bus : public ServoBus {
   enum class Step : std::uint8_t {
     Ping,
     ReadIdentity,
-    ReadReturnDelay,
     ReadAngleLimits,
     ReadTorque,
     ReadGoal,
