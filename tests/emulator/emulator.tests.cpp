@@ -578,3 +578,37 @@ TEST_CASE("Servos left holding by one console are still holding for the next one
     CHECK(history == "01");
   }
 }
+
+TEST_CASE("Compact feedback is mapped and read back on the emulator; a wrong mapping is refused",
+          "[emulator][compact]") {
+  SECTION("the emulator keeps the mapping: each cycle reads 8 bytes per servo") {
+    Emulator sim;
+    Console console(sim.link());
+    REQUIRE(console.bus().open().all_found());
+    REQUIRE(console.bus().configure().ok());
+    CHECK(console.bus().using_compact_feedback());
+    CHECK_THAT(console.bus().feedback_plan(), Contains("FAST_SYNC_READ of 8 bytes per servo"));
+    int fresh = 0;
+    for (int i = 0; i < 20; ++i) {
+      console.tick();
+      if (std::none_of(console.bus().feedback().begin(), console.bus().feedback().end(),
+                       [](const ServoFeedback& f) { return f.stale; })) {
+        ++fresh;
+      }
+    }
+    CHECK(fresh >= 15);  // a loaded machine may make the odd reply late
+    for (std::size_t m = 0; m < 16; ++m) CHECK(console.feedback(m).voltage_v > 10.0);
+  }
+  SECTION("a servo that stores another mapping: refused, every cycle reads 126..146") {
+    Emulator sim({"--mismap", "3"});
+    Console console(sim.link());
+    REQUIRE(console.bus().open().all_found());
+    console.bus().configure();
+    CHECK_FALSE(console.bus().using_compact_feedback());
+    CHECK_THAT(console.bus().feedback_plan(),
+               Contains("126..146") && Contains("id 3: its Indirect Address 1..14 read back"));
+    for (int i = 0; i < 5; ++i) console.tick();
+    CHECK(console.feedback(2).voltage_v > 10.0);
+    CHECK(console.feedback(2).position_deg > -180.0);
+  }
+}
