@@ -12,10 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "bus_common.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/model/servo_model.hpp"
 
 namespace snake::dynamixel_detail {
+
+using bus_common::id_list;
+using bus_common::kFactoryReturnDelayS;
+using bus_common::kPatientReplyMarginS;
+using bus_common::kScanAttempts;
+using bus_common::micros;
 
 /// Present Current (126) through Present Temperature (146): everything the console shows, in one
 /// contiguous block so one read per cycle gets it all.
@@ -120,16 +127,8 @@ static_assert(kTable.present_position.size == kTable.goal_position.size && kSett
 
 inline constexpr std::size_t kStatusOverhead = 11;  ///< header, id, LEN, 0x55, ERR, CRC
 inline constexpr std::size_t kPingReplyBytes = kStatusOverhead + 3;
-/// The factory Return Delay Time (500 us): a servo not yet scanned may still have it.
-inline constexpr double kFactoryReturnDelayS = 250 * 2e-6;
 inline constexpr std::uint8_t kPositionMode = 3;
 inline constexpr std::uint8_t kUnknownMode = 0xFF;
-/// A lost reply is asked for again this often before the servo counts as not answering.
-inline constexpr int kScanAttempts = 3;
-/// The reply margin of the start-up scan's second, patient pass over servos that did not answer
-/// the quick one: a loaded machine or a USB adapter's latency timer can delay a reply tens of
-/// milliseconds. A servo that is really absent costs three of these more at start-up.
-inline constexpr double kPatientReplyMarginS = 0.05;
 
 /// Position mode (3), the only one the console runs, reports one turn: 0..4095 ticks. Goal
 /// Position cannot take anything else either, so a present position outside it (a corrupted
@@ -138,10 +137,6 @@ inline constexpr std::int32_t kMinPlausibleTicks = 0;
 inline constexpr std::int32_t kMaxPlausibleTicks = 4095;
 constexpr bool plausible_ticks(std::int32_t ticks) {
   return ticks >= kMinPlausibleTicks && ticks <= kMaxPlausibleTicks;
-}
-
-inline std::chrono::microseconds micros(double seconds) {
-  return std::chrono::microseconds(static_cast<std::int64_t>(std::ceil(seconds * 1e6)));
 }
 
 /// Whether a servo of this model number and firmware answers FAST_SYNC_READ (the model table
@@ -156,12 +151,6 @@ inline std::string seconds_text(double s) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", s);
   return text;
-}
-
-inline std::string id_list(const std::vector<std::uint8_t>& ids) {
-  std::string out;
-  for (std::uint8_t id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
-  return out;
 }
 
 }  // namespace snake::dynamixel_detail

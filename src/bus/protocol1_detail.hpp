@@ -9,9 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "bus_common.hpp"
 #include "snake/bus/protocol1_bus.hpp"
 
 namespace snake::protocol1_detail {
+
+using bus_common::id_list;
+using bus_common::kFactoryReturnDelayS;
+using bus_common::kPatientReplyMarginS;
+using bus_common::kScanAttempts;
+using bus_common::micros;
 
 /// Present Position (36) through Present Temperature (43): position, speed, load, voltage and
 /// temperature in one READ.
@@ -24,22 +31,8 @@ inline constexpr std::size_t kVoltageOffset = 6;
 inline constexpr std::size_t kTemperatureOffset = 7;
 /// A status packet without data: header, id, LEN, error, checksum.
 inline constexpr std::size_t kStatusOverhead = dxl1::kOverheadBytes;
-/// The factory Return Delay Time (500 us): a servo not yet scanned may still have it.
-inline constexpr double kFactoryReturnDelayS = 250 * 2e-6;
-inline constexpr int kScanAttempts = 3;
-inline constexpr double kPatientReplyMarginS = 0.05;
 /// After a BULK_READ missed a servo, this many cycles of READs before trying BULK_READ again.
 inline constexpr int kBulkBackoffCycles = 100;
-
-inline std::chrono::microseconds micros(double seconds) {
-  return std::chrono::microseconds(static_cast<std::int64_t>(std::ceil(seconds * 1e6)));
-}
-
-inline std::string id_list(const std::vector<std::uint8_t>& ids) {
-  std::string out;
-  for (std::uint8_t id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
-  return out;
-}
 
 }  // namespace snake::protocol1_detail
 
@@ -53,6 +46,7 @@ bool Protocol1Bus::transact(std::size_t expected, double timeout_s, OnStatus&& o
   // The previous packet (the goals' SYNC_WRITE) may still be on the wire: this one follows it.
   const double start = std::max(clock_(), wire_busy_until_s_);
   if (!usable() || transport_->write(tx_) != TransportStatus::Ok) return false;
+  health_.bytes_sent += tx_.size();
   wire_busy_until_s_ = start + wire_s(tx_.size());
   ++health_.transactions;
   if (expected == 0) return true;
@@ -65,6 +59,7 @@ bool Protocol1Bus::transact(std::size_t expected, double timeout_s, OnStatus&& o
     std::size_t n = 0;
     const TransportStatus status = transport_->read(rx_, protocol1_detail::micros(remaining), n);
     if (status == TransportStatus::Disconnected || status == TransportStatus::Error) return false;
+    health_.bytes_received += n;
     parser_.feed(std::span<const std::uint8_t>(rx_.data(), n), [&](const dxl1::PacketView& p) {
       if (accepted < expected && on_status(p)) {
         ++accepted;

@@ -635,3 +635,18 @@ TEST_CASE("P1 bus: no two reads of one servo's scan have replies of one length",
   std::sort(sorted.begin(), sorted.end());
   CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
 }
+
+TEST_CASE("P1 bus: the health counts the bytes sent and received as the 2.0 bus does",
+          "[protocol1][bus]") {
+  const RobotModel r = p1_robot();
+  Rig rig(r, p1_chain(r));
+  REQUIRE(rig.bus.open().all_found());
+  const BusHealth before = rig.bus.health();
+  CHECK(before.bytes_sent > 0);
+  CHECK(before.bytes_received > 0);
+  rig.tick(rig.wire.now_s + 0.01);
+  const BusHealth after = rig.bus.health();
+  // One READ of 36..43 per servo (8 bytes each) and its reply (6 + 8 each).
+  CHECK(after.bytes_sent - before.bytes_sent == 8u * 8u);
+  CHECK(after.bytes_received - before.bytes_received == 8u * 14u);
+}
