@@ -119,6 +119,35 @@ constexpr std::array kActions = {
                "enter or leave teach-in: capture poses as keyframes, time them, play, save"},
     ActionInfo{ActionId::UiWorld, "ui.world", None, "ui.world",
                "dry run: show the world view (where the body goes, its trail) or the shape again"},
+    ActionInfo{ActionId::UiPlot, "ui.plot", None, "ui.plot",
+               "show the strip charts of the servo under the cursor in the shape's pane, or hide"},
+    ActionInfo{ActionId::UiPlotSignal, "ui.plot_signal", None, "ui.plot_signal",
+               "strip charts: the next set of signals (angles, tracking error, current, "
+               "temperature, parameter, lateness)"},
+    ActionInfo{ActionId::UiPlotScale, "ui.plot_scale", None, "ui.plot_scale",
+               "strip charts: autoscale or the signal's fixed range"},
+    ActionInfo{ActionId::UiPlotSpan, "ui.plot_span", None, "ui.plot_span",
+               "strip charts: show the last 10, 30 or 60 seconds"},
+    ActionInfo{ActionId::ReplayPlayPause, "replay.play_pause", None, "replay.play_pause",
+               "replay: play or pause"},
+    ActionInfo{ActionId::ReplayStepBack, "replay.step_back", None, "replay.step_back",
+               "replay: pause and go back one tick"},
+    ActionInfo{ActionId::ReplayStepForward, "replay.step_forward", None, "replay.step_forward",
+               "replay: pause and go forward one tick"},
+    ActionInfo{ActionId::ReplaySlower, "replay.slower", None, "replay.slower",
+               "replay: play slower (down to 0.1x)"},
+    ActionInfo{ActionId::ReplayFaster, "replay.faster", None, "replay.faster",
+               "replay: play faster (up to 10x)"},
+    ActionInfo{ActionId::ReplayRewind, "replay.rewind", None, "replay.rewind",
+               "replay: back 5 seconds"},
+    ActionInfo{ActionId::ReplaySkip, "replay.skip", None, "replay.skip",
+               "replay: forward 5 seconds"},
+    ActionInfo{ActionId::ReplayPrevEvent, "replay.prev_event", None, "replay.prev_event",
+               "replay: jump back to the previous event, mark or fault"},
+    ActionInfo{ActionId::ReplayNextEvent, "replay.next_event", None, "replay.next_event",
+               "replay: jump to the next event, mark or fault"},
+    ActionInfo{ActionId::ReplaySeek, "replay.seek", None, "replay.seek",
+               "replay: type a time to go to (seconds, m:ss, or +/- seconds from here)"},
 };
 
 // Lookups index the table by id, so a row out of place would silently run the wrong action.
@@ -126,7 +155,7 @@ constexpr bool rows_in_enum_order() {
   for (std::size_t i = 0; i < kActions.size(); ++i) {
     if (static_cast<std::size_t>(kActions[i].id) != i) return false;
   }
-  return kActions.back().id == ActionId::UiWorld;
+  return kActions.back().id == ActionId::ReplaySeek;
 }
 static_assert(rows_in_enum_order(), "action_table() rows must follow ActionId's order");
 

@@ -274,6 +274,20 @@ void ControlCore::handle(const Command& c, const TickInput& in) {
     case ActionId::UiInputTester:
     case ActionId::UiTeach:
     case ActionId::UiWorld:
+    case ActionId::UiPlot:
+    case ActionId::UiPlotSignal:
+    case ActionId::UiPlotScale:
+    case ActionId::UiPlotSpan:
+    case ActionId::ReplayPlayPause:
+    case ActionId::ReplayStepBack:
+    case ActionId::ReplayStepForward:
+    case ActionId::ReplaySlower:
+    case ActionId::ReplayFaster:
+    case ActionId::ReplayRewind:
+    case ActionId::ReplaySkip:
+    case ActionId::ReplayPrevEvent:
+    case ActionId::ReplayNextEvent:
+    case ActionId::ReplaySeek:
     case ActionId::GaitSave:
       break;  // the console's own: nothing for the robot
   }

@@ -9,6 +9,11 @@ namespace snake {
 
 ServoHistory::ServoHistory(std::size_t modules) : samples_(modules), counts_(modules, 0) {}
 
+void ServoHistory::clear() {
+  std::fill(counts_.begin(), counts_.end(), 0);
+  trail_count_ = 0;
+}
+
 void ServoHistory::add(const LoopSnapshot& snapshot) {
   const std::size_t n = std::min(snapshot.feedback.size(), snapshot.goal_deg.size());
   if (samples_.size() != n) {

@@ -358,6 +358,20 @@ TEST_CASE("The default keymap binds what the help and footer promise", "[config]
       {"{", "servo.jog_down"},
       {"T", "ui.teach"},
       {"W", "ui.world"},
+      {"G", "ui.plot"},
+      {"y", "ui.plot_signal"},
+      {"Y", "ui.plot_scale"},
+      {"U", "ui.plot_span"},
+      {"z", "replay.play_pause"},
+      {",", "replay.step_back"},
+      {".", "replay.step_forward"},
+      {"(", "replay.slower"},
+      {")", "replay.faster"},
+      {"u", "replay.rewind"},
+      {"d", "replay.skip"},
+      {"E", "replay.prev_event"},
+      {"e", "replay.next_event"},
+      {"/", "replay.seek"},
   };
   CHECK(table_of(shipped("default")) == expected);
 }

@@ -33,7 +33,7 @@ std::string bad(std::string_view action, const Args& args = {}) {
 
 TEST_CASE("The action table has one row per action in enum order", "[control]") {
   const auto table = action_table();
-  REQUIRE(table.size() == static_cast<std::size_t>(ActionId::UiWorld) + 1);
+  REQUIRE(table.size() == static_cast<std::size_t>(ActionId::ReplaySeek) + 1);
   std::set<std::string_view> names;
   for (std::size_t i = 0; i < table.size(); ++i) {
     const ActionInfo& row = table[i];

@@ -65,9 +65,25 @@ enum class ActionId : std::uint8_t {
   UiInputTester,
   UiTeach,
   UiWorld,
+  UiPlot,
+  UiPlotSignal,
+  UiPlotScale,
+  UiPlotSpan,
+  // Replay (--replay): move through the recording. Outside a replay they only say so.
+  ReplayPlayPause,
+  ReplayStepBack,
+  ReplayStepForward,
+  ReplaySlower,
+  ReplayFaster,
+  ReplayRewind,
+  ReplaySkip,
+  ReplayPrevEvent,
+  ReplayNextEvent,
+  ReplaySeek,
 };
 
-/// True for the actions only the console handles (ui.*, gait.save): never the control loop's.
+/// True for the actions only the console handles (ui.*, replay.*, gait.save): never the control
+/// loop's.
 constexpr bool is_ui_action(ActionId id) {
   return id >= ActionId::GaitSave;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "snake/control/control_loop.hpp"
@@ -57,6 +58,9 @@ struct ConsoleInfo {
   /// comes from each snapshot, never from `bus`.
   std::string port;
   bool dry_run = true;
+  /// The recording a `--replay` console plays, empty for a live console: the status bar says
+  /// REPLAY and names it in place of DRY RUN or the port.
+  std::string replay_file;
   std::string recording;  ///< the --record path, empty when not recording
   double target_rate_hz = 100.0;
   std::vector<KeyHelp> keys;  ///< the keymap, in file order
@@ -86,6 +90,8 @@ class ServoHistory {
   static constexpr std::size_t kTrailCapacity = 600;
 
   explicit ServoHistory(std::size_t modules = 0);
+  /// Forgets everything (a replay that jumps rebuilds its history from the recording).
+  void clear();
   /// Adds one sample per module (tracking error |goal - present|, degrees); stale ones are
   /// skipped for that module.
   void add(const LoopSnapshot& snapshot);
@@ -112,6 +118,36 @@ enum class PromptFor : std::uint8_t {
   TeachMove,  ///< teach-in: seconds to reach the selected keyframe
   TeachHold,  ///< teach-in: seconds to hold it
   TeachName,  ///< teach-in: the name to save the sequence under
+  Seek,       ///< replay: the time to go to (replay.seek)
+};
+
+/// Where a replay is, for its time bar (UiState::replay; inactive in a live console).
+struct ReplayBar {
+  bool active = false;
+  double t_s = 0.0;  ///< the replay's position in recording time
+  double start_s = 0.0, end_s = 0.0;
+  double speed = 1.0;
+  bool playing = false;
+  std::uint64_t tick = 0;  ///< the row's tick
+  /// The recording's events on the bar: time and kind (marks and faults stand out).
+  std::vector<std::pair<double, EventKind>> events;
+};
+
+/// What the strip charts (ui.plot) show. The signals are those of the servo under the cursor.
+enum class PlotSignals : std::uint8_t {
+  Angles,         ///< desired, goal and actual angle (deg)
+  TrackingError,  ///< goal - actual (deg)
+  Current,        ///< mA
+  Temperature,    ///< deg C
+  Parameter,      ///< the gait parameter under the parameter cursor
+  Lateness,       ///< the loop's lateness (ms)
+};
+
+struct PlotSettings {
+  bool shown = false;  ///< the plot pane replaces the shape (and the world view)
+  PlotSignals signals = PlotSignals::Angles;
+  bool autoscale = true;  ///< false: the signal's fixed range (joint limits, 0..stall current...)
+  double span_s = 10.0;   ///< the last 10, 30 or 60 seconds
 };
 
 /// One whole-body pose taught in the console (teach-in): joint angles, 0 = head.
@@ -148,6 +184,10 @@ struct UiState {
   /// ui.world: the shape pane shows the world view (the dry run's body on the ground, its trail)
   /// instead of the body's shape.
   bool world_view = false;
+  /// ui.plot and its settings: the strip charts in the shape's pane.
+  PlotSettings plot;
+  /// A replay's position and its time bar (inactive in a live console).
+  ReplayBar replay;
   bool color = true;
   // The full-screen log.
   std::size_t log_scroll = 0;  ///< lines up from the newest (0 = follow the newest)
