@@ -34,6 +34,8 @@ find_package(SDL2 REQUIRED CONFIG)
 snake_add_tests(gamepad LIBS snake_gamepad SDL2::SDL2)
 snake_add_tests(bus LIBS snake_bus snake_sim)
 snake_add_tests(sim LIBS snake_sim)
+# replay: recordings are written by the real recorder and read back.
+snake_add_tests(replay LIBS snake_replay snake_sim)
 snake_add_tests(serial LIBS snake_serial)
 # app: the headless run's ending on simulated servos; the app is an executable, so the sources
 # under test are compiled in.

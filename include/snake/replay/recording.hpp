@@ -49,6 +49,8 @@ struct Recording {
   std::vector<TickRecord> rows;
   /// Every event, in file order.
   std::vector<RecordedEvent> events;
+  /// With world: the path length the centre of mass has travelled up to each row (metres).
+  std::vector<double> travelled_m;
   /// How the file was read when it is not the current layout, one sentence each.
   std::vector<std::string> notes;
 
