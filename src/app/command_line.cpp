@@ -212,6 +212,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--harmonics", o.harmonics,
                  "sines per axis for --fit, 1 to 8 (default: the fewest that fit within 2 deg)")
       ->check(CLI::Range(1, 8));
+  cli.add_option("--replay", o.replay,
+                 "the console driven by a recording or flight record instead of the robot: the "
+                 "same views, play, pause, step, seek, jump to events; nothing is sent to any "
+                 "servo")
+      ->type_name("FILE.csv");
 
   try {
     cli.parse(argc, argv);
@@ -274,6 +279,22 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   if (o.harmonics != 0 && !o.fit) {
     std::cerr << "snake-console: error: --harmonics is for --fit\n\n" << cli.help();
     return {std::nullopt, 2};
+  }
+  if (o.replay) {
+    const char* clash = o.port       ? "--port"
+                        : o.record   ? "--record"
+                        : o.script   ? "--script"
+                        : o.headless ? "--headless"
+                        : o.evaluate ? "--evaluate"
+                        : o.fit      ? "--fit"
+                                     : nullptr;
+    if (clash != nullptr) {
+      std::cerr << "snake-console: error: --replay plays a recording on the screen only: it "
+                   "takes no "
+                << clash << "\n\n"
+                << cli.help();
+      return {std::nullopt, 2};
+    }
   }
   o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
   if (end->count() != 0 && !o.headless) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <optional>
+#include <span>
 
 #include "gamepad_link.hpp"
 #include "session.hpp"
@@ -15,41 +16,58 @@
 namespace snake::app {
 namespace {
 
+/// One entry of the footer: an action (and its opposite, sharing the entry: "up/down param").
+struct FooterEntry {
+  ActionId action;
+  std::optional<ActionId> pair;
+  const char* label;
+};
+
+// Most needed first: the footer is cut at the terminal's width.
+constexpr FooterEntry kLiveFooter[] = {
+    {ActionId::UiHelp, {}, "help"},
+    {ActionId::MotionEstop, {}, "STOP"},
+    {ActionId::MotionArm, {}, "arm"},
+    {ActionId::MotionStart, {}, "start"},
+    {ActionId::MotionStop, {}, "stop"},
+    {ActionId::UiLog, {}, "log"},
+    // Before arming with a pad, the operator checks it here: it must be findable.
+    {ActionId::UiInputTester, {}, "pad test"},
+    {ActionId::UiGaitPicker, {}, "gait"},
+    {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
+    {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
+    {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
+    {ActionId::UiServoDetail, {}, "detail"},
+    {ActionId::MotionClearFault, {}, "clear"},
+    {ActionId::UiMark, {}, "mark"},
+    {ActionId::GaitReverse, {}, "reverse"},
+    {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
+    // A sequence's gates: the gait panel lists them all while one runs.
+    {ActionId::SequenceNext, {}, "next"},
+    {ActionId::ServoJogDown, ActionId::ServoJogUp, "jog"},
+    {ActionId::UiTeach, {}, "teach"},
+    {ActionId::AppQuit, {}, "quit"},
+};
+
+// A replay moves nothing: its footer is the player's keys.
+constexpr FooterEntry kReplayFooter[] = {
+    {ActionId::UiHelp, {}, "help"},
+    {ActionId::ReplayPlayPause, {}, "play/pause"},
+    {ActionId::ReplayStepBack, ActionId::ReplayStepForward, "step"},
+    {ActionId::ReplaySlower, ActionId::ReplayFaster, "speed"},
+    {ActionId::ReplayRewind, ActionId::ReplaySkip, "-/+5s"},
+    {ActionId::ReplayPrevEvent, ActionId::ReplayNextEvent, "event"},
+    {ActionId::ReplaySeek, {}, "go to"},
+    {ActionId::UiPlot, {}, "plot"},
+    {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
+    {ActionId::UiLog, {}, "log"},
+    {ActionId::AppQuit, {}, "quit"},
+};
+
 /// The footer: the keys an operator needs first, as the active keymap binds them.
-std::string footer(const Keymap& keymap) {
-  // Pairs of opposite actions share one entry: "up/down param".
-  struct Entry {
-    ActionId action;
-    std::optional<ActionId> pair;
-    const char* label;
-  };
-  // Most needed first: the footer is cut at the terminal's width.
-  static const Entry kEntries[] = {
-      {ActionId::UiHelp, {}, "help"},
-      {ActionId::MotionEstop, {}, "STOP"},
-      {ActionId::MotionArm, {}, "arm"},
-      {ActionId::MotionStart, {}, "start"},
-      {ActionId::MotionStop, {}, "stop"},
-      {ActionId::UiLog, {}, "log"},
-      // Before arming with a pad, the operator checks it here: it must be findable.
-      {ActionId::UiInputTester, {}, "pad test"},
-      {ActionId::UiGaitPicker, {}, "gait"},
-      {ActionId::UiParamPrev, ActionId::UiParamNext, "param"},
-      {ActionId::UiParamIncrease, ActionId::UiParamDecrease, "adjust"},
-      {ActionId::UiServoPrev, ActionId::UiServoNext, "servo"},
-      {ActionId::UiServoDetail, {}, "detail"},
-      {ActionId::MotionClearFault, {}, "clear"},
-      {ActionId::UiMark, {}, "mark"},
-      {ActionId::GaitReverse, {}, "reverse"},
-      {ActionId::SteerLeft, ActionId::SteerRight, "steer"},
-      // A sequence's gates: the gait panel lists them all while one runs.
-      {ActionId::SequenceNext, {}, "next"},
-      {ActionId::ServoJogDown, ActionId::ServoJogUp, "jog"},
-      {ActionId::UiTeach, {}, "teach"},
-      {ActionId::AppQuit, {}, "quit"},
-  };
+std::string footer(const Keymap& keymap, std::span<const FooterEntry> entries) {
   std::string out;
-  for (const Entry& e : kEntries) {
+  for (const FooterEntry& e : entries) {
     std::string chord = keymap.chord_for(e.action);
     // A keymap without the typed mark may still drop a fixed one.
     if (chord.empty() && e.action == ActionId::UiMark)
@@ -63,6 +81,21 @@ std::string footer(const Keymap& keymap) {
   }
   return out;
 }
+
+}  // namespace
+
+void describe_keys(ConsoleInfo& info, const Keymap& keymap) {
+  for (const Binding& b : keymap.bindings) {
+    info.keys.push_back({b.chord, b.action_text,
+                         std::string(action_info(b.command.action).description),
+                         b.mode == BindingMode::Hold});
+  }
+  info.footer =
+      info.replay_file.empty() ? footer(keymap, kLiveFooter) : footer(keymap, kReplayFooter);
+  info.gamepad = keymap.gamepad;  // the input tester shows what each pad input does
+}
+
+namespace {
 
 ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const ServoBus& bus,
                          const Keymap& keymap, const ConsoleRunConfig& config) {
@@ -85,13 +118,7 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
   info.port = config.port;
   info.recording = config.record.value_or("");
   info.target_rate_hz = config.loop.rate_hz;
-  for (const Binding& b : keymap.bindings) {
-    info.keys.push_back({b.chord, b.action_text,
-                         std::string(action_info(b.command.action).description),
-                         b.mode == BindingMode::Hold});
-  }
-  info.footer = footer(keymap);
-  info.gamepad = keymap.gamepad;  // the input tester shows what each pad input does
+  describe_keys(info, keymap);
   return info;
 }
 

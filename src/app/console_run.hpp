@@ -11,6 +11,7 @@
 #include "snake/control/recording_metadata.hpp"
 #include "snake/gait/sequence_spec.hpp"
 #include "snake/input/keymap.hpp"
+#include "snake/view/console_view.hpp"
 
 namespace snake::app {
 
@@ -28,6 +29,10 @@ struct ConsoleRunConfig {
   bool joystick = true;               ///< false: --no-joystick (SDL is not started)
   std::string controller_db;          ///< --controller-db: SDL game-controller mappings
 };
+
+/// The console's keys from the active keymap: the help's list, the footer (the keys needed
+/// first; a replay's, when info.replay_file is set), the gamepad's mapping.
+void describe_keys(ConsoleInfo& info, const Keymap& keymap);
 
 /// The interactive console: the start-up self-test, then the control loop on its thread and the
 /// screen on this one until the operator quits or a signal arrives. Returns the exit status.

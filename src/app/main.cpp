@@ -18,6 +18,7 @@
 #include "fit_command.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
+#include "replay_command.hpp"
 #include "reports.hpp"
 #include "session.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
@@ -253,6 +254,10 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     return 0;
   }
   if (o.fit) return app::run_fit(o, *robot.value, *gaits.value);
+  if (o.replay) {
+    install_signal_handlers();
+    return app::run_replay(o, *robot.value, *gaits.value, g_keep_going);
+  }
   std::optional<Terrain> terrain;
   if (o.terrain) {
     Loaded<Terrain> loaded = load_terrain_file(app::locate(*o.terrain));

@@ -72,6 +72,10 @@ struct Options {
   std::optional<std::string> fit;
   std::optional<std::string> out;
   int harmonics = 0;
+
+  /// --replay FILE.csv: the console driven by a recording (or a flight record); nothing is sent
+  /// to any servo.
+  std::optional<std::string> replay;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,

@@ -158,6 +158,7 @@ bool KeyHandler::repeats(const Binding& b) const {
 
 void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& s, double now_s) {
   Command c = b.command;
+  if (refused_in_replay(c, now_s)) return;
   if (c.action == ActionId::GaitSave) {
     save_gait(key.chord, s, now_s);
     return;
@@ -166,7 +167,8 @@ void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& 
     ui_action(c.action, s, now_s);
     return;
   }
-  if (!guarded(c.action, key.chord, s, now_s)) return;
+  // A replay has no robot to guard: quit leaves at once.
+  if (!ui_.replay.active && !guarded(c.action, key.chord, s, now_s)) return;
   switch (c.action) {
     case ActionId::ServoReboot:
     case ActionId::ServoPing:
@@ -281,6 +283,18 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
     case ActionId::UiWorld:
       // A pane of the main screen, not an overlay: what else is open stays open.
       ui_.world_view = !ui_.world_view;
+      break;
+    case ActionId::ReplayPlayPause:
+    case ActionId::ReplayStepBack:
+    case ActionId::ReplayStepForward:
+    case ActionId::ReplaySlower:
+    case ActionId::ReplayFaster:
+    case ActionId::ReplayRewind:
+    case ActionId::ReplaySkip:
+    case ActionId::ReplayPrevEvent:
+    case ActionId::ReplayNextEvent:
+    case ActionId::ReplaySeek:
+      replay_action(id, now_s);
       break;
     case ActionId::UiTeach:
       if (ui_.overlay == Overlay::Teach) {
@@ -420,6 +434,8 @@ void KeyHandler::prompt_key(const KeyEvent& key, const LoopSnapshot& s, double n
     ui_.prompt_text.clear();
     if (what == PromptFor::Mark) {
       if (!text.empty()) submit(action(ActionId::RecordMark, text));
+    } else if (what == PromptFor::Seek) {
+      replay_seek(text, now_s);
     } else {
       teach_prompted(what, text, s, now_s);
     }

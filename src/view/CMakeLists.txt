@@ -14,6 +14,7 @@ add_library(snake_view
   world_view.cpp
   log_book.cpp
   log_pane.cpp
+  replay_bar.cpp
   log_view.cpp
   servo_detail.cpp
   overlays.cpp

@@ -107,8 +107,10 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
   if (banner > 0) view::draw_banner(canvas, 0, y, w, info, snapshot, ui);
   y += banner;
   const int footer_y = h - 1;
+  // A replay's time bar sits right above the footer.
+  const int replay_rows = ui.replay.active ? 1 : 0;
   const int below_banner = y;
-  int avail = footer_y - y;
+  int avail = footer_y - replay_rows - y;
 
   // The start-up findings take their rows first: they are what the operator must read before
   // arming, and the log pane would scroll them away.
@@ -151,6 +153,7 @@ TextCanvas render_console(const ConsoleInfo& info, const LoopSnapshot& snapshot,
     y += findings_rows;
   }
   draw_log(canvas, 1, y, w - 1, log, log_book);
+  if (replay_rows > 0) draw_replay_bar(canvas, 0, footer_y - 1, w, info, ui);
   if (ui.prompt_active || !ui.notice.empty()) {
     view::draw_status_line(canvas, 0, footer_y, w, info, snapshot, ui);
   } else {

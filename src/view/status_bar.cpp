@@ -230,6 +230,10 @@ std::string tail_of(const std::string& s, int width, std::string_view ellipsis) 
 /// start-up may say "no bus" for a port that appeared later. A real port is plain text; the dry
 /// run stands out, so nobody takes it for the robot.
 BusText bus_text(const ConsoleInfo& info, const LoopSnapshot& s) {
+  // A replay drives no bus at all: the header says so before anything else.
+  if (!info.replay_file.empty()) {
+    return {view::cat({"REPLAY ", info.replay_file}), "REPLAY", Role::Highlight, {}};
+  }
   if (info.dry_run) return {info.bus, "DRY RUN", Role::Highlight, {}};
   std::string name = info.port;
   if (name.empty() && info.bus != "no bus") name = info.bus;
@@ -426,6 +430,16 @@ void draw_line2(view::Area& area, const ConsoleInfo& info, const LoopSnapshot& s
     pieces.push_back(piece(Role::Highlight, {{"rec", info.recording}, {"rec", base}, {"", "rec"}}));
   } else {
     pieces.push_back(dropped());
+  }
+
+  // A recording keeps no bus counters, jitter, derating or lease: a replay says so rather than
+  // show the zeros of a snapshot that never had them.
+  if (!info.replay_file.empty()) {
+    for (const std::size_t k : {kBus, kJitter, kDerate, kInput}) {
+      const std::string label = k == kJitter ? "jitter" : pieces[k].forms.front().label;
+      // As many forms as the shrink steps of the live piece expect.
+      pieces[k] = piece(Role::Dim, {{label, "not recorded"}, {label, "?"}, {label, "?"}});
+    }
   }
 
   // Safety lamps keep their words longest; the bus and timing details give way first.

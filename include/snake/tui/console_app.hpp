@@ -77,4 +77,16 @@ struct ConsoleHooks {
 int run_console(ControlLoop& loop, ConsoleInfo info, const Keymap& keymap,
                 const std::atomic<bool>& keep_going, ConsoleHooks hooks = {});
 
+class ReplaySession;
+
+/// The console driven by a recording (`--replay`): the same views, the status bar says REPLAY,
+/// the replay.* keys move through it (see ReplaySession), motion keys are refused with a notice,
+/// the stop key pauses. Returns when the operator quits or `keep_going` turns false; the
+/// terminal is restored in every case.
+int run_replay_console(ReplaySession& session, ConsoleInfo info, const Keymap& keymap,
+                       const std::atomic<bool>& keep_going);
+
+/// False when NO_COLOR is set (https://no-color.org): the console then draws without colour.
+bool colour_wanted();
+
 }  // namespace snake

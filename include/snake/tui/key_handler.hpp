@@ -78,6 +78,11 @@ class KeyHandler {
   void teach_log(EventKind kind, const std::string& text, const LoopSnapshot& s);
   void sync_teach();
   void save_gait(const std::string& chord, const LoopSnapshot& s, double now_s);
+  // Replay (replay_keys.cpp).
+  /// In a replay, a command for the robot goes nowhere: true (with a notice) when `c` is one.
+  bool refused_in_replay(const Command& c, double now_s);
+  void replay_action(ActionId id, double now_s);
+  void replay_seek(const std::string& text, double now_s);
   void move_servo_cursor(int step, double now_s);
   void inspect(double now_s);
   void choose_picked();

@@ -250,6 +250,10 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
 void draw_world_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const ServoHistory& history);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
+/// A replay's time bar (ui.replay), one row: playing or paused, the speed, the time and the total,
+/// the tick, and a bar with the position and the recording's events (faults `!`, marks `|`).
+void draw_replay_bar(TextCanvas& canvas, int x, int y, int w, const ConsoleInfo& info,
+                     const UiState& ui);
 /// The full-screen log (Overlay::Log): ui.log_scroll lines up from the newest under
 /// ui.log_filter, where it is ("lines 120-160 of 912"), and the keys that move it.
 void draw_log_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
