@@ -33,7 +33,9 @@ constexpr std::array<std::string_view, 9> kModuleGroups = {
 
 constexpr int kAngleDecimals = 4;
 constexpr int kParamDecimals = 4;
-constexpr int kCurrentDecimals = 1;
+// 2.69 mA steps (X-series): two decimals keep every reading exactly, so a replay shows the same
+// whole milliamperes as the live console did (one decimal rounded twice, -91.46 -> -91.5 -> -92).
+constexpr int kCurrentDecimals = 2;
 constexpr int kVoltageDecimals = 1;  // the servos report 0.1 V steps
 constexpr int kTemperatureDecimals = 1;
 constexpr int kTimeDecimals = 6;

@@ -3,6 +3,7 @@
 // gait.save and key release. Time is passed in: nothing waits.
 
 #include "snake/tui/key_handler.hpp"
+#include "key_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -13,21 +14,6 @@
 using namespace snake;
 
 namespace {
-
-Binding bind(std::string chord, std::string_view action, BindingMode mode = BindingMode::Toggle,
-             std::vector<std::string> args = {}) {
-  std::string error;
-  const std::optional<Command> c = make_command(action, args, error);
-  INFO(error);
-  REQUIRE(c.has_value());
-  Binding b;
-  b.chord = std::move(chord);
-  b.command = *c;
-  b.command.held = mode == BindingMode::Hold;
-  b.mode = mode;
-  b.action_text = std::string(action);
-  return b;
-}
 
 /// The shipped default keymap's bindings that these tests use.
 Keymap default_like() {
