@@ -361,7 +361,10 @@ CycleResult DynamixelBus::cycle(std::span<const double> goal_deg, double now_s) 
   }
   r.read = read_feedback_after(now_s, true);
   if (r.read.status == BusStatus::Fault && !health_.connected) {
-    r.write = BusResult{BusStatus::Fault, "writing goals failed: " + transport_name_};
+    // The link went down in this exchange: whether the goals got out is unknown, and what the
+    // operator must hear is that the bus failed, as the loop says for a failed read.
+    r.write = BusResult{BusStatus::Fault,
+                        "bus fault: " + transport_name_ + " failed (unplugged or failing)"};
   } else {
     r.write = BusResult::success();
   }
