@@ -22,6 +22,13 @@ add_executable(fuzz_status_parser_smoke fuzz_status_parser.cpp fuzz_smoke_main.c
 target_link_libraries(fuzz_status_parser_smoke PRIVATE snake_bus snake_warnings)
 add_test(NAME "fuzz: status parser smoke" COMMAND fuzz_status_parser_smoke)
 
+# The recording reader the same way: fuzz_recording_smoke (ctest: "fuzz: recording reader smoke")
+# and, under clang, the libFuzzer target fuzz_recording
+# (build-fuzz/tests/fuzz/fuzz_recording -max_total_time=600 build-fuzz/corpus-csv).
+add_executable(fuzz_recording_smoke fuzz_recording.cpp fuzz_recording_smoke.cpp)
+target_link_libraries(fuzz_recording_smoke PRIVATE snake_replay snake_warnings)
+add_test(NAME "fuzz: recording reader smoke" COMMAND fuzz_recording_smoke)
+
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The codec sources are compiled into the fuzzer itself: coverage feedback needs them
   # instrumented, and snake_bus stays uninstrumented for everything else in this build. Only the
@@ -35,4 +42,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_compile_options(fuzz_status_parser PRIVATE ${fuzz_flags})
   target_link_options(fuzz_status_parser PRIVATE ${fuzz_flags})
   target_link_libraries(fuzz_status_parser PRIVATE snake_warnings)
+  add_executable(fuzz_recording fuzz_recording.cpp)
+  target_compile_options(fuzz_recording PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_recording PRIVATE ${fuzz_flags})
+  target_link_libraries(fuzz_recording PRIVATE snake_replay snake_warnings)
 endif()
