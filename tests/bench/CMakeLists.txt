@@ -62,3 +62,8 @@ add_executable(locomotion_bench locomotion_bench.cpp)
 target_link_libraries(locomotion_bench PRIVATE snake_kinematics snake_config snake_gait snake_warnings)
 target_compile_definitions(locomotion_bench PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
 add_test(NAME "bench: locomotion benchmark runs" COMMAND locomotion_bench 50 16 64)
+
+# A replay's costs: reading a recording, its memory per row, the rebuild after a jump.
+add_executable(replay_bench replay_bench.cpp)
+target_link_libraries(replay_bench PRIVATE snake_tui snake_warnings)
+add_test(NAME "bench: replay benchmark runs" COMMAND replay_bench 5)
