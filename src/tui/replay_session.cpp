@@ -3,6 +3,7 @@
 #include "snake/tui/replay_session.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 namespace snake {
 
@@ -67,6 +68,26 @@ void ReplaySession::rebuild(ServoHistory& history, LogBook& log) {
   for (std::size_t r = from; r <= row; ++r) feed_history(r, history);
   log = LogBook{};
   next_event_ = 0;
+  // What is replayed, first in the log: the file, its run, and how it was read.
+  auto intro = [&](const std::string& text) {
+    ControlEvent e;
+    e.t_s = recording_.start_s();
+    e.tick = recording_.rows.front().tick;
+    e.kind = EventKind::Info;
+    e.set_text(text);
+    log.add(e);
+  };
+  // The file's name: the screen (and its goldens) the same wherever the recording lies.
+  std::string what = "replaying " + std::filesystem::path(recording_.path).filename().string() +
+                     ": " + std::to_string(recording_.rows.size()) + " ticks";
+  if (!recording_.robot_name.empty()) what += ", robot " + recording_.robot_name;
+  if (!recording_.started_utc.empty()) what += ", recorded " + recording_.started_utc;
+  if (!recording_.version.empty()) what += " by version " + recording_.version;
+  intro(what + "; nothing is sent to any servo");
+  if (!recording_.flight_reason.empty()) {
+    intro("flight record of the fault: " + recording_.flight_reason);
+  }
+  for (const std::string& note : recording_.notes) intro("read: " + note);
 }
 
 bool ReplaySession::update(double wall_dt_s, ServoHistory& history, LogBook& log) {

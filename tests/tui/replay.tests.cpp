@@ -3,6 +3,7 @@
 // key pauses; the sources come from the recording.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -34,6 +35,22 @@ std::string recorded_views(const ConsoleInfo& info, const LoopSnapshot& s,
   draw_servo_table(c, 0, 8, kW, 10, info, s, history, ui);
   draw_log(c, 0, 18, kW, 12, log);
   return c.to_text();
+}
+
+/// The replay's log without the lines it starts with (what is replayed): the run's own lines.
+LogBook run_lines(const LogBook& log) {
+  LogBook out;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const LogEntry& e = log.at(i);
+    if (i == 0 && e.text.starts_with("replaying ")) continue;
+    ControlEvent c;
+    c.t_s = e.t_s;
+    c.tick = e.tick;
+    c.kind = e.kind;
+    c.set_text(e.text);
+    out.add(c);
+  }
+  return out;
 }
 
 ConsoleInfo console_for(const RobotModel& robot, const ControlLoop& loop) {
@@ -125,7 +142,8 @@ TEST_CASE("A replayed dry run shows the same views at the same ticks", "[tui][re
     REQUIRE(session.update(0.0, history, log));
     REQUIRE(session.snapshot().tick == tick);
     INFO("tick " << tick);
-    CHECK(recorded_views(info, session.snapshot(), history, log) == run.live.at(tick));
+    CHECK(log.at(0).text.starts_with("replaying run.csv: 300 ticks"));
+    CHECK(recorded_views(info, session.snapshot(), history, run_lines(log)) == run.live.at(tick));
   }
   // And played through from a step before, the same again.
   Command back;
@@ -139,11 +157,13 @@ TEST_CASE("A replayed dry run shows the same views at the same ticks", "[tui][re
     session.update(0.01, history, log);
   }
   REQUIRE(session.snapshot().tick == 280);
-  CHECK(recorded_views(info, session.snapshot(), history, log) == run.live.at(280));
+  CHECK(recorded_views(info, session.snapshot(), history, run_lines(log)) == run.live.at(280));
 }
 
 TEST_CASE("The replay screen at 80x24 and 120x40", "[tui][replay]") {
   RecordedRun run({});
+  // Without its sidecar: the start time in the log's first line would change the screen.
+  std::filesystem::remove(run.path + ".json");
   std::string error;
   const std::optional<Recording> rec = read_recording(run.path, error);
   REQUIRE(rec.has_value());
@@ -245,8 +265,10 @@ TEST_CASE("In a replay the replay keys move it and motion keys are refused", "[t
   r.press("E");  // back to the mark
   CHECK(r.session.snapshot().tick == 1);
   // The log holds what happened up to here, rebuilt after each jump.
-  REQUIRE(r.log.size() == 1);
-  CHECK(r.log.at(0).text == "here");
+  REQUIRE(r.log.size() == 4);  // what is replayed, how it was read (2 notes), then the mark
+  CHECK(r.log.at(0).text == "replaying r.csv: 4 ticks; nothing is sent to any servo");
+  CHECK(r.log.at(1).text.starts_with("read: "));
+  CHECK(r.log.at(3).text == "here");
 
   r.press("a");
   CHECK(r.ui.notice == "REPLAY: nothing is sent to servos (motion.arm ignored)");
