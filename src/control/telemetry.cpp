@@ -52,6 +52,7 @@ void Telemetry::describe(const ControlCore& core, const ServoBus& bus, double t_
 
   s.t_s = t_s;
   s.tick = tick;
+  s.late_s = late_s;
   s.state = core.state();
   s.reason = core.reason_text();
   s.arm_block = core.arm_block_text();

@@ -15,6 +15,7 @@ namespace snake {
 struct LoopState {
   double t_s = 0.0;
   std::uint64_t tick = 0;
+  double late_s = 0.0;  ///< how late this tick started
   MotionState state = MotionState::Disarmed;
   std::array<char, ControlEvent::kTextCapacity> reason{};     ///< why Fault/EStop/the last stop
   std::array<char, ControlEvent::kTextCapacity> arm_block{};  ///< why arming is refused now
