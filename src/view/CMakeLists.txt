@@ -12,6 +12,7 @@ add_library(snake_view
   servo_history.cpp
   shape_view.cpp
   world_view.cpp
+  plot_view.cpp
   log_book.cpp
   log_pane.cpp
   log_view.cpp

@@ -74,11 +74,25 @@ Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
 /// each half is then at least as wide as the whole pane at 120 columns with a long gait name.
 constexpr int kBothViewsWidth = 150;
 
-/// The pane right of the gait panel: the shape, the world view (ui.world), or both side by side.
+/// The pane right of the gait panel: the shape, the world view (ui.world), or both side by side;
+/// the strip charts (ui.plot) in place of both, or beside the one chosen on a wide terminal.
 void draw_right_pane(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui,
                      int screen_w) {
-  if (!ui.world_view) {
+  if (ui.plot.shown) {
+    if (screen_w < kBothViewsWidth) {
+      draw_plot_view(canvas, x, y, w, h, info, snapshot, history, ui);
+      return;
+    }
+    // The chart gets the larger half: its time axis is what gains from the width.
+    const int left_w = w * 2 / 5;
+    if (ui.world_view) {
+      draw_world_view(canvas, x, y, left_w, h, info, snapshot, history);
+    } else {
+      draw_shape_view(canvas, x, y, left_w, h, info, snapshot);
+    }
+    draw_plot_view(canvas, x + left_w, y, w - left_w, h, info, snapshot, history, ui);
+  } else if (!ui.world_view) {
     draw_shape_view(canvas, x, y, w, h, info, snapshot);
   } else if (screen_w >= kBothViewsWidth) {
     const int shape_w = w / 2;

@@ -78,11 +78,35 @@ struct TrailPoint {
   double y_m = 0.0;
 };
 
-/// Short history per module for the sparklines, and the dry run's trail on the ground for the
-/// world view, kept by the UI thread from snapshots.
+/// A series the strip charts (ui.plot) draw from ServoHistory.
+enum class PlotSeries : std::uint8_t {
+  Desired,      ///< desired_deg of a module
+  Goal,         ///< goal_deg of a module (after the limiter)
+  Present,      ///< the module's present position (a stale reading is a gap)
+  Current,      ///< the module's current, mA (a gap when stale or without a current sensor)
+  Temperature,  ///< the module's temperature, deg C (a gap when stale)
+  Parameter,    ///< one parameter of the selected motion source (index in its order)
+  Lateness,     ///< how late the loop's ticks started, seconds (the worst since the last sample)
+};
+
+/// One point of a strip chart: a value at model time t_s; NaN is a gap (never drawn).
+struct PlotSample {
+  double t_s = 0.0;
+  double value = 0.0;
+};
+
+/// Short history per module for the sparklines, the strip charts' last minute of every plotted
+/// signal, and the dry run's trail on the ground for the world view, kept by the UI thread from
+/// snapshots.
 class ServoHistory {
  public:
   static constexpr std::size_t kSamples = 64;
+  /// The strip charts keep the last kPlotSpanS seconds, one sample per kPlotSpacingS at most
+  /// (snapshots the UI sees faster, as a replay's seek does, are thinned): a fixed ring of
+  /// kPlotCapacity samples per series, sized at the first add.
+  static constexpr double kPlotSpanS = 60.0;
+  static constexpr double kPlotSpacingS = 0.025;
+  static constexpr std::size_t kPlotCapacity = 2408;
   /// The trail keeps the last kTrailSpanS seconds, one point per kTrailSpacingS at most (the UI
   /// sees every snapshot, far more often): a fixed ring of kTrailCapacity points.
   static constexpr double kTrailSpanS = 30.0;
@@ -101,10 +125,35 @@ class ServoHistory {
   /// first (empty for a real robot: its snapshots carry no valid world). A model clock that goes
   /// back (a new dry run) starts a new trail.
   std::vector<TrailPoint> trail() const;
+  /// The samples of one series with from_s <= t_s <= to_s, oldest first, into `out` (cleared;
+  /// its capacity is reused). `index` is the module, or the parameter for PlotSeries::Parameter
+  /// (only samples since the selected source last changed: a parameter of another gait is not
+  /// this one's past), unused for Lateness. Nothing for an index it does not keep.
+  void plot_samples(PlotSeries series, std::size_t index, double from_s, double to_s,
+                    std::vector<PlotSample>& out) const;
+  /// The same, returned.
+  std::vector<PlotSample> plot_samples(PlotSeries series, std::size_t index, double from_s,
+                                       double to_s) const;
+  /// Model time of the newest strip-chart sample (NaN before the first).
+  double plot_newest_s() const;
 
  private:
+  /// Where series `series` of the strip charts starts in plot_values_ (kPlotCapacity each).
+  std::size_t plot_row(PlotSeries series, std::size_t index) const;
+  void add_plot(const LoopSnapshot& snapshot);
+
   std::vector<std::array<double, kSamples>> samples_;
   std::vector<std::size_t> counts_;
+  // The strip charts: one time ring, and for each series a ring of values at the same slots
+  // (five per module, then the parameters, then the lateness), floats to halve the memory.
+  std::vector<double> plot_t_;
+  std::vector<float> plot_values_;
+  std::size_t plot_modules_ = 0, plot_params_ = 0;
+  std::size_t plot_count_ = 0;         ///< samples added since the charts (re)started
+  std::size_t plot_source_since_ = 0;  ///< plot_count_ when the selected source last changed
+  std::size_t plot_source_ = 0;        ///< the selected source of the newest sample
+  double plot_late_max_s_ = 0.0;       ///< the worst lateness of snapshots thinned away
+  bool plot_late_pending_ = false;
   std::array<TrailPoint, kTrailCapacity> trail_{};
   std::size_t trail_count_ = 0;  ///< points added since the trail (re)started
 };
@@ -249,6 +298,14 @@ void draw_shape_view(TextCanvas& canvas, int x, int y, int w, int h, const Conso
 /// and +y axes, and the position, heading and speed. Without a valid world, a short note.
 void draw_world_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
                      const LoopSnapshot& snapshot, const ServoHistory& history);
+/// The strip charts (ui.plot): the last ui.plot.span_s seconds of ui.plot.signals from
+/// history.plot_samples() (the servo under ui.servo_cursor, or the parameter under
+/// ui.param_cursor, or the loop's lateness), in braille dots (ASCII marks with info.ascii); the
+/// scale with its unit at the top, middle and bottom rows, the time axis in the bottom border, a
+/// legend and each line's letter at its newest value when several share the pane. Autoscaled or
+/// the signal's fixed range (ui.plot.autoscale). Gaps (stale readings) are not drawn.
+void draw_plot_view(TextCanvas& canvas, int x, int y, int w, int h, const ConsoleInfo& info,
+                    const LoopSnapshot& snapshot, const ServoHistory& history, const UiState& ui);
 void draw_log(TextCanvas& canvas, int x, int y, int w, int h, const LogBook& log);
 /// The full-screen log (Overlay::Log): ui.log_scroll lines up from the newest under
 /// ui.log_filter, where it is ("lines 120-160 of 912"), and the keys that move it.
