@@ -2,6 +2,7 @@
 #include "snake/tui/key_handler.hpp"
 
 #include <algorithm>
+#include <string>
 #include <string_view>
 #include <utility>
 
@@ -27,7 +28,70 @@ bool acts_everywhere(ActionId a) {
 /// Keys that only switch the view: from the help they open theirs.
 bool opens_a_view(ActionId a) {
   return a == ActionId::UiLog || a == ActionId::UiGaitPicker || a == ActionId::UiServoDetail ||
-         a == ActionId::UiMark || a == ActionId::UiTeach || a == ActionId::UiWorld;
+         a == ActionId::UiMark || a == ActionId::UiTeach || a == ActionId::UiWorld ||
+         a == ActionId::UiPlot || a == ActionId::UiPlotSignal || a == ActionId::UiPlotScale ||
+         a == ActionId::UiPlotSpan;
+}
+
+PlotSignals next_signals(PlotSignals p) {
+  switch (p) {
+    case PlotSignals::Angles:
+      return PlotSignals::TrackingError;
+    case PlotSignals::TrackingError:
+      return PlotSignals::Current;
+    case PlotSignals::Current:
+      return PlotSignals::Temperature;
+    case PlotSignals::Temperature:
+      return PlotSignals::Parameter;
+    case PlotSignals::Parameter:
+      return PlotSignals::Lateness;
+    case PlotSignals::Lateness:
+      return PlotSignals::Angles;
+  }
+  return PlotSignals::Angles;
+}
+
+/// What the plot shows, for the notice: "angles of servo 3 (id 4)", "loop lateness".
+std::string plot_what(const PlotSettings& p, const ConsoleInfo& info, const LoopSnapshot& s,
+                      const UiState& ui) {
+  const std::size_t modules = s.feedback.size();
+  const std::size_t m = modules > 0 ? std::min(ui.servo_cursor, modules - 1) : 0;
+  std::string servo = "servo " + std::to_string(m);
+  if (info.robot != nullptr && m < info.robot->modules.size()) {
+    servo += " (id " + std::to_string(info.robot->modules[m].servo_id) + ")";
+  }
+  switch (p.signals) {
+    case PlotSignals::Angles:
+      return "angles of " + servo;
+    case PlotSignals::TrackingError:
+      return "tracking error of " + servo;
+    case PlotSignals::Current:
+      return "current of " + servo;
+    case PlotSignals::Temperature:
+      return "temperature of " + servo;
+    case PlotSignals::Parameter: {
+      const std::vector<std::string>* paths =
+          s.gait < info.sources.size() ? &info.sources[s.gait].param_paths : nullptr;
+      if (paths == nullptr || paths->empty()) return "gait parameter (none)";
+      return "gait parameter " + (*paths)[std::min(ui.param_cursor, paths->size() - 1)];
+    }
+    case PlotSignals::Lateness:
+      return "loop lateness";
+  }
+  return "";
+}
+
+/// The notice after a plot key: what is shown, how, and how to show it when hidden.
+std::string plot_notice(const PlotSettings& p, const ConsoleInfo& info, const LoopSnapshot& s,
+                        const UiState& ui, const Keymap& keymap) {
+  std::string text = "plot: " + plot_what(p, info, s, ui) + ", " +
+                     (p.autoscale ? "autoscale" : "fixed range") + ", last " +
+                     std::to_string(static_cast<int>(p.span_s)) + " s";
+  if (!p.shown) {
+    const std::string chord = keymap.chord_for(ActionId::UiPlot);
+    text += chord.empty() ? " (hidden)" : " (hidden: " + chord + " shows it)";
+  }
+  return text;
 }
 
 LogFilter next_filter(LogFilter f) {
@@ -281,6 +345,25 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
     case ActionId::UiWorld:
       // A pane of the main screen, not an overlay: what else is open stays open.
       ui_.world_view = !ui_.world_view;
+      break;
+    // The strip charts are a pane too; the settings change also while hidden (the notice says
+    // so), and every key says what the pane now shows.
+    case ActionId::UiPlot:
+      ui_.plot.shown = !ui_.plot.shown;
+      notice(ui_.plot.shown ? plot_notice(ui_.plot, info_, s, ui_, keymap_) : "plot hidden", now_s,
+             kNoticeS);
+      break;
+    case ActionId::UiPlotSignal:
+      ui_.plot.signals = next_signals(ui_.plot.signals);
+      notice(plot_notice(ui_.plot, info_, s, ui_, keymap_), now_s, kNoticeS);
+      break;
+    case ActionId::UiPlotScale:
+      ui_.plot.autoscale = !ui_.plot.autoscale;
+      notice(plot_notice(ui_.plot, info_, s, ui_, keymap_), now_s, kNoticeS);
+      break;
+    case ActionId::UiPlotSpan:
+      ui_.plot.span_s = ui_.plot.span_s < 29.5 ? 30.0 : ui_.plot.span_s < 59.5 ? 60.0 : 10.0;
+      notice(plot_notice(ui_.plot, info_, s, ui_, keymap_), now_s, kNoticeS);
       break;
     case ActionId::UiTeach:
       if (ui_.overlay == Overlay::Teach) {
