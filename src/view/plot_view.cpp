@@ -44,7 +44,8 @@ struct Signal {
   bool difference = false;  ///< the tracking error: goal - present, from two series
   std::vector<Trace> traces;
   double fixed_lo = 0.0, fixed_hi = 0.0;
-  double min_span = 1.0;  ///< autoscale never shows less, so a flat line stays flat
+  double min_span = 1.0;        ///< autoscale never shows less, so a flat line stays flat
+  bool never_negative = false;  ///< autoscale keeps the bottom at 0 or above (the lateness)
   std::string empty_note = "no samples yet";
 };
 
@@ -154,6 +155,7 @@ Signal signal_of(const ConsoleInfo& info, const LoopSnapshot& snapshot, const Ui
       s.fixed_lo = 0.0;
       s.fixed_hi = info.target_rate_hz > 0.0 ? 2000.0 / info.target_rate_hz : 20.0;
       s.min_span = 0.5;
+      s.never_negative = true;
       break;
   }
   return s;
@@ -200,6 +202,7 @@ Range autoscale(const std::vector<std::vector<PlotSample>>& lines, const Signal&
     }
   }
   if (!(lo <= hi)) return {s.fixed_lo, s.fixed_hi};
+  const double data_lo = lo;
   // A little room above and below, and never less than the signal's smallest span: noise on a
   // flat line stays small.
   const double pad = 0.05 * (hi - lo);
@@ -212,7 +215,10 @@ Range autoscale(const std::vector<std::vector<PlotSample>>& lines, const Signal&
   }
   // Round numbers on the scale: the range out to a step of a twentieth of it.
   const double step = nice_step((hi - lo) / 20.0);
-  return {std::floor(lo / step) * step, std::ceil(hi / step) * step};
+  Range r{std::floor(lo / step) * step, std::ceil(hi / step) * step};
+  // A tick is never early: the margin does not push a lateness scale below zero.
+  if (s.never_negative && r.lo < 0.0 && data_lo >= 0.0) r.lo = 0.0;
+  return r;
 }
 
 /// The dots of one trace, a bitmap of braille cells.

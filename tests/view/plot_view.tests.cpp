@@ -410,6 +410,17 @@ TEST_CASE("the plot names its servo and signals, with a legend and units", "[vie
   INFO(c.to_text());
   CHECK_THAT(c.row_text(0), Contains("lateness"));
   CHECK_THAT(c.to_text(), Contains(" ms"));
+  {
+    // On time but for one late tick: the scale starts at zero, not at a margin below it (a tick
+    // is never early).
+    const ServoHistory spike = sine_history(rig, 30.0, 4.0, now, [](LoopSnapshot& x) {
+      x.late_s = std::abs(x.t_s - 15.0) < 0.01 ? 0.003 : 0.00002;
+    });
+    const TextCanvas l = plot_pane(rig, s, spike, ui, 110, 19);
+    INFO(l.to_text());
+    CHECK_THAT(l.row_text(17), Contains("│0.0 ms") && !Contains("-"));
+    CHECK_THAT(l.row_text(1), Contains("3.2 ms"));
+  }
   ui.plot.signals = PlotSignals::Parameter;
   ui.param_cursor = 10;
   s.param_count = rig.param_count();
