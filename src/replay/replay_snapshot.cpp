@@ -136,6 +136,7 @@ void replay_snapshot(const Recording& rec, std::size_t row, LoopSnapshot& out) {
   out.measured_rate_hz = measured_rate(rec, row);
   out.jitter_p50_s = out.jitter_p99_s = out.jitter_max_s = 0.0;
   out.overruns = r.overruns;
+  out.late_s = r.late_s;  // the strip charts plot it
   out.bus = BusHealth{};
   out.bus.connected = true;
   out.bus_replies_per_s = 0.0;
