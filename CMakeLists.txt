@@ -51,6 +51,8 @@ add_subdirectory(src/input)
 add_subdirectory(src/gamepad)
 add_subdirectory(src/config)
 add_subdirectory(src/view)
+# report: after replay once src/replay is built (the report reads a Recording).
+add_subdirectory(src/report)
 add_subdirectory(src/tui)
 add_subdirectory(src/servo_sim)
 add_subdirectory(src/app)

@@ -26,6 +26,8 @@ snake_add_tests(config LIBS snake_config snake_sim)
 # control: the gamepad mapper drives the real loop in gamepad_loop.tests.cpp.
 snake_add_tests(control LIBS snake_control snake_sim snake_input)
 snake_add_tests(view LIBS snake_view)
+# report: the page read back by a small XML reader of the tests' own.
+snake_add_tests(report LIBS snake_report)
 # kinematics: the shipped sequences are loaded through config.
 snake_add_tests(kinematics LIBS snake_kinematics snake_config)
 snake_add_tests(input LIBS snake_input)
