@@ -207,11 +207,19 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "fit a sum of sines per axis to a sequence file's joint trajectories and write "
                  "it as a gait file (--out), print the fit error per module, and exit")
       ->type_name("SEQUENCE.toml");
-  cli.add_option("--out", o.out, "where --fit writes the fitted gait (never overwritten)")
-      ->type_name("GAIT.toml");
+  cli.add_option("--out", o.out,
+                 "where --fit writes the fitted gait (never overwritten), or where --report "
+                 "writes the page (- for standard output)")
+      ->type_name("FILE");
   cli.add_option("--harmonics", o.harmonics,
                  "sines per axis for --fit, 1 to 8 (default: the fewest that fit within 2 deg)")
       ->check(CLI::Range(1, 8));
+  // --report: a recording as one HTML page.
+  cli.add_option("--report", o.report,
+                 "write a recording's (or flight record's) run report to --out as one "
+                 "self-contained HTML page: metadata, a timeline of states and events, per "
+                 "module plots, the trail; exits")
+      ->type_name("FILE.csv");
 
   try {
     cli.parse(argc, argv);
@@ -241,7 +249,18 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
               << cli.help();
     return {std::nullopt, 2};
   }
-  if (o.fit.has_value() != o.out.has_value()) {
+  if (o.fit && o.report) {
+    std::cerr << "snake-console: error: --fit and --report are two commands: one at a time\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.report && !o.out) {
+    std::cerr << "snake-console: error: --report needs --out FILE.html (or --out - for standard "
+                 "output): nothing is written to the current folder unasked\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
+  }
+  if (o.fit.has_value() != o.out.has_value() && !o.report) {
     std::cerr << "snake-console: error: --fit and --out go together: --fit SEQUENCE.toml --out "
                  "GAIT.toml\n\n"
               << cli.help();

@@ -18,6 +18,7 @@
 #include "fit_command.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
+#include "report_command.hpp"
 #include "reports.hpp"
 #include "session.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
@@ -203,6 +204,7 @@ int evaluate(const app::Options& o, const RobotModel& robot, const GaitLibrary& 
 }
 
 int run(const app::Options& o, const std::vector<std::string>& argv) {
+  if (o.report) return app::run_report(o);
   if (!o.check.empty()) {
     // Scripts and keymaps are checked against the run they would drive: the gait folder, the
     // robot and the first gait this command line gives.

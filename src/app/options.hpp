@@ -72,6 +72,9 @@ struct Options {
   std::optional<std::string> fit;
   std::optional<std::string> out;
   int harmonics = 0;
+
+  /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
+  std::optional<std::string> report;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,

@@ -17,3 +17,6 @@ add_test(NAME "cli: locomotion and --evaluate" COMMAND bash ${CMAKE_CURRENT_SOUR
 # (issue 13).
 add_test(NAME "cli: several buses and Protocol 1.0"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/buses.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+# A recorded dry run with a fault as an HTML run report: the fault on its timeline, usage errors
+# (issue 14).
+add_test(NAME "cli: run report" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report.tests.sh $<TARGET_FILE:snake-console>)

@@ -348,10 +348,14 @@ TEST_CASE("NaN readings are gaps in their line, not zeros", "[report]") {
   CHECK(series(3, "temperature_c").empty());  // the path is there, with nothing to draw
 }
 
-TEST_CASE("a ten-minute 16-module run stays a few MB and keeps a one-tick spike",
+TEST_CASE("a ten-minute 16-module run stays a few MB and keeps one-tick spikes both ways",
           "[report][slow]") {
   Recording r = make_recording(16, 60000, 100.0);
-  r.rows[30000].current_ma[5] = 5000.0;  // one tick, at t = 300 s
+  // A steady current with one tick up at t = 300.5 s and one down at t = 450.5 s, each in the
+  // middle of its pixel column (the columns are 1.47 s wide and begin at 300 and 450 s).
+  for (TickRecord& row : r.rows) row.current_ma[5] = 100.0;
+  r.rows[30050].current_ma[5] = 5000.0;
+  r.rows[45050].current_ma[5] = -3000.0;
   const std::string html = run_report_html(r);
   INFO("the report is " << html.size() << " bytes");
   CHECK(html.size() < 3'000'000);
@@ -361,18 +365,21 @@ TEST_CASE("a ten-minute 16-module run stays a few MB and keeps a one-tick spike"
   }));
   const auto points = path_points(only(plot->find_all("path"))->attr("d"));
   REQUIRE(points.size() == 1);
+  const auto& line = points.front();
   // At most two points per pixel column of the plot.
   const auto xt = axis_ticks(*only(plot->find_all(
       [](const XmlNode& n) { return n.has_class("axis") && n.attr("data-axis") == "x"; })));
   const double plot_px = position_of(xt, 600.0) - position_of(xt, 0.0);
-  CHECK(static_cast<double>(points.front().size()) <= 2.0 * (plot_px + 2.0));
+  CHECK(static_cast<double>(line.size()) <= 2.0 * (plot_px + 2.0));
   const auto yt = axis_ticks(*only(plot->find_all(
       [](const XmlNode& n) { return n.has_class("axis") && n.attr("data-axis") == "y"; })));
-  const auto top =
-      std::min_element(points.front().begin(), points.front().end(),
-                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto by_y = [](const auto& a, const auto& b) { return a.second < b.second; };
+  const auto top = std::min_element(line.begin(), line.end(), by_y);
   CHECK(std::abs(top->second - position_of(yt, 5000.0)) < 0.2);
-  CHECK(std::abs(top->first - position_of(xt, 300.0)) < 0.2);
+  CHECK(std::abs(top->first - position_of(xt, 300.5)) < 0.2);
+  const auto bottom = std::max_element(line.begin(), line.end(), by_y);
+  CHECK(std::abs(bottom->second - position_of(yt, -3000.0)) < 0.2);
+  CHECK(std::abs(bottom->first - position_of(xt, 450.5)) < 0.2);
 }
 
 TEST_CASE("a recording without rows still gives a page", "[report]") {
