@@ -214,6 +214,11 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_option("--harmonics", o.harmonics,
                  "sines per axis for --fit, 1 to 8 (default: the fewest that fit within 2 deg)")
       ->check(CLI::Range(1, 8));
+  cli.add_option("--replay", o.replay,
+                 "the console driven by a recording or flight record instead of the robot: the "
+                 "same views, play, pause, step, seek, jump to events; nothing is sent to any "
+                 "servo")
+      ->type_name("FILE.csv");
   // --report: a recording as one HTML page.
   cli.add_option("--report", o.report,
                  "write a recording's (or flight record's) run report to --out as one "
@@ -249,8 +254,9 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
               << cli.help();
     return {std::nullopt, 2};
   }
-  if (o.fit && o.report) {
-    std::cerr << "snake-console: error: --fit and --report are two commands: one at a time\n\n"
+  if (o.report && (o.fit || o.replay)) {
+    std::cerr << "snake-console: error: --report is a command of its own: not with "
+              << (o.fit ? "--fit" : "--replay") << "\n\n"
               << cli.help();
     return {std::nullopt, 2};
   }
@@ -293,6 +299,22 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   if (o.harmonics != 0 && !o.fit) {
     std::cerr << "snake-console: error: --harmonics is for --fit\n\n" << cli.help();
     return {std::nullopt, 2};
+  }
+  if (o.replay) {
+    const char* clash = o.port       ? "--port"
+                        : o.record   ? "--record"
+                        : o.script   ? "--script"
+                        : o.headless ? "--headless"
+                        : o.evaluate ? "--evaluate"
+                        : o.fit      ? "--fit"
+                                     : nullptr;
+    if (clash != nullptr) {
+      std::cerr << "snake-console: error: --replay plays a recording on the screen only: it "
+                   "takes no "
+                << clash << "\n\n"
+                << cli.help();
+      return {std::nullopt, 2};
+    }
   }
   o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
   if (end->count() != 0 && !o.headless) {

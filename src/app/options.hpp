@@ -73,6 +73,10 @@ struct Options {
   std::optional<std::string> out;
   int harmonics = 0;
 
+  /// --replay FILE.csv: the console driven by a recording (or a flight record); nothing is sent
+  /// to any servo.
+  std::optional<std::string> replay;
+
   /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
   std::optional<std::string> report;
 };

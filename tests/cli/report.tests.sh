@@ -110,6 +110,9 @@ check "--report without --out is a usage error" test "$status" -eq 2
 check "... that asks for --out" contains "$err" "--report needs --out"
 run --report "$work/rec/run.csv" --fit gaits/head_camera_scan.toml --out "$work/pages/x"
 check "--report with --fit is a usage error" test "$status" -eq 2
+run --report "$work/rec/run.csv" --replay "$work/rec/run.csv" --out "$work/pages/x"
+check "--report with --replay is a usage error" test "$status" -eq 2
+check "... that says so" contains "$err" "not with --replay"
 sum="$(md5sum < "$work/rec/run.csv")"
 run --report "$work/rec/run.csv" --out "$work/rec/run.csv"
 check "--out the recording itself is refused (exit 2)" test "$status" -eq 2
