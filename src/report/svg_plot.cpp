@@ -93,6 +93,11 @@ Ticks nice_ticks(double lo, double hi, int target, bool inside) {
   return ticks;
 }
 
+std::string event_title(const RecordedEvent& e) {
+  return number_text(e.t_s, 3) + " s (tick " + std::to_string(e.tick) + ") " +
+         event_kind_name(e.kind) + ": " + e.text;
+}
+
 std::vector<StateSpan> state_spans(const Recording& recording, double end_s) {
   std::vector<StateSpan> spans;
   for (const TickRecord& row : recording.rows) {

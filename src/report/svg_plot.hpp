@@ -30,6 +30,13 @@ struct Ticks {
 /// the ticks kept inside it (`inside`, for a time axis that must end at the data's ends).
 Ticks nice_ticks(double lo, double hi, int target, bool inside);
 
+// The margins around every plot area: room for the value labels left, the unit right and the
+// unit label above, the time labels below.
+inline constexpr double kLeft = 56.0;
+inline constexpr double kRight = 30.0;
+inline constexpr double kAbove = 16.0;
+inline constexpr double kBelow = 22.0;
+
 /// A plot area in pixels and the time and value ranges its edges stand for.
 struct PlotFrame {
   double left = 0.0, top = 0.0, width = 1.0, height = 1.0;
@@ -40,6 +47,9 @@ struct PlotFrame {
   double bottom() const { return top + height; }
   double right() const { return left + width; }
 };
+
+/// "2.500 s (tick 250) fault: TEXT": an event as its tooltip says it (not escaped).
+std::string event_title(const RecordedEvent& event);
 
 /// One stretch of the run in one state, [t0_s, t1_s).
 struct StateSpan {
@@ -76,5 +86,10 @@ void append_series(std::string& out, const PlotFrame& frame, const std::vector<T
 /// The lowest and highest finite value of `signal` over every module and row; false when none.
 bool value_range(const std::vector<TickRecord>& rows, std::initializer_list<ModuleSignal> signals,
                  double& lo, double& hi);
+
+/// The body's trail on the ground (x_m, y_m) top-down at one scale for both axes, `width` pixels
+/// wide: a <path data-series="trail">, start and end dots, the faults and marks where they
+/// happened (trail.cpp).
+void append_trail(std::string& out, const Recording& recording, int width);
 
 }  // namespace snake::report
