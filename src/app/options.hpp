@@ -76,6 +76,9 @@ struct Options {
   /// --replay FILE.csv: the console driven by a recording (or a flight record); nothing is sent
   /// to any servo.
   std::optional<std::string> replay;
+
+  /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
+  std::optional<std::string> report;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,
