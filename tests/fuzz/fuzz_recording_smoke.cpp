@@ -9,9 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "fuzz_rng.hpp"
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
+
+using snake::fuzz::Rng;
 
 const char* const kSeeds[] = {
     "t_s,tick,state,gait,source_kind,gait_time_s,phase_deg,speed,direction,on_side,late_ms,"
@@ -29,15 +33,6 @@ const char* const kSeeds[] = {
     "events\n"
     "0.5,50,estop,crawl,0.5,1,1,0,0.1,0,\"a=1;b=2\",1,1,1,1,30,0,0,0,\n"
     "0.6,51,fault,crawl,0.6,1,-1,1,0.1,0,\"\",1,1,1,1,30,0,0,0,\"info: x\"\n",
-};
-
-struct Rng {
-  std::uint64_t state;
-  std::uint32_t next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<std::uint32_t>(state >> 33);
-  }
-  std::size_t below(std::size_t n) { return n == 0 ? 0 : next() % n; }
 };
 
 void run(const std::string& s) {

@@ -16,11 +16,15 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzz_rng.hpp"
+
 #include "snake/bus/protocol.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
+
+using snake::fuzz::Rng;
 
 using Bytes = std::vector<std::uint8_t>;
 using namespace snake::dxl2;
@@ -38,17 +42,6 @@ Bytes hex(std::string_view text) {
   }
   return bytes;
 }
-
-/// Its sequence is fixed by the seed on every platform, unlike the standard distributions.
-struct Rng {
-  std::uint64_t state;
-  std::uint32_t next() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<std::uint32_t>(state >> 33);
-  }
-  std::size_t below(std::size_t n) { return n == 0 ? 0 : next() % n; }
-  std::uint8_t byte() { return static_cast<std::uint8_t>(next()); }
-};
 
 /// Every Protocol 2.0 row of the reference table, plus packets built at the edges.
 std::vector<Bytes> seed_packets() {

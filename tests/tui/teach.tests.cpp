@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "key_fixtures.hpp"
 #include "snake/tui/key_handler.hpp"
 #include "snake/tui/teach_session.hpp"
 
@@ -215,20 +216,6 @@ TEST_CASE("A capture takes what a limp servo reads and what a holding one was to
 }
 
 namespace {
-
-Binding bind(std::string chord, std::string_view action, BindingMode mode = BindingMode::Toggle) {
-  std::string error;
-  const std::optional<Command> c = make_command(action, {}, error);
-  INFO(error);
-  REQUIRE(c.has_value());
-  Binding b;
-  b.chord = std::move(chord);
-  b.command = *c;
-  b.command.held = mode == BindingMode::Hold;
-  b.mode = mode;
-  b.action_text = std::string(action);
-  return b;
-}
 
 /// The key handler in teach-in with fake play and save hooks.
 struct TeachRig {
