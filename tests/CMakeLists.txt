@@ -25,6 +25,7 @@ snake_add_tests(gait LIBS snake_gait snake_config)
 snake_add_tests(config LIBS snake_config snake_sim)
 # control: the gamepad mapper drives the real loop in gamepad_loop.tests.cpp.
 snake_add_tests(control LIBS snake_control snake_sim snake_input)
+snake_add_tests(replay LIBS snake_replay snake_sim)
 snake_add_tests(view LIBS snake_view)
 # kinematics: the shipped sequences are loaded through config.
 snake_add_tests(kinematics LIBS snake_kinematics snake_config)

@@ -36,13 +36,17 @@ SequenceSpec straight_pose(const RobotModel& robot) {
 
 std::vector<std::unique_ptr<MotionSource>> motion_sources(
     const RobotModel& robot, const std::vector<GaitSpec>& gaits,
-    const std::vector<SequenceSpec>& sequences, bool teach_slot) {
+    const std::vector<SequenceSpec>& sequences, bool teach_slot,
+    std::vector<std::unique_ptr<MotionSource>> more) {
   std::vector<std::unique_ptr<MotionSource>> sources;
   for (const GaitSpec& g : gaits) sources.push_back(std::make_unique<GaitMotion>(robot, g));
   for (const SequenceSpec& q : sequences) {
     sources.push_back(std::make_unique<SequenceMotion>(robot, q));
   }
   if (teach_slot) sources.push_back(std::make_unique<SequenceMotion>(robot, straight_pose(robot)));
+  for (std::unique_ptr<MotionSource>& m : more) {
+    if (m) sources.push_back(std::move(m));
+  }
   return sources;
 }
 
@@ -53,10 +57,14 @@ const LoopConfig& checked(const LoopConfig& config) {
 }
 
 std::size_t max_param_count(const std::vector<GaitSpec>& gaits,
-                            const std::vector<SequenceSpec>& sequences) {
+                            const std::vector<SequenceSpec>& sequences,
+                            const std::vector<std::unique_ptr<MotionSource>>& more = {}) {
   std::size_t n = 0;
   for (GaitSpec g : gaits) n = std::max(n, gait_params(g).size());
   for (const SequenceSpec& q : sequences) n = std::max(n, q.params.size());
+  for (const std::unique_ptr<MotionSource>& m : more) {
+    if (m) n = std::max(n, m->param_count());
+  }
   return n;
 }
 
@@ -68,14 +76,17 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, S
 
 ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits,
                          std::vector<SequenceSpec> sequences, ServoBus& bus, LoopConfig config,
-                         bool teach_slot)
+                         bool teach_slot, std::vector<std::unique_ptr<MotionSource>> more)
     : robot_(robot),
       file_gaits_(std::move(gaits)),
       file_sequences_(std::move(sequences)),
+      more_params_(max_param_count({}, {}, more)),
       bus_(bus),
       config_(checked(config)),
-      core_(robot, motion_sources(robot, file_gaits_, file_sequences_, teach_slot), config_),
-      telemetry_(robot.module_count(), max_param_count(file_gaits_, file_sequences_)),
+      core_(robot, motion_sources(robot, file_gaits_, file_sequences_, teach_slot, std::move(more)),
+            config_),
+      telemetry_(robot.module_count(),
+                 std::max(more_params_, max_param_count(file_gaits_, file_sequences_))),
       snapshots_(telemetry_.snapshot()) {
   for (std::size_t i = 0; i < core_.source_count(); ++i) {
     std::vector<std::string> paths;
@@ -84,8 +95,10 @@ ControlLoop::ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits,
     }
     param_paths_.push_back(std::move(paths));
   }
-  teach_slot_ = teach_slot ? core_.source_count() - 1 : core_.source_count();
-  record_.resize(robot.module_count(), max_param_count(file_gaits_, file_sequences_));
+  const std::size_t file_sources = file_gaits_.size() + file_sequences_.size();
+  teach_slot_ = teach_slot ? file_sources : core_.source_count();
+  record_.resize(robot.module_count(),
+                 std::max(more_params_, max_param_count(file_gaits_, file_sequences_)));
 }
 
 ControlLoop::~ControlLoop() {
@@ -105,11 +118,15 @@ std::string_view ControlLoop::source_name(std::size_t i) const {
   if (i - file_gaits_.size() < file_sequences_.size()) {
     return file_sequences_[i - file_gaits_.size()].name;
   }
-  return i == teach_slot_ ? kTeachName : std::string_view();
+  if (i == teach_slot_) return kTeachName;
+  // The constructor's `more`: never replaced, so their names stay put for any thread.
+  return i < source_count() ? core_.source(i).name() : std::string_view();
 }
 
 std::string_view ControlLoop::source_kind(std::size_t i) const {
-  return i < file_gaits_.size() ? "gait" : "sequence";
+  if (i < file_gaits_.size()) return "gait";
+  if (i - file_gaits_.size() < file_sequences_.size() || i == teach_slot_) return "sequence";
+  return i < source_count() ? core_.source(i).kind() : std::string_view();
 }
 
 std::string_view ControlLoop::source_description(std::size_t i) const {

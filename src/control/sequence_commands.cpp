@@ -107,23 +107,28 @@ void ControlCore::watch_sequence() {
     return;
   }
   const SequenceStatus s = selected_source().sequence_status();
-  if (!s.active) return;
-  const bool waiting = s.mode == SequenceMode::Waiting;
-  if (static_cast<int>(s.phase) != seen_phase_ && s.mode != SequenceMode::Done) {
-    events_.add(EventKind::Info, "%.*s: phase %u/%u %s",
-                static_cast<int>(selected_source().name().size()), selected_source().name().data(),
-                s.phase + 1U, static_cast<unsigned>(s.phase_count), s.phase_name.data());
+  if (s.active) {
+    const bool waiting = s.mode == SequenceMode::Waiting;
+    if (static_cast<int>(s.phase) != seen_phase_ && s.mode != SequenceMode::Done) {
+      events_.add(EventKind::Info, "%.*s: phase %u/%u %s",
+                  static_cast<int>(selected_source().name().size()),
+                  selected_source().name().data(), s.phase + 1U,
+                  static_cast<unsigned>(s.phase_count), s.phase_name.data());
+    }
+    if (waiting && !seen_waiting_) {
+      events_.add(EventKind::Info, "%.*s: waiting for you at phase %u/%u %s (sequence.next)",
+                  static_cast<int>(selected_source().name().size()),
+                  selected_source().name().data(), s.phase + 1U,
+                  static_cast<unsigned>(s.phase_count), s.phase_name.data());
+    }
+    seen_phase_ = s.phase;
+    seen_waiting_ = waiting;
   }
-  if (waiting && !seen_waiting_) {
-    events_.add(EventKind::Info, "%.*s: waiting for you at phase %u/%u %s (sequence.next)",
-                static_cast<int>(selected_source().name().size()), selected_source().name().data(),
-                s.phase + 1U, static_cast<unsigned>(s.phase_count), s.phase_name.data());
-  }
-  seen_phase_ = s.phase;
-  seen_waiting_ = waiting;
+  // Any source may end (a sequence past its last phase, a replay at its last row): the loop
+  // ramps to rest and holds, and the next start begins it again.
   if (state_ == MotionState::Running && selected_source().finished()) {
     restart_on_start_ = true;
-    begin_stop("sequence done");
+    begin_stop(s.active ? "sequence done" : "played to its end");
   }
 }
 

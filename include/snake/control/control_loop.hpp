@@ -51,10 +51,12 @@ class ControlLoop {
   ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
               LoopConfig config = {});
   /// The motion sources: the gaits, then the sequences, then (with `teach_slot`) the teach-in
-  /// slot "teach-in", a sequence that load_teach_sequence() replaces while the console runs.
+  /// slot "teach-in", a sequence that load_teach_sequence() replaces while the console runs,
+  /// then `more`: sources built elsewhere (a recording replayed on the robot), each with its own
+  /// name and kind, kept as they are for the loop's life.
   ControlLoop(const RobotModel& robot, std::vector<GaitSpec> gaits,
               std::vector<SequenceSpec> sequences, ServoBus& bus, LoopConfig config = {},
-              bool teach_slot = false);
+              bool teach_slot = false, std::vector<std::unique_ptr<MotionSource>> more = {});
   ~ControlLoop();
 
   /// Operator commands. False (and counted in the snapshot) when that producer's queue is full.
@@ -137,14 +139,14 @@ class ControlLoop {
   double rate_hz() const { return config_.rate_hz; }
 
   /// Immutable after construction: any thread. Source i is gait i for i < gaits().size(), then
-  /// sequence i - gaits().size(), then the teach-in slot.
+  /// sequence i - gaits().size(), then the teach-in slot, then the constructor's `more`.
   const std::vector<GaitSpec>& gaits() const { return file_gaits_; }
   const std::vector<SequenceSpec>& sequences() const { return file_sequences_; }
   std::size_t source_count() const { return param_paths_.size(); }
   /// The teach-in slot's index, source_count() when there is none.
   std::size_t teach_slot() const { return teach_slot_; }
   std::string_view source_name(std::size_t i) const;
-  std::string_view source_kind(std::size_t i) const;  ///< "gait", "sequence"
+  std::string_view source_kind(std::size_t i) const;  ///< "gait", "sequence", "replay"
   std::string_view source_description(std::size_t i) const;
   std::string_view source_path(std::size_t i) const;  ///< the file, "" for the teach-in slot
   const std::vector<std::string>& param_paths(std::size_t source) const {
@@ -172,6 +174,7 @@ class ControlLoop {
   const RobotModel& robot_;
   std::vector<GaitSpec> file_gaits_;
   std::vector<SequenceSpec> file_sequences_;
+  std::size_t more_params_ = 0;  ///< the most parameters of a source of the constructor's `more`
   std::vector<std::vector<std::string>> param_paths_;
   std::size_t teach_slot_ = 0;
   /// Hand-over of a teach-in source: the console's thread puts one in, the tick swaps it into
