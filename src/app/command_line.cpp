@@ -217,6 +217,12 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "same views, play, pause, step, seek, jump to events; nothing is sent to any "
                  "servo")
       ->type_name("FILE.csv");
+  // --- replay to the robot (issue 14) ---
+  cli.add_option("--play-recording", o.play_recording,
+                 "a recorded run's goals as one more motion source, replay:FILE.csv: played on "
+                 "the robot like any gait (arm, select, start; the console asks first); headless "
+                 "without --script or --gait it is the gait played")
+      ->type_name("FILE.csv");
 
   try {
     cli.parse(argc, argv);
@@ -295,6 +301,17 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                 << cli.help();
       return {std::nullopt, 2};
     }
+  }
+  // --- replay to the robot (issue 14) ---
+  if (o.play_recording && (o.replay || o.evaluate || o.fit)) {
+    std::cerr << "snake-console: error: --play-recording plays a recording on the robot: it "
+                 "takes no "
+              << (o.replay     ? "--replay"
+                  : o.evaluate ? "--evaluate"
+                               : "--fit")
+              << "\n\n"
+              << cli.help();
+    return {std::nullopt, 2};
   }
   o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
   if (end->count() != 0 && !o.headless) {

@@ -113,6 +113,16 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
     teach.description = loop.source_description(loop.teach_slot());
     info.sources.push_back(std::move(teach));
   }
+  // --- replay to the robot (issue 14): the sources after the teach-in slot. ---
+  for (std::size_t i = info.sources.size(), k = 0; i < loop.source_count(); ++i, ++k) {
+    SourceInfo more;
+    more.name = loop.source_name(i);
+    more.kind = loop.source_kind(i);
+    if (k < config.more_sources.descriptions.size()) {
+      more.description = config.more_sources.descriptions[k];
+    }
+    info.sources.push_back(std::move(more));
+  }
   info.bus = bus.describe();
   info.dry_run = bus.simulated();
   info.port = config.port;
@@ -194,7 +204,8 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
                     const Keymap& keymap, const ConsoleRunConfig& config,
                     const std::atomic<bool>& keep_going) {
   // The console's loop has the teach-in slot: poses taught on screen play there.
-  ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop, true);
+  ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop, true,
+                   config.more_sources.build());
   loop.enable_event_queue();  // the console's log keeps every line of the run
   const std::unique_ptr<Recorder> recorder = attach_recorder(
       loop, robot.module_count(), config.record, config.metadata, bus.world() != nullptr);

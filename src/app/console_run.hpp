@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "session.hpp"
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/recording_metadata.hpp"
@@ -28,6 +29,7 @@ struct ConsoleRunConfig {
   std::string port;                   ///< --port, empty for the dry run (the header names it)
   bool joystick = true;               ///< false: --no-joystick (SDL is not started)
   std::string controller_db;          ///< --controller-db: SDL game-controller mappings
+  MoreSources more_sources;           ///< --play-recording's replay (issue 14)
 };
 
 /// The console's keys from the active keymap: the help's list, the footer (the keys needed

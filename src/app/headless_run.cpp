@@ -114,7 +114,8 @@ std::string holding_text(const ControlThreadResult& result, const RobotModel& ro
 
 int run_headless(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoBus& bus,
                  const HeadlessRunConfig& config, const std::atomic<bool>& keep_going) {
-  ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop);
+  ControlLoop loop(robot, std::move(gaits), config.sequences, bus, config.loop, false,
+                   config.more_sources.build());
   loop.enable_event_queue();
 
   const std::unique_ptr<Recorder> recorder = attach_recorder(

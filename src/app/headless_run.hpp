@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "options.hpp"
+#include "session.hpp"
 #include "snake/bus/servo_bus.hpp"
 #include "snake/control/control_loop.hpp"
 #include "snake/control/recording_metadata.hpp"
@@ -31,6 +32,7 @@ struct HeadlessRunConfig {
   std::vector<std::string> warnings;  ///< start-up findings for the log
   /// How the run leaves the robot when it ends by itself (its duration or its script is over).
   RunEnd end = RunEnd::Hold;
+  MoreSources more_sources;  ///< --play-recording's replay (issue 14)
 };
 
 /// Exit status of a run that ended latched in Fault or EStop (the run itself worked).

@@ -18,6 +18,7 @@
 #include "fit_command.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
+#include "play_recording.hpp"
 #include "replay_command.hpp"
 #include "reports.hpp"
 #include "session.hpp"
@@ -67,15 +68,16 @@ void print_action_list() {
 }
 
 /// Loads --script and checks what the loader cannot: gait names, parameter paths and servo ids.
-std::optional<std::vector<TimedCommand>> load_script(const std::string& path,
-                                                     const RunTarget& target) {
+std::optional<std::vector<TimedCommand>> load_script(
+    const std::string& path, const RunTarget& target,
+    const std::vector<std::string>& more_sources = {}) {
   Loaded<Script> script = load_script_file(path);
   Diagnostics problems = script.diagnostics;
   std::vector<TimedCommand> steps;
   if (script.value) {
     // Every gait, parameter, value and servo the script names must exist in this run and be in
     // range, reported at its line:col, before anything moves.
-    const Diagnostics against = check_script_against(*script.value, target, path);
+    const Diagnostics against = check_script_against(*script.value, target, path, more_sources);
     problems.insert(problems.end(), against.begin(), against.end());
     for (const Script::Step& step : script.value->steps) steps.push_back({step.at_s, step.command});
   }
@@ -249,8 +251,15 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     app::print_diagnostics(gaits.diagnostics);
     return kUsageError;
   }
+  // --- replay to the robot (issue 14): checked before anything else uses it ---
+  std::optional<app::PlayedRecording> played;
+  if (o.play_recording) {
+    played = app::load_played_recording(*o.play_recording, *robot.value);
+    if (!played) return kUsageError;
+  }
   if (o.list_gaits) {
     app::print_gait_list(*gaits.value);
+    if (played) app::print_played_recording(*played);
     return 0;
   }
   if (o.fit) return app::run_fit(o, *robot.value, *gaits.value);
@@ -269,12 +278,26 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   }
   if (o.evaluate) return evaluate(o, *robot.value, *gaits.value, sim_bus_options(o, terrain));
 
-  const std::string gait_name = o.describe_gait.value_or(o.gait.value_or(kDemoGait));
+  // Without a script or --gait, a run with --play-recording plays the recording.
+  const std::string gait_name = o.describe_gait.value_or(
+      o.gait.value_or(played && !o.script ? played->name : std::string(kDemoGait)));
   const GaitSpec* found = gaits.value->find(gait_name);
   const SequenceSpec* found_sequence = gaits.value->find_sequence(gait_name);
-  if (found == nullptr && found_sequence == nullptr) {
+  const bool plays_replay = played && gait_name == played->name;
+  if (found == nullptr && found_sequence == nullptr && !plays_replay) {
     print_unknown_gait(gait_name, *gaits.value);
     return kUsageError;
+  }
+  if (plays_replay) {
+    if (!o.set.empty()) {
+      fmt::print(stderr, "snake-console: error: --set '{}': {} has no parameters\n", o.set[0],
+                 played->name);
+      return kUsageError;
+    }
+    if (o.describe_gait) {
+      app::print_played_recording(*played);
+      return 0;
+    }
   }
   // --set edits the selected gait (or sequence) where the loop will find it.
   std::vector<GaitSpec> library = gaits.value->gaits;
@@ -288,7 +311,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
       app::print_gait_description(gait, *robot.value);
       return 0;
     }
-  } else {
+  } else if (found_sequence != nullptr) {
     SequenceSpec& sequence =
         sequences[static_cast<std::size_t>(found_sequence - gaits.value->sequences.data())];
     for (const std::string& s : o.set) {
@@ -299,7 +322,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   std::vector<TimedCommand> script;
   if (o.script) {
     auto loaded =
-        load_script(app::locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")});
+        load_script(app::locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")},
+                    played ? std::vector<std::string>{played->name} : std::vector<std::string>{});
     if (!loaded) return kUsageError;
     script = std::move(*loaded);
   }
@@ -350,6 +374,11 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
   config.record = o.record;
   config.script = script;
+  // --- replay to the robot (issue 14) ---
+  if (played) {
+    config.more_sources = played->sources;
+    notes.insert(notes.end(), played->notes.begin(), played->notes.end());
+  }
   config.warnings = notes;
   // With a script, --gait only preselects; without one, the run plays that gait.
   config.sequences = std::move(sequences);
@@ -360,7 +389,10 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   if (o.headless) {
     config.duration_s = o.duration_s;
     config.end = o.end;
-    if (!o.script && !config.duration_s) config.duration_s = 10.0;
+    // A replay played by itself lasts as long as it plays, and a second to come to rest.
+    if (!o.script && !config.duration_s) {
+      config.duration_s = plays_replay ? played->length_s + 1.0 : 10.0;
+    }
     return app::run_headless(*robot.value, std::move(library), *bus, config, g_keep_going);
   }
 
@@ -371,6 +403,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   console.orientation = config.orientation;
   console.record = o.record;
   console.gait = o.gait;
+  if (played && !console.gait) console.gait = played->name;  // selected: the start key asks
+  console.more_sources = config.more_sources;
   console.script = script;
   console.warnings = notes;
   console.port = o.port.value_or("");

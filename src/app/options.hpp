@@ -76,6 +76,12 @@ struct Options {
   /// --replay FILE.csv: the console driven by a recording (or a flight record); nothing is sent
   /// to any servo.
   std::optional<std::string> replay;
+
+  // --- replay to the robot (issue 14) ---
+  /// --play-recording FILE.csv: the recording's goals as one more motion source
+  /// ("replay:FILE.csv", kind "replay"), played on the robot like any gait: after arming, and in
+  /// the console after a confirmation.
+  std::optional<std::string> play_recording;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,

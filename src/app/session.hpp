@@ -1,6 +1,7 @@
 // What every run shares: the recorder set-up and the opening commands.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,5 +46,17 @@ std::vector<TimedCommand> opening_commands(const std::optional<std::string>& gai
                                            const std::vector<TimedCommand>& script);
 
 Command simple_command(ActionId id, std::string_view text = {});
+
+// --- replay to the robot (issue 14) ---
+/// The motion sources a run has beyond the gait folder's (--play-recording's replay), after the
+/// teach-in slot in the loop's order. `make` builds a fresh set for one loop (empty function:
+/// none); `descriptions` has one line per source it makes, for the console's picker.
+struct MoreSources {
+  std::function<std::vector<std::unique_ptr<MotionSource>>()> make;
+  std::vector<std::string> descriptions;
+  std::vector<std::unique_ptr<MotionSource>> build() const {
+    return make ? make() : std::vector<std::unique_ptr<MotionSource>>{};
+  }
+};
 
 }  // namespace snake::app

@@ -162,7 +162,8 @@ std::optional<std::string> servo_problem(const Command& command, const RobotMode
 namespace {
 
 /// The motion source in effect while a script's steps are checked, and how it came to be.
-/// Sources are numbered as the control loop numbers them: the gaits, then the sequences.
+/// Sources are numbered as the control loop numbers them: the gaits, then the sequences, then
+/// the run's other sources (RunTarget::more_sources).
 struct GaitInEffect {
   std::optional<std::size_t> index;  ///< none: unknown (a gait.select that named nothing)
   std::string how;                   ///< "selected at line 7", "selected by --gait"
@@ -172,25 +173,32 @@ std::size_t source_count(const GaitLibrary& gaits) {
   return gaits.gaits.size() + gaits.sequences.size();
 }
 
-std::optional<std::size_t> source_index(const GaitLibrary& gaits, std::string_view name) {
+std::optional<std::size_t> source_index(const GaitLibrary& gaits, std::string_view name,
+                                        const std::vector<std::string>& more) {
   if (const GaitSpec* g = gaits.find(name)) return static_cast<std::size_t>(g - gaits.gaits.data());
   if (const SequenceSpec* q = gaits.find_sequence(name)) {
     return gaits.gaits.size() + static_cast<std::size_t>(q - gaits.sequences.data());
   }
+  for (std::size_t k = 0; k < more.size(); ++k) {
+    if (more[k] == name) return source_count(gaits) + k;
+  }
   return std::nullopt;
 }
 
-const std::string& source_name(const GaitLibrary& gaits, std::size_t i) {
+const std::string& source_name(const GaitLibrary& gaits, std::size_t i,
+                               const std::vector<std::string>& more) {
+  if (i >= source_count(gaits)) return more[i - source_count(gaits)];
   return i < gaits.gaits.size() ? gaits.gaits[i].name
                                 : gaits.sequences[i - gaits.gaits.size()].name;
 }
 
 /// The gait a run starts with. ControlCore picks the same: 'sidewinding' when the library has
 /// it, else the first.
-GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted, Diagnostics& out,
+GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted,
+                        const std::vector<std::string>& more, Diagnostics& out,
                         const std::string& path) {
   if (!wanted.empty()) {
-    const std::optional<std::size_t> i = source_index(gaits, wanted);
+    const std::optional<std::size_t> i = source_index(gaits, wanted, more);
     if (!i) {
       out.push_back({path, 0, 0,
                      "the run's first gait '" + wanted + "' (--gait) is not in the gait folder" +
@@ -199,13 +207,14 @@ GaitInEffect first_gait(const GaitLibrary& gaits, const std::string& wanted, Dia
     return {i, "selected by --gait"};
   }
   if (source_count(gaits) == 0) return {std::nullopt, ""};
-  return {source_index(gaits, "sidewinding").value_or(0), "the run's first gait"};
+  return {source_index(gaits, "sidewinding", more).value_or(0), "the run's first gait"};
 }
 
 }  // namespace
 
 Diagnostics check_script_against(const Script& script, const RunTarget& target,
-                                 const std::string& path) {
+                                 const std::string& path,
+                                 const std::vector<std::string>& more_sources) {
   Diagnostics out;
   auto problem = [&](const Script::Step& step, std::string message) {
     out.push_back({path, step.line, step.column, std::move(message)});
@@ -218,7 +227,8 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       std::vector<config::ParamFact>& own = params.emplace_back();
       for (const SequenceParam& p : q.params) own.push_back({p.name, p.range});
     }
-    gait = first_gait(*target.gaits, target.first_gait, out, path);
+    for (std::size_t k = 0; k < more_sources.size(); ++k) params.emplace_back();
+    gait = first_gait(*target.gaits, target.first_gait, more_sources, out, path);
   }
 
   for (const Script::Step& step : script.steps) {
@@ -226,11 +236,13 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
     if (auto servo = config::servo_problem(c, target.robot, true)) problem(step, *servo);
     if (target.gaits == nullptr) continue;
     const GaitLibrary& gaits = *target.gaits;
+    const std::vector<std::string>& more = more_sources;
+    const std::size_t library = source_count(gaits);
     const std::string text(c.text_view());
     const std::string line = std::to_string(step.line);
     switch (c.action) {
       case ActionId::GaitSelect:
-        if (const std::optional<std::size_t> i = source_index(gaits, text)) {
+        if (const std::optional<std::size_t> i = source_index(gaits, text, more)) {
           gait = {*i, "selected at line " + line};
         } else {
           problem(step, "no gait named '" + text + "'" + config::suggestion(text, gaits.names()));
@@ -240,10 +252,14 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       case ActionId::GaitNext:
       case ActionId::GaitPrev:
         if (gait.index) {
-          // As the loop steps: within the kind in effect (the gaits, or the sequences).
+          // As the loop steps: within the kind in effect (the gaits, the sequences, or the
+          // run's other sources).
           const bool on_gait = *gait.index < gaits.gaits.size();
-          const std::size_t first = on_gait ? 0 : gaits.gaits.size();
-          const std::size_t n = on_gait ? gaits.gaits.size() : gaits.sequences.size();
+          const bool on_more = *gait.index >= library;
+          const std::size_t first = on_gait ? 0 : on_more ? library : gaits.gaits.size();
+          const std::size_t n = on_gait   ? gaits.gaits.size()
+                                : on_more ? more.size()
+                                          : gaits.sequences.size();
           const std::size_t at = *gait.index - first;
           const bool next = c.action == ActionId::GaitNext;
           gait = {
@@ -255,9 +271,9 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       case ActionId::SequenceBack:
       case ActionId::SequencePause:
       case ActionId::SequenceAbort:
-        if (gait.index && *gait.index < gaits.gaits.size()) {
+        if (gait.index && (*gait.index < gaits.gaits.size() || *gait.index >= library)) {
           problem(step, std::string(action_info(c.action).name) + ": gait '" +
-                            source_name(gaits, *gait.index) + "' (" + gait.how +
+                            source_name(gaits, *gait.index, more) + "' (" + gait.how +
                             ") is not a sequence: select one first");
         }
         continue;
@@ -270,9 +286,10 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
     }
     if (!gait.index) continue;
     const std::vector<config::ParamFact>& own = params[*gait.index];
-    const std::string gait_text =
-        std::string(*gait.index < gaits.gaits.size() ? "gait '" : "sequence '") +
-        source_name(gaits, *gait.index) + "' (" + gait.how + ")";
+    const std::string gait_text = std::string(*gait.index < gaits.gaits.size() ? "gait '"
+                                              : *gait.index >= library         ? "source '"
+                                                                               : "sequence '") +
+                                  source_name(gaits, *gait.index, more) + "' (" + gait.how + ")";
     const auto known = std::find_if(own.begin(), own.end(),
                                     [&](const config::ParamFact& p) { return p.path == text; });
     if (known == own.end()) {
@@ -282,7 +299,7 @@ Diagnostics check_script_against(const Script& script, const RunTarget& target,
       std::optional<std::string> owner;
       for (std::size_t g = 0; g < params.size() && !owner; ++g) {
         for (const config::ParamFact& p : params[g]) {
-          if (p.path == text) owner = source_name(gaits, g);
+          if (p.path == text) owner = source_name(gaits, g, more);
         }
       }
       if (owner) {

@@ -17,3 +17,7 @@ add_test(NAME "cli: locomotion and --evaluate" COMMAND bash ${CMAKE_CURRENT_SOUR
 # (issue 13).
 add_test(NAME "cli: several buses and Protocol 1.0"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/buses.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+# Replay to the robot: a recorded dry run played again with --play-recording, its goals tracked;
+# recordings that cannot be played refused (issue 14).
+add_test(NAME "cli: a recorded run played on the robot"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/play_recording.tests.sh $<TARGET_FILE:snake-console>)

@@ -110,7 +110,7 @@ TEST_CASE("A recording that never ran, or moved for one row, is refused", "[repl
   CHECK_THAT(refusal(one, robot), Contains("one row only") && Contains("row 5"));
 }
 
-TEST_CASE("A module whose goals are all NaN is refused; single NaNs hold the previous goal",
+TEST_CASE("A module whose goals are all NaN is refused, single NaNs hold the previous goal",
           "[replay][motion]") {
   const RobotModel robot = test::small_robot(kModules);
   Recording r = recording();
@@ -358,7 +358,7 @@ TEST_CASE("The loop lists the replay after the library's sources, kind replay", 
   CHECK(rig.loop.param_paths(1).empty());
 }
 
-TEST_CASE("Nothing moves before arming; once armed and started the goals follow the recording",
+TEST_CASE("Nothing moves before arming, and once armed and started the goals follow the recording",
           "[replay][loop]") {
   ReplayRig rig(recording(300));
   rig.send(command(ActionId::GaitSelect, "replay:run.csv"));

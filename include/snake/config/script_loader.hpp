@@ -57,8 +57,11 @@ struct RunTarget {
 /// robot the id is one of its servos. Each problem at its step's arguments, with a suggestion
 /// when a name is a typo away from a real one; after an unknown gait.select the parameters are
 /// not checked until a known gait is selected (that step already has its message).
+/// `more_sources`: the names of the motion sources the run has beyond the gait folder's, after
+/// its sequences (a recording played on the robot, --play-recording); they have no parameters.
 Diagnostics check_script_against(const Script& script, const RunTarget& target,
-                                 const std::string& path);
+                                 const std::string& path,
+                                 const std::vector<std::string>& more_sources = {});
 
 /// Whether only the console can carry out the action named `action`: the ui.* actions (they
 /// change the screen, not the robot) and gait.save (it writes a file and asks for a second
