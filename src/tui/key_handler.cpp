@@ -2,6 +2,7 @@
 #include "snake/tui/key_handler.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <string_view>
 #include <utility>
 
@@ -83,6 +84,9 @@ void KeyHandler::handle(const KeyEvent& key, const LoopSnapshot& s, double now_s
   // Any other key closes an open question: the second press must follow the first.
   if (guard_.asking(now_s) &&
       (b == nullptr || !guard_.asking(static_cast<int>(b->command.action), now_s))) {
+    clear_question();
+  }
+  if (play_guard_.asking(now_s) && (b == nullptr || b->command.action != ActionId::MotionStart)) {
     clear_question();
   }
   switch (ui_.overlay) {
@@ -167,6 +171,20 @@ void KeyHandler::act(const Binding& b, const KeyEvent& key, const LoopSnapshot& 
     ui_action(c.action, s, now_s);
     return;
   }
+  // --- replay to the robot (issue 14): playing a recorded run on the robot asks first ---
+  if (!ui_.replay.active && asks_to_play(c.action, s)) {
+    if (key.type == KeyEventType::Repeat) return;  // a held key's repeat is no second press
+    if (!play_guard_.press(static_cast<int>(c.action), now_s)) {
+      char window[16];
+      std::snprintf(window, sizeof window, "%g", play_guard_.window_s());
+      notice("play the recorded run on the robot? press " + key.chord + " again within " + window +
+                 " s",
+             now_s, play_guard_.window_s());
+      notice_is_question_ = true;
+      return;
+    }
+    clear_question();
+  }
   // A replay has no robot to guard: quit leaves at once.
   if (!ui_.replay.active && !guarded(c.action, key.chord, s, now_s)) return;
   switch (c.action) {
@@ -208,6 +226,15 @@ bool KeyHandler::guarded(ActionId a, const std::string& chord, const LoopSnapsho
   notice(why + ": press " + chord + " again within 1 s to " + question, now_s, guard_.window_s());
   notice_is_question_ = true;
   return false;
+}
+
+/// motion.start of a source of kind "replay" that would begin or resume it (armed, or stopping):
+/// a start that the loop would refuse (disarmed, latched) or ignore (running) goes through
+/// unasked, for the loop to say so.
+bool KeyHandler::asks_to_play(ActionId a, const LoopSnapshot& s) const {
+  if (a != ActionId::MotionStart) return false;
+  if (s.state != MotionState::Armed && s.state != MotionState::Stopping) return false;
+  return s.gait < info_.sources.size() && info_.sources[s.gait].kind == "replay";
 }
 
 void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
@@ -482,6 +509,7 @@ void KeyHandler::notice(std::string text, double now_s, double for_s) {
 
 void KeyHandler::clear_question() {
   guard_.cancel();
+  play_guard_.cancel();
   if (notice_is_question_) {
     ui_.notice.clear();
     notice_is_question_ = false;

@@ -1,5 +1,5 @@
 # The key handling, without a terminal: key events in, commands and screen state out.
-add_executable(tui_tests key_handler.tests.cpp teach.tests.cpp)
+add_executable(tui_tests key_handler.tests.cpp teach.tests.cpp replay_confirm.tests.cpp)
 target_link_libraries(tui_tests PRIVATE snake_catch_main snake_tui snake_warnings)
 catch_discover_tests(tui_tests TEST_PREFIX "tui:")
 

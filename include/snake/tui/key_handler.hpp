@@ -40,6 +40,9 @@ class KeyHandler {
   static constexpr double kNoticeS = 3.0;
   /// The detail view re-reads the selected servo this often.
   static constexpr double kInspectEveryS = 1.0;
+  /// Seconds to confirm motion.start of a recorded run on the robot (a source of kind "replay"):
+  /// a longer question than the others, read before the robot repeats a whole run.
+  static constexpr double kPlayConfirmS = 2.0;
 
   KeyHandler(KeyOutput out, const ConsoleInfo& info, const Keymap& keymap, UiState& ui,
              LogBook& log, ConsoleHooks hooks = {});
@@ -83,6 +86,8 @@ class KeyHandler {
   bool refused_in_replay(const Command& c, double now_s);
   void replay_action(ActionId id, double now_s);
   void replay_seek(const std::string& text, double now_s);
+  // Replay to the robot (issue 14): motion.start of a recorded run asks first.
+  bool asks_to_play(ActionId action, const LoopSnapshot& s) const;
   void move_servo_cursor(int step, double now_s);
   void inspect(double now_s);
   void choose_picked();
@@ -98,6 +103,7 @@ class KeyHandler {
   LogBook& log_;
   ConsoleHooks hooks_;
   PressGuard guard_;
+  PressGuard play_guard_{kPlayConfirmS};  ///< motion.start of a recorded run (asks_to_play)
   TeachSession teach_;
   /// The sequence a save found existing: the next press of the save key overwrites it.
   std::optional<SequenceSpec> pending_save_;
