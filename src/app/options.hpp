@@ -77,6 +77,9 @@ struct Options {
   /// to any servo.
   std::optional<std::string> replay;
 
+  /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
+  std::optional<std::string> report;
+
   // --- replay to the robot (issue 14) ---
   /// --play-recording FILE.csv: the recording's goals as one more motion source
   /// ("replay:FILE.csv", kind "replay"), played on the robot like any gait: after arming, and in

@@ -29,6 +29,7 @@ Recording make_recording(std::size_t rows = 101) {
     r.tick = 100 + i;
     r.state = i < 80 ? MotionState::Running : MotionState::Fault;
     r.params[0] = 20.0 + static_cast<double>(i);
+    r.late_s = 0.002;
     for (std::size_t m = 0; m < 2; ++m) {
       r.desired_deg[m] = std::sin(static_cast<double>(i) * 0.1) * 30.0;
       r.goal_deg[m] = r.desired_deg[m];
@@ -173,6 +174,7 @@ TEST_CASE("A row's snapshot has what the recording kept", "[replay]") {
   CHECK(s.feedback[1].current_ma == Approx(150.0));
   CHECK(s.torque_on);
   CHECK(s.measured_rate_hz == Approx(100.0));
+  CHECK(s.late_s == Approx(0.002));
   CHECK_FALSE(s.world.valid);  // the recording has no world
   // The events up to this row: only the first.
   CHECK(s.event_count == 1);
