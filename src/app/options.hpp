@@ -79,6 +79,12 @@ struct Options {
 
   /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
   std::optional<std::string> report;
+
+  // --- replay to the robot (issue 14) ---
+  /// --play-recording FILE.csv: the recording's goals as one more motion source
+  /// ("replay:FILE.csv", kind "replay"), played on the robot like any gait: after arming, and in
+  /// the console after a confirmation.
+  std::optional<std::string> play_recording;
 };
 
 /// Parses argv. Returns the options, or the exit status to end with after CLI11 has printed help,

@@ -20,3 +20,7 @@ add_test(NAME "cli: several buses and Protocol 1.0"
 # A recorded dry run with a fault as an HTML run report: the fault on its timeline, usage errors
 # (issue 14).
 add_test(NAME "cli: run report" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report.tests.sh $<TARGET_FILE:snake-console>)
+# Replay to the robot: a recorded dry run played again with --play-recording, its goals tracked;
+# recordings that cannot be played refused (issue 14).
+add_test(NAME "cli: a recorded run played on the robot"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/play_recording.tests.sh $<TARGET_FILE:snake-console>)
