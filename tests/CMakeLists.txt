@@ -15,7 +15,9 @@ function(snake_add_tests module)
   target_link_libraries(${target} PRIVATE snake_catch_main ${ARG_LIBS} snake_warnings)
   target_compile_definitions(${target} PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}"
                                                SNAKE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${target} TEST_PREFIX "${module}: ")
+  # --warn NoTests: a ctest entry whose name does not select its test case (a name CMake cut at a
+  # ";") fails instead of passing with nothing run.
+  catch_discover_tests(${target} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests)
 endfunction()
 
 snake_add_tests(model LIBS snake_model)

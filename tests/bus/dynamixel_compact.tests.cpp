@@ -120,7 +120,7 @@ TEST_CASE("Compact feedback switched off reads 126..146, as the vendor SDK's exa
   CHECK(c.read() == fast_reply_bytes(16, 21));
 }
 
-TEST_CASE("A servo that rebooted on its own is never read as zeros; the bus goes back to 126..146",
+TEST_CASE("A servo that rebooted on its own is never read as zeros, the bus goes back to 126..146",
           "[bus][compact]") {
   Configured c;
   for (int i = 0; i < 5; ++i) c.read();

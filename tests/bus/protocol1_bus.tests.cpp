@@ -430,7 +430,7 @@ TEST_CASE("P1 bus: a missing servo and two sharing an id are Error findings", "[
   CHECK(report.blocks_arming());
 }
 
-TEST_CASE("P1 bus: a servo in wheel mode is an Error finding; arming it is refused",
+TEST_CASE("P1 bus: a servo in wheel mode is an Error finding, arming it is refused",
           "[protocol1][bus]") {
   const RobotModel r = p1_robot(2);
   Rig rig(r, p1_chain(r));
@@ -505,7 +505,7 @@ TEST_CASE("P1 bus: ping, LED and one servo's torque", "[protocol1][bus]") {
   CHECK(rig.bus.ping(5, reply).status == BusStatus::Fault);
 }
 
-TEST_CASE("P1 bus: MX servos are read with one BULK_READ; a silent one falls back to READs",
+TEST_CASE("P1 bus: MX servos are read with one BULK_READ, a silent one falls back to READs",
           "[protocol1][bus]") {
   const RobotModel r = p1_robot(4, "mx-28");
   Rig rig(r, p1_chain(r));
@@ -531,7 +531,7 @@ TEST_CASE("P1 bus: MX servos are read with one BULK_READ; a silent one falls bac
   CHECK_FALSE(rig.bus.feedback()[3].stale);
 }
 
-TEST_CASE("P1 bus: an unplugged adapter faults; the reconnect comes back in bounded steps",
+TEST_CASE("P1 bus: an unplugged adapter faults, the reconnect comes back in bounded steps",
           "[protocol1][bus]") {
   const RobotModel r = p1_robot(4);
   Rig rig(r, p1_chain(r));

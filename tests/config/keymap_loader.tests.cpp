@@ -510,7 +510,7 @@ TEST_CASE("A [gamepad] part loads its buttons and axes, named and raw", "[config
   CHECK(speed.layer == PadLayer::Modifier);
 }
 
-TEST_CASE("The deadman and modifier may be raw button indices; triggers by either name",
+TEST_CASE("The deadman and modifier may be raw button indices, triggers by either name",
           "[config][gamepad]") {
   std::string text = edit(kPadKeymap, "deadman = \"leftshoulder\"", "deadman = 4");
   text = edit(text, "axis = \"leftx\"", "axis = \"triggerleft\"");

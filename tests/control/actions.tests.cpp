@@ -144,7 +144,7 @@ TEST_CASE("gait.increase and gait.decrease take a parameter path only", "[contro
         "'gait.increase' AXIS.KEY is too long (max 95 characters)");
 }
 
-TEST_CASE("The sequence gates take nothing; sequence.abort takes hold or home", "[control]") {
+TEST_CASE("The sequence gates take nothing, sequence.abort takes hold or home", "[control]") {
   CHECK(good("sequence.next", {}).action == ActionId::SequenceNext);
   CHECK(good("sequence.back", {}).action == ActionId::SequenceBack);
   CHECK(good("sequence.pause", {}).action == ActionId::SequencePause);

@@ -157,7 +157,7 @@ TEST_CASE("Feedback stale longer than the watchdog is a fault", "[control]") {
   CHECK(rig.bus.feedback()[3].position_deg != 0.0);  // stale, never zeroed
 }
 
-TEST_CASE("An unplugged bus is a fault at once; after a reconnect the fault stays latched",
+TEST_CASE("An unplugged bus is a fault at once, after a reconnect the fault stays latched",
           "[control]") {
   Rig rig;
   rig.arm_and_start();

@@ -128,7 +128,7 @@ TEST_CASE("A servo found holding off its goal keeps its own goal, not where it s
   CHECK(rig.servo(2).torque_enabled());
 }
 
-TEST_CASE("Disarming a robot found holding lets go of every servo; arming holds again",
+TEST_CASE("Disarming a robot found holding lets go of every servo, arming holds again",
           "[control][holding]") {
   HoldRig rig(4);
   rig.hold_all();

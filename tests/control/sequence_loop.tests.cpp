@@ -152,7 +152,7 @@ TEST_CASE("The gates refuse what does not apply, saying why", "[control][sequenc
   CHECK(rig.logged("sequence.abort ignored: wave is not a sequence"));
 }
 
-TEST_CASE("sequence.abort ramps to rest and holds; the next start begins the sequence again",
+TEST_CASE("sequence.abort ramps to rest and holds, the next start begins the sequence again",
           "[control][sequence]") {
   Rig rig;
   rig.select("bend");
@@ -185,7 +185,7 @@ TEST_CASE("sequence.abort home takes the body to the straight pose from wherever
   CHECK(rig.logged("home: holding the straight pose"));
 }
 
-TEST_CASE("sequence.pause freezes a moving sequence; again resumes it", "[control][sequence]") {
+TEST_CASE("sequence.pause freezes a moving sequence, again resumes it", "[control][sequence]") {
   Rig rig;
   rig.select("bend");
   rig.arm_and_start();

@@ -119,7 +119,7 @@ TEST_CASE("servo.led toggles one servo's LED at any time", "[control][servo]") {
   for (std::uint8_t id = 1; id <= 8; ++id) CHECK(rig.servo(id).control_table()[65] == 0);
 }
 
-TEST_CASE("servo.torque switches one servo while armed; the others hold, arming restores all",
+TEST_CASE("servo.torque switches one servo while armed, the others hold, arming restores all",
           "[control][servo]") {
   Rig rig;
   rig.arm();
@@ -164,7 +164,7 @@ TEST_CASE("servo.torque switches one servo while armed; the others hold, arming 
   CHECK(rig.loop.state() == MotionState::Running);
 }
 
-TEST_CASE("servo.torque while disarmed holds one servo; arming and disarming take all",
+TEST_CASE("servo.torque while disarmed holds one servo, arming and disarming take all",
           "[control][servo]") {
   Rig rig;
   rig.act(ActionId::ServoTorque, 2);

@@ -579,7 +579,7 @@ TEST_CASE("Servos left holding by one console are still holding for the next one
   }
 }
 
-TEST_CASE("Compact feedback is mapped and read back on the emulator; a wrong mapping is refused",
+TEST_CASE("Compact feedback is mapped and read back on the emulator, a wrong mapping is refused",
           "[emulator][compact]") {
   SECTION("the emulator keeps the mapping: each cycle reads 8 bytes per servo") {
     Emulator sim;

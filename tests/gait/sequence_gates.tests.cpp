@@ -30,7 +30,7 @@ void check_pose(const std::vector<double>& pose, const std::vector<double>& expe
 
 }  // namespace
 
-TEST_CASE("A gate holds the phase's last pose until sequence.next; next mid-phase is refused",
+TEST_CASE("A gate holds the phase's last pose until sequence.next, next mid-phase is refused",
           "[sequence]") {
   const RobotModel robot = test_robot(4);
   SequencePlayer player(robot, lift_and_reach());
@@ -160,7 +160,7 @@ TEST_CASE("sequence.back is refused into a gait phase and within one", "[sequenc
   CHECK_FALSE(player.status().can_back);
 }
 
-TEST_CASE("sequence.pause freezes the output and the time; next is refused while paused",
+TEST_CASE("sequence.pause freezes the output and the time, next is refused while paused",
           "[sequence]") {
   const RobotModel robot = test_robot(4);
   SequencePlayer reference(robot, lift_and_reach());
@@ -195,7 +195,7 @@ TEST_CASE("sequence.pause freezes the output and the time; next is refused while
   CHECK(player.status().mode == SequenceMode::Waiting);
 }
 
-TEST_CASE("A one-shot sequence ends Done on its last pose; a looping one starts again",
+TEST_CASE("A one-shot sequence ends Done on its last pose, a looping one starts again",
           "[sequence]") {
   const RobotModel robot = test_robot(4);
   SECTION("one-shot") {

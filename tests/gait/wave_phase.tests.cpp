@@ -210,7 +210,7 @@ TEST_CASE("The corner bend travels with integrated cycles", "[gait]") {
              WithinAbs(4.0 * 360.0 * 1.25 / 360.0, 1e-12));
 }
 
-TEST_CASE("The head phase is the vertical base wave's, in [0, 360)", "[gait]") {
+TEST_CASE("The head phase is the vertical base wave's, in 0..360", "[gait]") {
   const GaitSpec gait = two_axis_gait({30, 45, 180, 0}, {30, 45, 90, 45});
   CHECK_THAT(phase_at(gait, 0.5).head_phase_deg(), WithinAbs(90.0, 1e-12));
   CHECK_THAT(phase_at(gait, 20.25).head_phase_deg(), WithinAbs(45.0, 1e-9));

@@ -197,7 +197,7 @@ TEST_CASE("The stop acts first, in every layer, without the deadman, from any pa
   CHECK(d.status().active_instance == 1);
 }
 
-TEST_CASE("Start needs the deadman; held, it renews the lease; let go, the release comes at once",
+TEST_CASE("Start needs the deadman, held, it renews the lease, let go, the release comes at once",
           "[input][gamepad]") {
   Driver d;
   PadState p = pad(1);
@@ -296,7 +296,7 @@ TEST_CASE("A start refused while disarmed does not start the gait when it is arm
   for (int i = 0; i < 30; ++i) CHECK(d.update({p}).empty());
 }
 
-TEST_CASE("A disconnect while moving releases at once; a reconnect needs a fresh deadman press",
+TEST_CASE("A disconnect while moving releases at once, a reconnect needs a fresh deadman press",
           "[input][gamepad]") {
   Driver d;
   PadState p = pad(1);
@@ -437,7 +437,7 @@ TEST_CASE("A NaN axis reads 0 and is counted", "[input][gamepad]") {
   CHECK(d.status().nan_axis_values == before + 10);
 }
 
-TEST_CASE("An axis bound in the modifier layer acts only with the modifier held; raw axes",
+TEST_CASE("An axis bound in the modifier layer acts only with the modifier held, raw axes",
           "[input][gamepad]") {
   GamepadMapping m = layout();
   m.axes = {axis({PadInput::Kind::RawAxis, 2}, AxisControl::Speed, PadLayer::Modifier)};
@@ -495,7 +495,7 @@ TEST_CASE("Without a deadman no pad leads, but the stop still acts", "[input][ga
   CHECK(actions(d.update({p})) == std::vector<ActionId>{ActionId::MotionEstop});
 }
 
-TEST_CASE("The sequence gates that set the robot moving need the deadman; abort never does",
+TEST_CASE("The sequence gates that set the robot moving need the deadman, abort never does",
           "[input][gamepad]") {
   GamepadMapping m = layout();
   m.buttons.push_back(bind(button(PadButton::Y), ActionId::SequenceNext, PadLayer::Modifier));

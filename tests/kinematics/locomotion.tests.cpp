@@ -813,7 +813,7 @@ TEST_CASE("The model refuses a robot without modules and options that are not ph
   CHECK(from_profile.module_radius_m == robot.module_radius_m);
 }
 
-TEST_CASE("Reset places the body again; time, distance and energy start over", "[locomotion]") {
+TEST_CASE("Reset places the body again, time, distance and energy start over", "[locomotion]") {
   const RobotModel robot = snake16();
   const GaitSpec gait = shipped_gait(robot, "sidewinding");
   const GaitSampler sampler(robot);

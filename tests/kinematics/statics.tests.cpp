@@ -105,7 +105,7 @@ TEST_CASE("A pose that is not flat settles onto its lowest face", "[statics]") {
   CHECK(s.support.size() == 4);
 }
 
-TEST_CASE("A head raised high over a narrow base tips; over a wide base it stands", "[statics]") {
+TEST_CASE("A head raised high over a narrow base tips, over a wide base it stands", "[statics]") {
   const RobotModel r = robot();
   // The tail (modules 8..15) a narrow zigzag; link 7 swung aside on the ground (lateral joint
   // 7) and the seven modules in front raised from it, leaning out at 60 degrees (vertical

@@ -24,7 +24,7 @@ TEST_CASE("Zero offset and direction map joint angles to servo angles and back",
   CHECK(robot.servo_to_joint_deg(0, robot.joint_to_servo_deg(0, -47.5)) == Approx(-47.5));
 }
 
-TEST_CASE("A robot without buses is one bus of every module; a part keeps only its bus's modules",
+TEST_CASE("A robot without buses is one bus of every module, a part keeps only its bus's modules",
           "[model]") {
   snake::RobotModel robot;
   robot.baud = 4000000;

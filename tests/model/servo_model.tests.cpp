@@ -235,7 +235,7 @@ TEST_CASE("Protocol 1.0 control table: the e-manual's addresses and sizes", "[mo
   CHECK(servo_model_named("xm430-w350")->items.end() == 252);
 }
 
-TEST_CASE("AX positions: 0..1023 over 300 deg, 512 the centre; MX: 0..4095 over 360 deg",
+TEST_CASE("AX positions: 0..1023 over 300 deg, 512 the centre, MX: 0..4095 over 360 deg",
           "[model][protocol1]") {
   const ServoModelInfo& ax = *servo_model_named("ax-12a");
   CHECK(ax.ranges.position_min_ticks == 0);

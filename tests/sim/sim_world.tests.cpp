@@ -105,7 +105,7 @@ TEST_CASE("A module that lifts the body draws more current than one that rests",
                                                       motor.stall_torque_nm) < 1e-6);
 }
 
-TEST_CASE("A lifting module warms up over minutes; --sim-heat-scale makes it faster", "[sim]") {
+TEST_CASE("A lifting module warms up over minutes, --sim-heat-scale makes it faster", "[sim]") {
   const RobotModel robot = snake16();
   auto warming = [&](double heat_scale) {
     SimBusOptions options = straight_start();

@@ -201,7 +201,7 @@ TEST_CASE("disarm and home while a gait runs need a second press within 1 s", "[
   CHECK(rig.actions() == Actions{ActionId::MotionDisarm});
 }
 
-TEST_CASE("quit while armed asks the same; disarmed it quits at once", "[tui]") {
+TEST_CASE("quit while armed asks the same, disarmed it quits at once", "[tui]") {
   Rig rig;
   rig.press("q", 1.0);
   CHECK(rig.sent.empty());
@@ -409,7 +409,7 @@ TEST_CASE("gait.save without a save hook says so", "[tui]") {
   CHECK(rig.sent.empty());
 }
 
-TEST_CASE("a released hold key ends its lease at once; other releases do nothing", "[tui]") {
+TEST_CASE("a released hold key ends its lease at once, other releases do nothing", "[tui]") {
   Rig rig;
   rig.press("w", 0.0, KeyEventType::Press, 119);
   rig.press("w", 0.5, KeyEventType::Repeat, 119);
@@ -450,7 +450,7 @@ TEST_CASE("The jog keys turn the joint under the servo cursor, and repeat while 
   for (const Command& c : rig.sent) CHECK(c.servo_id == 12);  // module 2
 }
 
-TEST_CASE("The gate keys go to the loop as they are; the help only closes on them", "[tui]") {
+TEST_CASE("The gate keys go to the loop as they are, the help only closes on them", "[tui]") {
   Rig rig;
   rig.press("enter");
   rig.press("backspace");

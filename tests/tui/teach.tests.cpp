@@ -289,7 +289,7 @@ SequenceSaveResult answer(SequenceSaveResult::Status status, std::string path = 
 
 }  // namespace
 
-TEST_CASE("T opens teach-in; enter captures, the list keys order it, T leaves and keeps it",
+TEST_CASE("T opens teach-in, enter captures, the list keys order it, T leaves and keeps it",
           "[tui][teach]") {
   TeachRig rig;
   rig.press("T");

@@ -155,7 +155,7 @@ TEST_CASE("a gait phase names its gait and an operator-ended one says which key 
   CHECK_THAT(text, Contains("slowed to the joint speed"));
 }
 
-TEST_CASE("paused and done sequences say so; unbound gates are named by their action",
+TEST_CASE("paused and done sequences say so, unbound gates are named by their action",
           "[view][sequence]") {
   SequenceRig rig;
   LoopSnapshot s = on_stairs(rig, SequenceMode::Paused);
