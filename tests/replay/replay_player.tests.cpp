@@ -44,6 +44,7 @@ Recording make_recording(std::size_t rows = 101) {
     rec.rows.push_back(r);
   }
   auto event = [&](std::size_t row, EventKind kind, const char* text) {
+    if (row >= rec.rows.size()) return;  // a shorter recording has fewer events
     rec.events.push_back({rec.rows[row].t_s, rec.rows[row].tick, row, kind, text});
   };
   event(30, EventKind::Info, "thirty");
