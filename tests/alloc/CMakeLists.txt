@@ -9,4 +9,5 @@ add_executable(alloc_tests counting_allocator.cpp alloc.tests.cpp gait_alloc.tes
 target_link_libraries(alloc_tests PRIVATE snake_catch_main snake_control snake_replay snake_sim snake_config snake_gait
                                           snake_kinematics snake_view snake_warnings)
 target_compile_definitions(alloc_tests PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
+target_precompile_headers(alloc_tests REUSE_FROM snake_catch_pch)
 catch_discover_tests(alloc_tests TEST_PREFIX "alloc: " EXTRA_ARGS --warn NoTests)

@@ -132,9 +132,11 @@ struct ScanReport {
     }
     return false;
   }
-  void info(std::string m) { findings.push_back({Finding::Level::Info, std::move(m)}); }
-  void warning(std::string m) { findings.push_back({Finding::Level::Warning, std::move(m)}); }
-  void error(std::string m) { findings.push_back({Finding::Level::Error, std::move(m)}); }
+  // emplace_back: push_back of a braced temporary trips a false -Warray-bounds in g++ 12 when
+  // inlined into some callers (a test file with the precompiled catch.hpp).
+  void info(std::string m) { findings.emplace_back(Finding::Level::Info, std::move(m)); }
+  void warning(std::string m) { findings.emplace_back(Finding::Level::Warning, std::move(m)); }
+  void error(std::string m) { findings.emplace_back(Finding::Level::Error, std::move(m)); }
 };
 
 /// Counters of the bus as a whole, for the status bar.
