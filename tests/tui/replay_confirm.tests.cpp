@@ -8,26 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "key_fixtures.hpp"
 #include "snake/tui/key_handler.hpp"
 
 using namespace snake;
 using Catch::Matchers::Contains;
 
 namespace {
-
-Binding bind(std::string chord, std::string_view action, BindingMode mode = BindingMode::Toggle) {
-  std::string error;
-  const std::optional<Command> c = make_command(action, {}, error);
-  INFO(error);
-  REQUIRE(c.has_value());
-  Binding b;
-  b.chord = std::move(chord);
-  b.command = *c;
-  b.command.held = mode == BindingMode::Hold;
-  b.mode = mode;
-  b.action_text = std::string(action);
-  return b;
-}
 
 struct Rig {
   RobotModel robot;
