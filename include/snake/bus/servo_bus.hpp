@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "snake/core/world_sample.hpp"
@@ -103,6 +104,9 @@ struct ScanReport {
   struct Finding {
     enum class Level { Info, Warning, Error } level = Level::Info;
     std::string message;
+    // A constructor, so that add() can emplace in clang 14 too (no emplace of an aggregate).
+    Finding() = default;
+    Finding(Level l, std::string m) : level(l), message(std::move(m)) {}
   };
   /// One module's servo as the scan found it: a servo may already hold a pose with torque on (a
   /// previous run ended with --end hold), and the start must neither drop it nor claim it limp.
@@ -132,11 +136,12 @@ struct ScanReport {
     }
     return false;
   }
-  // emplace_back: push_back of a braced temporary trips a false -Warray-bounds in g++ 12 when
-  // inlined into some callers (a test file with the precompiled catch.hpp).
-  void info(std::string m) { findings.emplace_back(Finding::Level::Info, std::move(m)); }
-  void warning(std::string m) { findings.emplace_back(Finding::Level::Warning, std::move(m)); }
-  void error(std::string m) { findings.emplace_back(Finding::Level::Error, std::move(m)); }
+  void info(std::string m) { add(Finding::Level::Info, std::move(m)); }
+  void warning(std::string m) { add(Finding::Level::Warning, std::move(m)); }
+  void error(std::string m) { add(Finding::Level::Error, std::move(m)); }
+  // Emplaced: push_back of a temporary trips a false -Warray-bounds in g++ 12 when inlined into
+  // some callers (a test file with the precompiled catch.hpp).
+  void add(Finding::Level level, std::string m) { findings.emplace_back(level, std::move(m)); }
 };
 
 /// Counters of the bus as a whole, for the status bar.
