@@ -375,18 +375,6 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       // A pane of the main screen, not an overlay: what else is open stays open.
       ui_.world_view = !ui_.world_view;
       break;
-    case ActionId::ReplayPlayPause:
-    case ActionId::ReplayStepBack:
-    case ActionId::ReplayStepForward:
-    case ActionId::ReplaySlower:
-    case ActionId::ReplayFaster:
-    case ActionId::ReplayRewind:
-    case ActionId::ReplaySkip:
-    case ActionId::ReplayPrevEvent:
-    case ActionId::ReplayNextEvent:
-    case ActionId::ReplaySeek:
-      replay_action(id, now_s);
-      break;
     // The strip charts are a pane too; the settings change also while hidden (the notice says
     // so), and every key says what the pane now shows.
     case ActionId::UiPlot:
@@ -415,6 +403,7 @@ void KeyHandler::ui_action(ActionId id, const LoopSnapshot& s, double now_s) {
       }
       break;
     default:
+      if (is_replay_action(id)) replay_action(id, now_s);
       break;
   }
 }

@@ -88,6 +88,11 @@ constexpr bool is_ui_action(ActionId id) {
   return id >= ActionId::GaitSave;
 }
 
+/// True for replay.*: the replay console's moves through its recording.
+constexpr bool is_replay_action(ActionId id) {
+  return id >= ActionId::ReplayPlayPause && id <= ActionId::ReplaySeek;
+}
+
 /// What arguments an action takes.
 enum class ActionArgs : std::uint8_t {
   None,

@@ -81,9 +81,9 @@ struct RecorderConfig {
 ///   events
 ///   ("kind: text | kind: text", the events of that tick).
 /// state is motion_state_name(), gait the gait's name. Angles and parameters have 4 decimals,
-/// current 2 (exact for 2.69 mA steps), voltage and temperature 1, times in seconds 6 (late_ms 3); NaN is an empty field. A
-/// stale reading keeps its last value with stale_N = 1. Quoted fields double their quotes; line
-/// breaks in texts become spaces, so every row is one line.
+/// current 2 (exact for 2.69 mA steps), voltage and temperature 1, times in seconds 6 (late_ms 3);
+/// NaN is an empty field. A stale reading keeps its last value with stale_N = 1. Quoted fields
+/// double their quotes; line breaks in texts become spaces, so every row is one line.
 ///
 /// Metadata (robot, gait files, version, start time, command line; for a flight file also its
 /// reason) is in a sidecar JSON, `<file>.json` (see metadata_json()): the recording's is written
