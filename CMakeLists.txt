@@ -30,8 +30,13 @@ if(SNAKE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Files (robots/, gaits/, keymaps/) are looked up in the current directory first, then here, so the
-# binary works from any folder.
+# Where an installed snake-console finds its shipped gaits, keymaps and robots: share/snake-console
+# beside bin/, found from the executable's own path (so an install into any prefix, or a .deb
+# unpacked anywhere, works). A binary run from its build tree has no such folder and falls back to
+# the source tree it was built from (SNAKE_SOURCE_DIR).
+include(GNUInstallDirs)
+set(SNAKE_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/snake-console")
+file(RELATIVE_PATH SNAKE_DATA_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${SNAKE_DATA_INSTALL_DIR}")
 set(SNAKE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 find_package(tomlplusplus 3.3 REQUIRED)
