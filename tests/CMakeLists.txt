@@ -13,6 +13,20 @@ add_library(snake_catch_pch OBJECT catch_pch.cpp)
 target_link_libraries(snake_catch_pch PRIVATE Catch2::Catch2 snake_warnings)
 target_precompile_headers(snake_catch_pch PRIVATE <catch2/catch.hpp>)
 
+# Every test runs without the developer's own configuration: XDG_CONFIG_HOME names a folder that
+# is never made, so no config.toml, gaits, keymaps or robots of the user's change what a test
+# sees (a test that wants a user folder sets its own).
+set(SNAKE_TEST_ENVIRONMENT "XDG_CONFIG_HOME=set:${PROJECT_BINARY_DIR}/tests/no-user-config")
+
+# snake_isolate_tests(): the same for the tests add_test added in the calling folder (CMake 3.25
+# sets test properties only in the folder that added them); each tests/*/CMakeLists.txt ends with it.
+function(snake_isolate_tests)
+  get_property(tests DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTY TESTS)
+  if(tests)
+    set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT_MODIFICATION "${SNAKE_TEST_ENVIRONMENT}")
+  endif()
+endfunction()
+
 # snake_add_tests(<module> LIBS <targets...>): builds tests/<module>/*.tests.cpp.
 function(snake_add_tests module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
@@ -25,7 +39,8 @@ function(snake_add_tests module)
                                                SNAKE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # --warn NoTests: a ctest entry whose name does not select its test case (a name CMake cut at a
   # ";") fails instead of passing with nothing run.
-  catch_discover_tests(${target} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests)
+  catch_discover_tests(${target} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES ENVIRONMENT_MODIFICATION "${SNAKE_TEST_ENVIRONMENT}")
 endfunction()
 
 snake_add_tests(model LIBS snake_model)
@@ -55,7 +70,8 @@ snake_add_tests(app LIBS snake_config snake_control snake_sim snake_bus snake_ga
                 snake_core snake_tui snake_gamepad SDL2::SDL2 fmt::fmt)
 target_sources(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app/headless_run.cpp
                                  ${SNAKE_SOURCE_DIR}/src/app/session.cpp
-                                 ${SNAKE_SOURCE_DIR}/src/app/gamepad_link.cpp)
+                                 ${SNAKE_SOURCE_DIR}/src/app/gamepad_link.cpp
+                                 ${SNAKE_SOURCE_DIR}/src/app/user_settings.cpp)
 target_include_directories(app_tests PRIVATE ${SNAKE_SOURCE_DIR}/src/app)
 target_compile_definitions(app_tests PRIVATE SNAKE_VERSION="${PROJECT_VERSION}")
 # The real serial path against snake-servo-sim on a pseudo-terminal.

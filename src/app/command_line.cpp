@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "options.hpp"
+#include "snake/core/build_info.hpp"
 
 namespace snake::app {
 namespace {
@@ -85,13 +86,23 @@ constexpr double kMaxDurationS = 1e6;
 
 }  // namespace
 
+std::string version_text(const std::string& program) {
+  return program + " " + std::string(build_version()) + " (revision " +
+         std::string(source_revision()) + ")";
+}
+
 ParsedCommandLine parse_command_line(int argc, char** argv) {
   Options o;
   CLI::App cli{"snake-console: drive modular snake robots with the gaits of the CMU snake.",
                "snake-console"};
-  cli.set_version_flag("--version", std::string("snake-console ") + SNAKE_VERSION);
-  cli.add_option("--robot", o.robot, "robot profile (TOML)")->capture_default_str();
-  cli.add_option("--gaits", o.gaits, "directory of gait files (TOML)")->capture_default_str();
+  cli.set_version_flag("--version", version_text("snake-console"));
+  cli.add_option("--robot", o.robot,
+                 "robot profile: a name (snake16: robots/snake16.toml, see --list-robots) or a "
+                 "TOML file")
+      ->capture_default_str();
+  cli.add_option("--gaits", o.gaits,
+                 "a directory of gait files (TOML) instead of the merged shipped, user and "
+                 "./gaits folders");
   cli.add_option("--gait", o.gait, "gait to run, by its name (see --list-gaits)");
   cli.add_option("--set", o.set,
                  "override a gait parameter before starting, e.g. "
@@ -133,7 +144,13 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   cli.add_flag("--fast", o.fast, "dry run only: do not keep real time (same ticks, same results)");
   cli.add_flag("--on-side", o.on_side,
                "the robot lies on its side: swap the roles of vertical and lateral modules");
-  cli.add_option("--record", o.record, "write every tick to this CSV file");
+  std::string record_text;
+  CLI::Option* record =
+      cli.add_option("--record", record_text,
+                     "write every tick to this CSV file; without a file name, to a new "
+                     "timestamped file in the recording folder (see --print-config)")
+          ->type_name("[FILE]")
+          ->expected(0, 1);
   cli.add_option("--seed", o.seed, "seed for the simulated servos")
       ->check(unsigned_integer())
       ->capture_default_str();
@@ -144,6 +161,8 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->type_name("PORT");
+  cli.add_flag("--dry-run", o.dry_run,
+               "simulated servos, even when config.toml names a port (the default without one)");
   cli.add_option("--baud", o.baud, "bus baud rate (default: the robot profile's)")
       ->check(CLI::IsMember({9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000}));
   cli.add_flag("--fix-return-delay", o.fix_return_delay,
@@ -193,7 +212,23 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                  "play timed operator actions from this TOML file (schema = 1, [[step]] tables); "
                  "headless, the run ends with the script, per --end; in the console a script's "
                  "end changes nothing");
-  cli.add_option("--keymap", o.keymap, "key bindings of the console (TOML)")->capture_default_str();
+  cli.add_option("--keymap", o.keymap,
+                 "key bindings of the console: a name (default, vim: keymaps/NAME.toml, see "
+                 "--list-keymaps) or a TOML file")
+      ->capture_default_str();
+  cli.add_flag("--list-keymaps", o.list_keymaps,
+               "list the keymaps (name, where found, file) and exit");
+  cli.add_flag("--list-robots", o.list_robots,
+               "list the robot profiles (name, where found, file) and exit");
+  cli.add_option("--config", o.config_file,
+                 "read settings from this file instead of $XDG_CONFIG_HOME/snake-console/"
+                 "config.toml")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+  cli.add_flag("--no-config", o.no_config, "ignore config.toml: the built-in defaults only");
+  cli.add_flag("--print-config", o.print_config,
+               "print the settings (command line over config.toml over the defaults), where "
+               "each came from and the folders files are looked up in, and exit");
   cli.add_flag("--list-actions", o.list_actions,
                "list the operator actions (keymaps, scripts) and exit");
   cli.add_flag("--list-gaits", o.list_gaits, "list the gaits and exit");
@@ -235,48 +270,62 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return {std::nullopt, cli.exit(e)};
+    return {std::nullopt, cli.exit(e), {}};
   } catch (const CLI::CallForVersion& e) {
-    return {std::nullopt, cli.exit(e)};
+    return {std::nullopt, cli.exit(e), {}};
   } catch (const CLI::ParseError& e) {
     std::cerr << "snake-console: error: " << e.what() << "\n\n" << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
+  ParsedCommandLine parsed;
+  for (const CLI::Option* opt : cli.get_options()) {
+    if (opt->count() != 0) parsed.given.insert(opt->get_name());
+  }
+  if (record->count() != 0) o.record = record_text;
   if (!o.ports.empty()) o.port = o.ports.front();
+  if (o.dry_run && o.port) {
+    std::cerr << "snake-console: error: --dry-run and --port: one or the other\n\n" << cli.help();
+    return {std::nullopt, 2, {}};
+  }
+  if (o.no_config && o.config_file) {
+    std::cerr << "snake-console: error: --no-config and --config: one or the other\n\n"
+              << cli.help();
+    return {std::nullopt, 2, {}};
+  }
   for (const std::string& port : o.ports) {
     if (port.empty()) {
       std::cerr << "snake-console: error: --port needs a serial port, e.g. /dev/ttyUSB0\n\n"
                 << cli.help();
-      return {std::nullopt, 2};
+      return {std::nullopt, 2, {}};
     }
   }
   if (o.fast && o.port) {
     std::cerr << "snake-console: error: --fast is for dry runs: real servos keep real time\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.fast && !o.headless) {
     std::cerr << "snake-console: error: --fast needs --headless (the console keeps real time)\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.report && (o.fit || o.replay)) {
     std::cerr << "snake-console: error: --report is a command of its own: not with "
               << (o.fit ? "--fit" : "--replay") << "\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.report && !o.out) {
     std::cerr << "snake-console: error: --report needs --out FILE.html (or --out - for standard "
                  "output): nothing is written to the current folder unasked\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.fit.has_value() != o.out.has_value() && !o.report) {
     std::cerr << "snake-console: error: --fit and --out go together: --fit SEQUENCE.toml --out "
                  "GAIT.toml\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   o.evaluate = evaluate->count() != 0;
   // A bare --evaluate (every gait) reaches here as one empty name.
@@ -285,26 +334,26 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
     std::cerr << "snake-console: error: --evaluate runs the dry run's model, not real servos "
                  "(drop --port)\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.csv && !o.evaluate) {
     std::cerr << "snake-console: error: --csv is for --evaluate\n\n" << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.port && (o.terrain || o.sim_no_locomotion)) {
     std::cerr << "snake-console: error: --terrain and --sim-no-locomotion are for dry runs\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.evaluate && o.sim_no_locomotion) {
     std::cerr << "snake-console: error: --evaluate needs the locomotion model: drop "
                  "--sim-no-locomotion\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.harmonics != 0 && !o.fit) {
     std::cerr << "snake-console: error: --harmonics is for --fit\n\n" << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   if (o.replay) {
     const char* clash = o.port       ? "--port"
@@ -319,7 +368,7 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                    "takes no "
                 << clash << "\n\n"
                 << cli.help();
-      return {std::nullopt, 2};
+      return {std::nullopt, 2, {}};
     }
   }
   // --- replay to the robot (issue 14) ---
@@ -332,16 +381,17 @@ ParsedCommandLine parse_command_line(int argc, char** argv) {
                                : "--fit")
               << "\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
   o.end = end_text == "disarm" ? RunEnd::Disarm : RunEnd::Hold;
   if (end->count() != 0 && !o.headless) {
     std::cerr << "snake-console: error: --end needs --headless (in the console the operator "
                  "ends the run; a script's end changes nothing)\n\n"
               << cli.help();
-    return {std::nullopt, 2};
+    return {std::nullopt, 2, {}};
   }
-  return {o, 0};
+  parsed.options = o;
+  return parsed;
 }
 
 }  // namespace snake::app

@@ -1,6 +1,8 @@
 // The interactive run: wires the loop, the recorder and the console UI together.
 #include "console_run.hpp"
 
+#include <filesystem>
+
 #include <fmt/core.h>
 
 #include <cmath>
@@ -133,17 +135,19 @@ ConsoleInfo console_info(const RobotModel& robot, const ControlLoop& loop, const
 }
 
 /// gait.save for the console: the loop's gait `gait` (its file, with the values in effect in the
-/// loop's parameter order) saved as NAME-tuned.toml beside it. Runs on the UI thread; reads only
-/// what the loop never changes after construction.
+/// loop's parameter order) saved as NAME-tuned.toml in `folder` (ConsoleRunConfig::gaits_dir). Runs
+/// on the UI thread; reads only what the loop never changes after construction.
 GaitSaveResult save_gait(const ControlLoop& loop, std::size_t gait, std::span<const double> values,
-                         bool overwrite) {
+                         bool overwrite, const std::string& folder) {
   GaitSaveResult out;
   if (gait >= loop.gaits().size()) {
     out.message = "not saved: no gait " + std::to_string(gait);
     return out;
   }
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);  // the user's gaits folder, at its first save
   SaveGaitOutcome saved =
-      save_tuned_gait(loop.gaits()[gait], loop.param_paths(gait), values, overwrite);
+      save_tuned_gait(loop.gaits()[gait], loop.param_paths(gait), values, overwrite, folder);
   switch (saved.status) {
     case SaveGaitOutcome::Status::Saved:
       out.status = GaitSaveResult::Status::Saved;
@@ -187,6 +191,8 @@ std::string play_taught(ControlLoop& loop, SequenceSpec spec, double speed) {
 /// Teach-in's save: the sequence as NAME.toml in the gait folder (config/gait_writer).
 SequenceSaveResult save_taught(const SequenceSpec& spec, const std::string& gaits_dir,
                                bool overwrite) {
+  std::error_code ec;
+  std::filesystem::create_directories(gaits_dir, ec);  // the user's gaits folder, at its first save
   const SaveGaitOutcome saved = save_sequence_file(spec, gaits_dir, overwrite);
   SequenceSaveResult out;
   out.status = saved.status == SaveGaitOutcome::Status::Saved ? SequenceSaveResult::Status::Saved
@@ -229,8 +235,9 @@ int run_interactive(const RobotModel& robot, std::vector<GaitSpec> gaits, ServoB
 
   ConsoleHooks hooks;
   hooks.external = pad ? &pad->external() : nullptr;
-  hooks.save_gait = [&loop](std::size_t gait, std::span<const double> values, bool overwrite) {
-    return save_gait(loop, gait, values, overwrite);
+  hooks.save_gait = [&loop, &config](std::size_t gait, std::span<const double> values,
+                                     bool overwrite) {
+    return save_gait(loop, gait, values, overwrite, config.gaits_dir);
   };
   hooks.play_sequence = [&loop](SequenceSpec spec, double speed) {
     return play_taught(loop, std::move(spec), speed);

@@ -19,7 +19,7 @@ namespace snake::app {
 struct ConsoleRunConfig {
   LoopConfig loop;                      ///< rate and watchdog limits
   std::vector<SequenceSpec> sequences;  ///< the library's keyframe sequences (after the gaits)
-  std::string gaits_dir;                ///< the gait folder: teach-in saves its sequences there
+  std::string gaits_dir;  ///< where the console saves tuned gaits and taught sequences
   Orientation orientation = Orientation::Upright;
   std::optional<std::string> record;
   RecordingMetadata metadata;       ///< for the recordings' sidecar JSON

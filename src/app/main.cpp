@@ -14,7 +14,7 @@
 #include "bus_factory.hpp"
 #include "console_run.hpp"
 #include "evaluate_command.hpp"
-#include "file_locator.hpp"
+#include "file_lookup.hpp"
 #include "fit_command.hpp"
 #include "headless_run.hpp"
 #include "options.hpp"
@@ -23,12 +23,14 @@
 #include "report_command.hpp"
 #include "reports.hpp"
 #include "session.hpp"
+#include "settings_command.hpp"
 #include "snake/bus/dynamixel_bus.hpp"
 #include "snake/config/gait_loader.hpp"
 #include "snake/config/keymap_loader.hpp"
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
 #include "snake/config/terrain_loader.hpp"
+#include "snake/config/user_config.hpp"
 #include "snake/control/actions.hpp"
 #include "snake/core/process_clock.hpp"
 #include "snake/gait/gait_params.hpp"
@@ -206,15 +208,16 @@ int evaluate(const app::Options& o, const RobotModel& robot, const GaitLibrary& 
   return app::run_evaluate(o, robot, gaits, sim);
 }
 
-int run(const app::Options& o, const std::vector<std::string>& argv) {
+int run(const app::Options& o, const app::FileLookup& lookup,
+        const std::vector<std::string>& argv) {
   if (o.report) return app::run_report(o);
   if (!o.check.empty()) {
     // Scripts and keymaps are checked against the run they would drive: the gait folder, the
     // robot and the first gait this command line gives.
-    const Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
-    const Loaded<GaitLibrary> library =
-        load_gait_dir(app::locate(o.gaits), robot.value ? robot.value->module_count() : 16,
-                      robot.value ? robot.value->even_module_axis : Axis::Vertical);
+    const Loaded<RobotModel> robot = load_robot_file(o.robot);
+    const Loaded<GaitLibrary> library = load_gait_folders(
+        lookup.gait_folders(o.gaits), robot.value ? robot.value->module_count() : 16,
+        robot.value ? robot.value->even_module_axis : Axis::Vertical);
     if (o.gait && library.value && library.value->find(*o.gait) == nullptr &&
         library.value->find_sequence(*o.gait) == nullptr) {
       print_unknown_gait(*o.gait, *library.value);
@@ -244,10 +247,10 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
     return pads.diagnostics.empty() ? 0 : 2;
   }
 
-  Loaded<RobotModel> robot = load_robot_file(app::locate(o.robot));
-  const Loaded<GaitLibrary> gaits =
-      load_gait_dir(app::locate(o.gaits), robot.value ? robot.value->module_count() : 16,
-                    robot.value ? robot.value->even_module_axis : Axis::Vertical);
+  Loaded<RobotModel> robot = load_robot_file(o.robot);
+  const Loaded<GaitLibrary> gaits = load_gait_folders(
+      lookup.gait_folders(o.gaits), robot.value ? robot.value->module_count() : 16,
+      robot.value ? robot.value->even_module_axis : Axis::Vertical);
   if (!robot.ok() || !gaits.ok()) {
     app::print_diagnostics(robot.diagnostics);
     app::print_diagnostics(gaits.diagnostics);
@@ -271,7 +274,8 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   }
   std::optional<Terrain> terrain;
   if (o.terrain) {
-    Loaded<Terrain> loaded = load_terrain_file(app::locate(*o.terrain));
+    Loaded<Terrain> loaded =
+        load_terrain_file(lookup.locate(named_file(*o.terrain, "robots/terrains")));
     if (!loaded.ok()) {
       app::print_diagnostics(loaded.diagnostics);
       return kUsageError;
@@ -324,7 +328,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   std::vector<TimedCommand> script;
   if (o.script) {
     auto loaded =
-        load_script(app::locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")},
+        load_script(lookup.locate(*o.script), {&*gaits.value, &*robot.value, o.gait.value_or("")},
                     played ? std::vector<std::string>{played->name} : std::vector<std::string>{});
     if (!loaded) return kUsageError;
     script = std::move(*loaded);
@@ -338,7 +342,7 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
                  "run without one\n");
       return kUsageError;
     }
-    keymap = load_keymap_file(app::locate(o.keymap));
+    keymap = load_keymap_file(o.keymap);
     if (!keymap.ok()) {
       app::print_diagnostics(keymap.diagnostics);
       return kUsageError;
@@ -363,6 +367,17 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   // Findings about the adapter go to the log with the scan's (an FTDI latency timer of 16 ms
   // caps the loop near 60 Hz).
   std::vector<std::string> notes = gaits.value->skipped;
+  // A user's gait hiding a shipped one is worth a line in the log; a folder full of copies
+  // (./gaits copied from the shipped ones) one line in all.
+  const std::vector<std::string>& hidden = gaits.value->overridden;
+  if (hidden.size() <= 3) {
+    for (const std::string& line : hidden) notes.push_back("gait folders: " + line);
+  } else {
+    notes.push_back(
+        fmt::format("gait folders: {} gaits hide ones of the same name from an "
+                    "earlier folder (snake-console --list-gaits says which)",
+                    hidden.size()));
+  }
   for (const std::string& port : ports) {
     if (auto warning = latency_warning(port)) notes.push_back(*warning);
   }
@@ -374,7 +389,12 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   config.loop.input_first_lease_s = o.input_first_lease_ms / 1e3;
   config.fast = o.fast;
   config.orientation = o.on_side ? Orientation::OnSide : Orientation::Upright;
-  config.record = o.record;
+  std::optional<std::string> record = o.record;
+  if (record && record->empty()) {
+    record = app::new_recording_path(o.recording_folder, gait_name);
+    if (!record) return 1;
+  }
+  config.record = record;
   config.script = script;
   // --- replay to the robot (issue 14) ---
   if (played) {
@@ -401,9 +421,9 @@ int run(const app::Options& o, const std::vector<std::string>& argv) {
   app::ConsoleRunConfig console;
   console.loop = config.loop;
   console.sequences = config.sequences;
-  console.gaits_dir = app::locate(o.gaits);
+  console.gaits_dir = lookup.gait_save_folder(o.gaits);
   console.orientation = config.orientation;
-  console.record = o.record;
+  console.record = record;
   console.gait = o.gait;
   if (played && !console.gait) console.gait = played->name;  // selected: the start key asks
   console.more_sources = config.more_sources;
@@ -423,7 +443,10 @@ int main(int argc, char** argv) {
   const app::ParsedCommandLine parsed = app::parse_command_line(argc, argv);
   if (!parsed.options) return parsed.exit_status;
   try {
-    return run(*parsed.options, std::vector<std::string>(argv, argv + argc));
+    app::Options o = *parsed.options;
+    const app::FileLookup lookup = app::FileLookup::for_this_process();
+    if (const int status = app::settle_options(o, parsed.given, lookup); status >= 0) return status;
+    return run(o, lookup, std::vector<std::string>(argv, argv + argc));
   } catch (const std::exception& e) {
     fmt::print(stderr, "snake-console: fatal: {}\n", e.what());
     return EXIT_FAILURE;

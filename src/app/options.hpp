@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,8 @@ enum class RunEnd {
 /// Everything the command line can say. Names mirror the flags.
 struct Options {
   std::string robot = "robots/snake16.toml";
-  std::string gaits = "gaits";
+  /// --gaits DIR: that folder alone; none: the shipped, user and ./gaits folders merged.
+  std::optional<std::string> gaits;
   std::optional<std::string> gait;
   std::vector<std::string> set;  ///< AXIS.KEY=VALUE
   bool headless = false;
@@ -31,10 +33,15 @@ struct Options {
   double input_first_lease_ms = 700.0;
   bool fast = false;
   bool on_side = false;  ///< the robot has rolled onto its side
+  /// --record [FILE]: "" (a bare --record) writes a new file in recording_folder.
   std::optional<std::string> record;
+  /// Where a bare --record writes: config.toml's recording_folder, else the state folder's
+  /// recordings/ (user_settings.cpp fills it in).
+  std::string recording_folder;
   std::uint64_t seed = 1;
 
   std::optional<std::string> port;  ///< real servos (or the emulator) here; none = dry run
+  bool dry_run = false;             ///< --dry-run: simulated servos even if config.toml has a port
   std::vector<std::string> ports;   ///< every --port, one per bus (port is the first)
   std::optional<int> baud;          ///< overrides the robot profile's
   bool fix_return_delay = false;
@@ -80,6 +87,13 @@ struct Options {
   /// --report FILE.csv --out FILE.html (or "-"): the recording's run report, one HTML page.
   std::optional<std::string> report;
 
+  // --- installation and the user's configuration (issue 15) ---
+  std::optional<std::string> config_file;  ///< --config FILE instead of the user's config.toml
+  bool no_config = false;                  ///< --no-config: the built-in defaults only
+  bool print_config = false;
+  bool list_keymaps = false;
+  bool list_robots = false;
+
   // --- replay to the robot (issue 14) ---
   /// --play-recording FILE.csv: the recording's goals as one more motion source
   /// ("replay:FILE.csv", kind "replay"), played on the robot like any gait: after arming, and in
@@ -92,7 +106,11 @@ struct Options {
 struct ParsedCommandLine {
   std::optional<Options> options;
   int exit_status = 0;
+  std::set<std::string> given;  ///< the flags the command line gave ("--robot"), for config.toml
 };
 ParsedCommandLine parse_command_line(int argc, char** argv);
+
+/// "snake-console 0.1.0 (revision 6c327dd1a2b3)": --version's line.
+std::string version_text(const std::string& program);
 
 }  // namespace snake::app

@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include "console_run.hpp"
-#include "file_locator.hpp"
 #include "reports.hpp"
 #include "snake/config/keymap_loader.hpp"
 #include "snake/tui/console_app.hpp"
@@ -39,7 +38,7 @@ int run_replay(const Options& o, const RobotModel& robot, const GaitLibrary& lib
     fmt::print(stderr, "snake-console: error: the replay console needs a terminal\n");
     return 2;
   }
-  const Loaded<Keymap> keymap = load_keymap_file(locate(o.keymap));
+  const Loaded<Keymap> keymap = load_keymap_file(o.keymap);  // located by settle_options()
   if (!keymap.ok()) {
     print_diagnostics(keymap.diagnostics);
     return 2;

@@ -20,11 +20,15 @@ void print_gait_list(const GaitLibrary& library) {
   for (const GaitSpec& g : library.gaits) width = std::max(width, g.name.size());
   for (const SequenceSpec& q : library.sequences) width = std::max(width, q.name.size());
   for (const GaitSpec& g : library.gaits) {
-    fmt::print("{:<{}}  {}\n", g.name, width, g.description);
+    fmt::print("{:<{}}  {:<7}  {}\n", g.name, width, g.origin, g.description);
   }
   for (const SequenceSpec& q : library.sequences) {
-    fmt::print("{:<{}}  [sequence] {}\n", q.name, width, q.description);
+    fmt::print("{:<{}}  {:<7}  [sequence] {}\n", q.name, width, q.origin, q.description);
   }
+  // Where they came from, and what a user's file hid: the operator's own gaits win by name.
+  for (const GaitFolder& f : library.folders)
+    fmt::print("gaits from: {:<7}  {}\n", f.origin, f.path);
+  for (const std::string& line : library.overridden) fmt::print("overridden: {}\n", line);
 }
 
 bool print_sequence_description(const SequenceSpec& spec, const RobotModel& robot) {

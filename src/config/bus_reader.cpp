@@ -26,19 +26,6 @@ std::string protocol_text(double v) {
   return s;
 }
 
-std::optional<int> read_baud(TableReader& r) {
-  const auto v = r.integer("baud", true, 9600, 4500000);
-  if (!v) return std::nullopt;
-  if (!baud_supported(*v)) {
-    r.error_at(*r.table_node().get("baud"),
-               "'baud' in " + r.context() + " is " + std::to_string(*v) +
-                   "; Dynamixel X-series support 9600, 57600, 115200, 1000000, 2000000, 3000000, "
-                   "4000000, 4500000");
-    return std::nullopt;
-  }
-  return static_cast<int>(*v);
-}
-
 /// `protocol`: 1.0 or 2.0, and the one the servo model speaks (one model per robot, so every bus
 /// speaks the same). Absent and not required: 2.0, which must then be the model's too.
 std::optional<double> read_protocol(TableReader& r, bool required,
@@ -263,6 +250,19 @@ BusSpec every_module_bus(const RobotModel& robot) {
 }
 
 }  // namespace
+
+std::optional<int> read_baud(TableReader& r, bool required) {
+  const auto v = r.integer("baud", required, 9600, 4500000);
+  if (!v) return std::nullopt;
+  if (!baud_supported(*v)) {
+    r.error_at(*r.table_node().get("baud"),
+               "'baud' in " + r.context() + " is " + std::to_string(*v) +
+                   "; Dynamixel X-series support 9600, 57600, 115200, 1000000, 2000000, 3000000, "
+                   "4000000, 4500000");
+    return std::nullopt;
+  }
+  return static_cast<int>(*v);
+}
 
 void read_buses(TableReader& root, RobotModel& robot, const toml::array* module_tables,
                 const std::optional<ServoModelInfo>& servo, Diagnostics& diags,

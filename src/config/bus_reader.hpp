@@ -24,4 +24,8 @@ void read_buses(TableReader& root, RobotModel& robot, const toml::array* module_
                 const std::optional<ServoModelInfo>& servo, Diagnostics& diags,
                 const std::string& path);
 
+/// `baud`: one of the rates Dynamixel X-series servos support (9600 ... 4500000), else an error
+/// at the value listing them. Read by the profile's [[bus]] tables and the user's config.toml.
+std::optional<int> read_baud(TableReader& r, bool required = true);
+
 }  // namespace snake::config

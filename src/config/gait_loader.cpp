@@ -321,15 +321,23 @@ std::optional<std::size_t> keyframe_modules(const toml::table& doc) {
 
 }  // namespace
 
-Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count,
-                                  Axis even_module_axis) {
+namespace {
+
+/// The gaits and sequences of one folder, unresolved, with the folder's own problems: a bad
+/// file, two files of one name.
+struct FolderFiles {
+  std::vector<GaitSpec> gaits;
+  std::vector<SequenceSpec> sequences;
+  std::vector<std::string> skipped;
+  bool has_files = false;
+};
+
+FolderFiles read_gait_folder(const std::string& dir, const std::string& origin,
+                             std::size_t module_count, Axis even_module_axis,
+                             Diagnostics& diagnostics) {
   namespace fs = std::filesystem;
-  Loaded<GaitLibrary> out;
+  FolderFiles out;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    out.diagnostics.push_back({dir, 0, 0, "not a directory of gait files"});
-    return out;
-  }
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (entry.is_regular_file() && entry.path().extension() == ".toml") {
@@ -337,12 +345,12 @@ Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_cou
     }
   }
   std::sort(files.begin(), files.end());
-  GaitLibrary library;
+  out.has_files = !files.empty();
   std::map<std::string, std::string> taken;  // name -> the file that has it
   auto claim = [&](const std::string& name, const char* what, const std::string& file) {
     const auto [it, fresh] = taken.emplace(name, file);
     if (!fresh) {
-      out.diagnostics.push_back(
+      diagnostics.push_back(
           {file, 0, 0,
            std::string(what) + " name '" + name + "' is already used by " + it->second});
     }
@@ -350,41 +358,105 @@ Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_cou
   };
   for (const fs::path& file : files) {
     const std::string path = file.string();
-    auto text = config::read_text_file(path, out.diagnostics);
+    auto text = config::read_text_file(path, diagnostics);
     if (!text) continue;
-    auto doc = config::parse_toml(*text, path, out.diagnostics);
+    auto doc = config::parse_toml(*text, path, diagnostics);
     if (!doc) continue;
     // A sequence says so; a gait is told by its [vertical]/[lateral] tables, and has no kind.
     if (doc->contains("kind")) {
       // Keyframes for another robot are not an error of the file: it is not this robot's.
       if (const auto modules = keyframe_modules(*doc); modules && *modules != module_count) {
-        library.skipped.push_back(path + ": keyframes for " + std::to_string(*modules) +
-                                  " modules, the robot has " + std::to_string(module_count) +
-                                  ": not loaded");
+        out.skipped.push_back(path + ": keyframes for " + std::to_string(*modules) +
+                              " modules, the robot has " + std::to_string(module_count) +
+                              ": not loaded");
         continue;
       }
       Loaded<SequenceSpec> s = load_sequence_text(*text, path, module_count, even_module_axis);
-      out.diagnostics.insert(out.diagnostics.end(), s.diagnostics.begin(), s.diagnostics.end());
+      diagnostics.insert(diagnostics.end(), s.diagnostics.begin(), s.diagnostics.end());
       if (s.value && claim(s.value->name, "sequence", path)) {
-        library.sequences.push_back(std::move(*s.value));
+        s.value->origin = origin;
+        out.sequences.push_back(std::move(*s.value));
       }
       continue;
     }
     Loaded<GaitSpec> g = load_gait_text(*text, path);
-    out.diagnostics.insert(out.diagnostics.end(), g.diagnostics.begin(), g.diagnostics.end());
-    if (g.value && claim(g.value->name, "gait", path)) library.gaits.push_back(std::move(*g.value));
+    diagnostics.insert(diagnostics.end(), g.diagnostics.begin(), g.diagnostics.end());
+    if (g.value && claim(g.value->name, "gait", path)) {
+      g.value->origin = origin;
+      out.gaits.push_back(std::move(*g.value));
+    }
   }
-  if (files.empty()) out.diagnostics.push_back({dir, 0, 0, "no gait files (*.toml) here"});
+  return out;
+}
+
+/// Puts `spec` in `list` in place of one of the same name (a gait and a sequence share names,
+/// so `other` loses it too); says what it hid.
+template <class Spec, class Other>
+void overlay(std::vector<Spec>& list, std::vector<Other>& other, Spec spec,
+             std::vector<std::string>& overridden) {
+  const auto same = [&](const auto& s) { return s.name == spec.name; };
+  auto hide = [&](auto& from) {
+    const auto it = std::find_if(from.begin(), from.end(), same);
+    if (it == from.end()) return;
+    overridden.push_back(spec.origin + " " + spec.name + " (" + spec.source_path + ") hides " +
+                         it->origin + " " + it->source_path);
+    from.erase(it);
+  };
+  hide(list);
+  hide(other);
+  list.push_back(std::move(spec));
+}
+
+}  // namespace
+
+Loaded<GaitLibrary> load_gait_folders(const std::vector<GaitFolder>& folders,
+                                      std::size_t module_count, Axis even_module_axis) {
+  namespace fs = std::filesystem;
+  Loaded<GaitLibrary> out;
+  GaitLibrary library;
+  bool any_files = false;
+  for (const GaitFolder& folder : folders) {
+    std::error_code ec;
+    if (!fs::is_directory(folder.path, ec)) {
+      if (folder.required)
+        out.diagnostics.push_back({folder.path, 0, 0, "not a directory of gait files"});
+      continue;
+    }
+    FolderFiles files = read_gait_folder(folder.path, folder.origin, module_count, even_module_axis,
+                                         out.diagnostics);
+    if (!files.has_files && folder.required) {
+      out.diagnostics.push_back({folder.path, 0, 0, "no gait files (*.toml) here"});
+    }
+    any_files = any_files || files.has_files;
+    library.folders.push_back(folder);
+    for (GaitSpec& g : files.gaits)
+      overlay(library.gaits, library.sequences, std::move(g), library.overridden);
+    for (SequenceSpec& q : files.sequences)
+      overlay(library.sequences, library.gaits, std::move(q), library.overridden);
+    library.skipped.insert(library.skipped.end(), files.skipped.begin(), files.skipped.end());
+  }
+  if (!any_files && out.diagnostics.empty()) {
+    std::string where;
+    for (const GaitFolder& f : folders) where += (where.empty() ? "" : ", ") + f.path;
+    out.diagnostics.push_back({folders.empty() ? std::string("gaits") : folders.front().path, 0, 0,
+                               "no gait files (*.toml) in any of: " + where});
+  }
   std::sort(library.gaits.begin(), library.gaits.end(),
             [](const GaitSpec& a, const GaitSpec& b) { return a.name < b.name; });
   std::sort(library.sequences.begin(), library.sequences.end(),
             [](const SequenceSpec& a, const SequenceSpec& b) { return a.name < b.name; });
+  // Sequences run the merged library's gaits: a user's tuned gait is the one a stair climb uses.
   for (SequenceSpec& s : library.sequences) {
     const Diagnostics d = resolve_sequence_gaits(s, library.gaits);
     out.diagnostics.insert(out.diagnostics.end(), d.begin(), d.end());
   }
   if (out.diagnostics.empty()) out.value = std::move(library);
   return out;
+}
+
+Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count,
+                                  Axis even_module_axis) {
+  return load_gait_folders({{dir, "given", true}}, module_count, even_module_axis);
 }
 
 }  // namespace snake

@@ -161,10 +161,13 @@ std::string tuned_gait_name(std::string_view name) {
 }
 
 SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::string> param_paths,
-                                std::span<const double> values, bool overwrite) {
+                                std::span<const double> values, bool overwrite,
+                                const std::string& into_folder) {
   if (original.source_path.empty()) return failed("", "gait '" + original.name + "' has no file");
   const fs::path source(original.source_path);
-  const fs::path folder = source.parent_path().empty() ? fs::path(".") : source.parent_path();
+  const fs::path folder = !into_folder.empty()           ? fs::path(into_folder)
+                          : source.parent_path().empty() ? fs::path(".")
+                                                         : source.parent_path();
   const std::string new_name = tuned_gait_name(original.name);
   // The file is named like the other gait files but with '-': "sidewinding-tuned.toml".
   const std::string base = new_name.substr(0, new_name.size() - kTunedSuffix.size());

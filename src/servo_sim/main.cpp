@@ -21,7 +21,9 @@
 #include <CLI/CLI.hpp>
 
 #include "servo_emulator.hpp"
+#include "snake/config/file_search.hpp"
 #include "snake/config/robot_loader.hpp"
+#include "snake/core/build_info.hpp"
 #include "snake/model/servo_model.hpp"
 #include "snake/sim/sim_bus.hpp"
 #include "snake/sim/simulated_servo.hpp"
@@ -59,18 +61,14 @@ struct Options {
   std::string log_torque;
 };
 
-/// A shipped file: as given when it exists, else the same relative path in the source tree (as
-/// snake-console's file locator does, so both find robots/ from any folder).
-std::string locate(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(path, ec)) return path;
-  const fs::path p(path);
-  if (p.is_relative()) {
-    const fs::path in_tree = fs::path(SNAKE_SOURCE_DIR) / p;
-    if (fs::exists(in_tree, ec)) return in_tree.string();
-  }
-  return path;
+/// A robot profile by name or path, found as snake-console finds it (config/file_search): the
+/// current folder, the user's folder, the installed share folder or the source tree.
+std::string locate_robot(const std::string& name_or_path) {
+  const std::vector<SearchFolder> folders =
+      search_folders(current_search_inputs(SNAKE_DATA_FROM_BIN, SNAKE_SOURCE_DIR));
+  const std::string path = named_file(name_or_path, "robots");
+  const std::optional<FoundFile> found = find_file(folders, path);
+  return found ? found->path : path;
 }
 
 /// "1-16" or "1-4, 6, 9-12": runs of consecutive ids, in bus order.
@@ -106,8 +104,12 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
       "snake-servo-sim: simulated Dynamixel X-series servos on a pseudo-terminal, for "
       "snake-console --port LINK.",
       "snake-servo-sim"};
+  cli.set_version_flag("--version", std::string("snake-servo-sim ") + std::string(build_version()) +
+                                        " (revision " + std::string(source_revision()) + ")");
   cli.add_option("--link", o.link, "symbolic link to create to the pseudo-terminal")->required();
-  cli.add_option("--robot", o.robot, "robot profile (TOML): servo ids, model and baud rate")
+  cli.add_option("--robot", o.robot,
+                 "robot profile: a name (snake16) or a TOML file; its servo ids, model and baud "
+                 "rate")
       ->capture_default_str();
   cli.add_option("--baud", o.baud, "bus baud rate (default: the robot profile's)")
       ->check(CLI::IsMember({9600, 57600, 115200, 1000000, 2000000, 3000000, 4000000, 4500000}));
@@ -163,6 +165,8 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "snake-servo-sim: error: " << e.what() << "\n\n" << cli.help();
     return kUsageError;
@@ -171,7 +175,7 @@ std::optional<int> parse(int argc, char** argv, Options& o) {
 }
 
 int run(const Options& o) {
-  Loaded<RobotModel> loaded = load_robot_file(locate(o.robot));
+  Loaded<RobotModel> loaded = load_robot_file(locate_robot(o.robot));
   if (!loaded.ok()) {
     for (const Diagnostic& d : loaded.diagnostics) std::cerr << format_diagnostic(d) << "\n";
     return kUsageError;

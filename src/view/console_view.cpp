@@ -63,7 +63,8 @@ Rect picker_rect(const ConsoleInfo& info, int screen_w, int screen_h) {
   int want = 40;
   for (const SourceInfo& s : info.sources) {
     const int kind = s.is_sequence() ? view::kKindWidth : 0;
-    want = std::max(want, 8 + kind + text_width(s.name) + text_width(s.description));
+    const int origin = view::mixed_origins(info) ? view::kOriginWidth : 0;
+    want = std::max(want, 8 + kind + origin + text_width(s.name) + text_width(s.description));
   }
   const int n = static_cast<int>(info.sources.size());
   return centred(std::min(screen_w - 8, want), std::min(screen_h - 4, std::max(n, 1) + 3), screen_w,

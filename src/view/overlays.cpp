@@ -208,6 +208,7 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
   const int iw = inner.width();
   if (iw <= 0 || inner.height() <= 0) return;
   const std::size_t n = info.sources.size();
+  const bool origins = view::mixed_origins(info);
   if (n == 0) {
     inner.put(1, 0, "no gaits loaded", Role::Dim);
     return;
@@ -242,6 +243,12 @@ void draw_gait_picker(TextCanvas& canvas, int x, int y, int w, int h, const Cons
     if (sequences) {
       if (source.is_sequence()) inner.put(dx, row, "sequence", here ? base : Role::Title);
       dx += view::kKindWidth;
+    }
+    // Whose gait it is, when they are not all from one folder: the user's own stand out.
+    if (origins) {
+      const bool own = source.origin != "shipped" && source.origin != "source";
+      inner.put(dx, row, source.origin, here ? base : own ? Role::Title : Role::Dim);
+      dx += view::kOriginWidth;
     }
     inner.put(dx, row, view::truncate(source.description, iw - dx, g.ellipsis),
               here ? base : Role::Dim);

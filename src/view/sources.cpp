@@ -10,6 +10,7 @@ SourceInfo gait_source(const GaitSpec& gait, std::vector<std::string> param_path
   s.kind = "gait";
   s.description = gait.description;
   s.path = gait.source_path;
+  s.origin = gait.origin;
   for (const std::string& p : param_paths) s.param_ranges.push_back(param_range(gait, p));
   s.param_paths = std::move(param_paths);
   return s;
@@ -21,6 +22,7 @@ SourceInfo sequence_source(const SequenceSpec& sequence) {
   s.kind = "sequence";
   s.description = sequence.description;
   s.path = sequence.source_path;
+  s.origin = sequence.origin;
   for (const SequenceParam& p : sequence.params) {
     s.param_paths.push_back(p.name);
     s.param_ranges.push_back(p.range);

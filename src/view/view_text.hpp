@@ -67,6 +67,15 @@ const Glyphs& glyphs(bool ascii);
 
 /// The picker's column that marks a sequence ("sequence" and a gap).
 inline constexpr int kKindWidth = 10;
+/// The picker's column that says where a source came from ("shipped", "user" and a gap).
+inline constexpr int kOriginWidth = 9;
+/// Whether the sources come from more than one folder (then the picker shows each one's).
+inline bool mixed_origins(const ConsoleInfo& info) {
+  for (const SourceInfo& s : info.sources) {
+    if (!s.origin.empty() && s.origin != info.sources.front().origin) return true;
+  }
+  return false;
+}
 
 /// The selected motion source (LoopState::gait), or nullptr when the index is out of range.
 const SourceInfo* selected_source(const ConsoleInfo& info, const LoopSnapshot& snapshot);

@@ -11,3 +11,5 @@ target_link_libraries(alloc_tests PRIVATE snake_catch_main snake_control snake_r
 target_compile_definitions(alloc_tests PRIVATE SNAKE_SOURCE_DIR="${SNAKE_SOURCE_DIR}")
 target_precompile_headers(alloc_tests REUSE_FROM snake_catch_pch)
 catch_discover_tests(alloc_tests TEST_PREFIX "alloc: " EXTRA_ARGS --warn NoTests)
+
+snake_isolate_tests()

@@ -67,3 +67,5 @@ add_test(NAME "bench: locomotion benchmark runs" COMMAND locomotion_bench 50 16 
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE snake_tui snake_warnings)
 add_test(NAME "bench: replay benchmark runs" COMMAND replay_bench 5)
+
+snake_isolate_tests()

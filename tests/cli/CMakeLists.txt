@@ -24,3 +24,9 @@ add_test(NAME "cli: run report" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report.
 # recordings that cannot be played refused (issue 14).
 add_test(NAME "cli: a recorded run played on the robot"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/play_recording.tests.sh $<TARGET_FILE:snake-console>)
+# The user's config.toml under the command line, its diagnostics, --print-config, the user's own
+# gaits over the shipped ones, robots and keymaps by name, a bare --record (issue 15).
+add_test(NAME "cli: user configuration and file lookup"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settings.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
+
+snake_isolate_tests()

@@ -84,7 +84,8 @@ check "--set of a non-number exits 2" test "$status" -eq 2
 
 run --list-gaits
 check "--list-gaits exits 0" test "$status" -eq 0
-check "--list-gaits lists 11 gaits" test "$(echo "$out" | grep -vc '\[sequence\]')" -eq 11
+check "--list-gaits lists 11 gaits" test "$(echo "$out" | grep -v '^gaits from:' | grep -vc '\[sequence\]')" -eq 11
+check "--list-gaits says where they come from" contains "$out" "gaits from: source   $src/gaits"
 
 run --describe-gait slithering
 check "--describe-gait exits 0" test "$status" -eq 0

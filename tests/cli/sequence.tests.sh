@@ -18,7 +18,7 @@ source "$here/check_lib.sh"
 
 run --list-gaits
 check "--list-gaits lists the shipped sequences" \
-  contains "$out" "stairs                     [sequence]"
+  bash -c 'grep -Eq "^stairs +here +\[sequence\] " <<<"$0"' "$out"
 check "... all three" test "$(grep -c '\[sequence\]' "$work/out")" -eq 3
 
 run --describe-gait stairs

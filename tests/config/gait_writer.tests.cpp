@@ -350,9 +350,9 @@ TEST_CASE("every parameter of every shipped gait can be changed and reloads", "[
 namespace {
 
 /// A copy of the shipped gaits folder to save into (its gaits: the counts below are of gaits).
-struct GaitFolder {
+struct TempGaitFolder {
   test::TempDir dir{"snake-gait-save"};
-  GaitFolder() {
+  TempGaitFolder() {
     for (const auto& e : fs::directory_iterator(kRoot + "/gaits")) {
       if (is_sequence_text(read_file(e.path()))) continue;
       fs::copy_file(e.path(), dir.path / e.path().filename());
@@ -368,7 +368,7 @@ struct GaitFolder {
 }  // namespace
 
 TEST_CASE("save_tuned_gait writes NAME-tuned.toml beside the original", "[gait_writer]") {
-  GaitFolder folder;
+  TempGaitFolder folder;
   const GaitSpec side = folder.gait("sidewinding");
   const std::string original_text = read_file(folder.dir.file("sidewinding.toml"));
   const std::vector<std::string> paths = {"lateral.amplitude_deg", "lateral.phase_deg"};
@@ -406,7 +406,7 @@ TEST_CASE("save_tuned_gait writes NAME-tuned.toml beside the original", "[gait_w
 }
 
 TEST_CASE("an existing tuned file is replaced only with overwrite", "[gait_writer]") {
-  GaitFolder folder;
+  TempGaitFolder folder;
   const GaitSpec side = folder.gait("sidewinding");
   const std::vector<std::string> paths = {"lateral.amplitude_deg"};
   REQUIRE(save_tuned_gait(side, paths, std::vector<double>{35.0}, false).status ==
@@ -440,7 +440,7 @@ TEST_CASE("an existing tuned file is replaced only with overwrite", "[gait_write
 
 TEST_CASE("a save that would break the folder or cannot be written fails clearly",
           "[gait_writer]") {
-  GaitFolder folder;
+  TempGaitFolder folder;
   const GaitSpec side = folder.gait("sidewinding");
   const std::vector<std::string> paths = {"lateral.amplitude_deg"};
   SECTION("another file already holds a gait of the new name") {
@@ -474,7 +474,7 @@ TEST_CASE("a save that would break the folder or cannot be written fails clearly
 }
 
 TEST_CASE("the saved gait reproduces the tuned run's angles", "[gait_writer]") {
-  GaitFolder folder;
+  TempGaitFolder folder;
   Loaded<RobotModel> robot = load_robot_file(kRoot + "/robots/snake16.toml");
   REQUIRE(robot.ok());
   for (const char* name : {"sidewinding", "slithering", "corner_bend", "rotate_in_place"}) {
@@ -528,4 +528,22 @@ TEST_CASE("the saved gait reproduces the tuned run's angles", "[gait_writer]") {
     CHECK(a.loop.state() == MotionState::Running);
     CHECK(moving > 0);  // the comparison saw the gait move, not two resting bodies
   }
+}
+
+TEST_CASE("save_tuned_gait into another folder: the user's, never the shipped one",
+          "[gait_writer]") {
+  TempGaitFolder shipped;
+  const test::TempDir user("snake-user-gaits");
+  const GaitSpec side = shipped.gait("sidewinding");
+  const std::vector<std::string> paths = {"lateral.amplitude_deg"};
+  const SaveGaitOutcome saved =
+      save_tuned_gait(side, paths, std::vector<double>{33.0}, false, user.path.string());
+  INFO(saved.message);
+  REQUIRE(saved.status == SaveGaitOutcome::Status::Saved);
+  CHECK(saved.path == user.file("sidewinding-tuned.toml"));
+  CHECK_FALSE(fs::exists(shipped.dir.file("sidewinding-tuned.toml")));
+  const Loaded<GaitSpec> back = load_gait_file(saved.path);
+  REQUIRE(back.ok());
+  CHECK(back.value->name == "sidewinding_tuned");
+  CHECK(param(*back.value, "lateral.amplitude_deg") == 33.0);
 }

@@ -171,7 +171,7 @@ TEST_CASE("check_file (--check) tells a sequence by its kind and checks it again
   CHECK(check_file(dir.file("bad.toml"), RunTarget{nullptr, &six, {}}).diagnostics.empty());
   const Loaded<GaitSpec> wave = load_gait_text(kWaveGait, "wave.toml");
   REQUIRE(wave.ok());
-  const GaitLibrary gaits{{*wave.value}, {}, {}};
+  const GaitLibrary gaits{{*wave.value}, {}, {}, {}, {}};
   const FileCheck bad = check_file(dir.file("bad.toml"), RunTarget{&gaits, &six, {}});
   CHECK(bad.kind == FileKind::Sequence);
   CHECK(relative(bad.diagnostics, dir) ==
@@ -197,7 +197,7 @@ TEST_CASE("check_file (--check) of a keymap knows the folder's sequences and the
   REQUIRE(wave.ok());
   const Loaded<SequenceSpec> steps = load_sequence_text(kSequence, "steps.toml", 6);
   REQUIRE(steps.ok());
-  const GaitLibrary library{{*wave.value}, {*steps.value}, {}};
+  const GaitLibrary library{{*wave.value}, {*steps.value}, {}, {}, {}};
   auto check = [&](const std::string& binding) {
     const std::string path = dir.file("k.toml");
     std::ofstream(path) << "schema = 1\nname = \"test\"\n[[bind]]\nkey = \"space\"\n"

@@ -47,3 +47,5 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_link_options(fuzz_recording PRIVATE ${fuzz_flags})
   target_link_libraries(fuzz_recording PRIVATE snake_replay snake_warnings)
 endif()
+
+snake_isolate_tests()

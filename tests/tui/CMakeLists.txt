@@ -10,3 +10,5 @@ add_test(NAME "tmux: the console end to end" COMMAND bash ${CMAKE_CURRENT_SOURCE
 set_tests_properties("tmux: the console end to end" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME "tmux: replay end to end" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay.tests.sh $<TARGET_FILE:snake-console> ${SNAKE_SOURCE_DIR})
 set_tests_properties("tmux: replay end to end" PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+snake_isolate_tests()

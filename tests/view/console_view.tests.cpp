@@ -506,6 +506,30 @@ TEST_CASE("the gait picker marks the cursor and the gait in use", "[view]") {
   CHECK_THAT(c.row_text(cursor + 1), Contains("up/down choose  s confirm  g close"));
 }
 
+TEST_CASE("the gait picker says whose gait each is when not all are shipped", "[view]") {
+  ViewRig rig;
+  LoopSnapshot s = sidewinding_snapshot(rig);
+  UiState ui;
+  ui.overlay = Overlay::GaitPicker;
+  ui.picker_cursor = 2;  // neither row checked below: the cursor's row is all highlight
+  for (SourceInfo& src : rig.info.sources) src.origin = "shipped";
+  // All from one folder: no column (the golden above stays as it was).
+  const TextCanvas same = render_console(rig.info, s, ServoHistory(16), log_of(s), ui, 100, 30);
+  CHECK(row_with(same, "shipped") < 0);
+  rig.info.sources.at(1).origin = "user";
+  const std::string mine = rig.info.sources.at(1).name;
+  const TextCanvas mixed = render_console(rig.info, s, ServoHistory(16), log_of(s), ui, 100, 30);
+  check_fits(mixed);
+  const int y = row_with(mixed, mine + " ");
+  REQUIRE(y > 0);
+  CHECK_THAT(mixed.row_text(y), Contains("user"));
+  CHECK(mixed.at(col_of(mixed, y, "user"), y).role == Role::Title);
+  const int other = row_with(mixed, "shipped");
+  REQUIRE(other > 0);
+  CHECK(other != y);
+  CHECK(mixed.at(col_of(mixed, other, "shipped"), other).role == Role::Dim);
+}
+
 TEST_CASE("no render has a line wider than the terminal", "[view]") {
   ViewRig rig(GENERATE(as<std::size_t>{}, 1, 8, 16, 64));
   rig.info.ascii = GENERATE(false, true);

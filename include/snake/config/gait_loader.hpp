@@ -29,6 +29,13 @@ Loaded<SequenceSpec> load_sequence_text(std::string_view text, const std::string
                                         std::size_t module_count,
                                         Axis even_module_axis = Axis::Vertical);
 
+/// One folder of a layered gait library (load_gait_folders).
+struct GaitFolder {
+  std::string path;
+  std::string origin;     ///< origin_word() of where it was found: each spec's `origin`
+  bool required = false;  ///< missing or empty is an error (--gaits DIR); else it is skipped
+};
+
 /// The gaits and sequences of a directory, each sorted by name (names are unique across both).
 struct GaitLibrary {
   std::vector<GaitSpec> gaits;
@@ -37,6 +44,11 @@ struct GaitLibrary {
   /// one length, not the robot's): not loaded, one line each for the operator. The shipped
   /// stairs are keyframes of the 16-module robot; a 32-module profile still runs every gait.
   std::vector<std::string> skipped;
+  /// The folders read, lowest precedence first.
+  std::vector<GaitFolder> folders;
+  /// One line per gait or sequence hidden by one of the same name from a later folder:
+  /// "user sidewinding (PATH) hides shipped PATH".
+  std::vector<std::string> overridden;
 
   const GaitSpec* find(std::string_view name) const;
   const SequenceSpec* find_sequence(std::string_view name) const;
@@ -54,5 +66,14 @@ Diagnostics resolve_sequence_gaits(SequenceSpec& spec, const std::vector<GaitSpe
 /// phase naming no gait of the folder, or two files of one name (gait or sequence) are errors.
 Loaded<GaitLibrary> load_gait_dir(const std::string& dir, std::size_t module_count = 16,
                                   Axis even_module_axis = Axis::Vertical);
+
+/// The gaits of several folders in one library, `folders` lowest precedence first: a gait or
+/// sequence of a later folder replaces any of the same name from an earlier one (the user's own
+/// sidewinding hides the shipped one; GaitLibrary::overridden says so). Within a folder the
+/// rules of load_gait_dir hold. A folder that is not there is skipped unless `required`; no
+/// gait file in any folder is an error. Sequences resolve against the merged gaits.
+Loaded<GaitLibrary> load_gait_folders(const std::vector<GaitFolder>& folders,
+                                      std::size_t module_count = 16,
+                                      Axis even_module_axis = Axis::Vertical);
 
 }  // namespace snake

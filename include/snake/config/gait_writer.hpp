@@ -59,8 +59,11 @@ std::string tuned_gait_name(std::string_view name);
 /// holds a half-written or unloadable gait; a name already used by another gait of the folder
 /// (which would stop the folder from loading) is refused. Blocks on file I/O: not for the
 /// control thread.
+/// `into_folder`, when not empty, is the folder written to instead of the original's (an
+/// installed console saves the user's tuned gaits in their own folder, never the shipped one).
 SaveGaitOutcome save_tuned_gait(const GaitSpec& original, std::span<const std::string> param_paths,
-                                std::span<const double> values, bool overwrite);
+                                std::span<const double> values, bool overwrite,
+                                const std::string& into_folder = {});
 
 /// Writes `spec` (a teach-in) as `<folder>/<spec.name>.toml`, the same way: atomically, proved
 /// to load, never over an existing file unless `overwrite`, refused when another file of the

@@ -101,6 +101,9 @@ struct GaitSpec {
   std::string name;
   std::string description;
   std::string source_path;
+  /// Which folder of the lookup it came from ("shipped", "user", "here", "given"; "" when loaded
+  /// on its own): the operator sees whose gait it is.
+  std::string origin;
   double transition_s = 1.0;       ///< blend time when starting, switching to or stopping this gait
   std::array<AxisWave, 2> axes{};  ///< indexed by Axis
   std::vector<Segment> segments;

@@ -92,6 +92,9 @@ struct SequenceSpec {
   std::string name;
   std::string description;
   std::string source_path;
+  /// Which folder of the lookup it came from ("shipped", "user", "here", "given"; "" when loaded
+  /// on its own): the operator sees whose gait it is.
+  std::string origin;
   double transition_s = 1.0;     ///< the loop's blend into the sequence when it starts
   bool loop = false;             ///< after the last phase start again at the first; else one-shot
   std::size_t module_count = 0;  ///< modules each keyframe has an angle for (the robot's)

@@ -32,7 +32,10 @@ struct SourceInfo {
   std::string name;
   std::string kind;  ///< "gait" or "sequence"
   std::string description;
-  std::string path;                      ///< the file it was loaded from ("" when none)
+  std::string path;  ///< the file it was loaded from ("" when none)
+  /// Which folder it came from: "shipped", "source", "user", "here", "given" ("" when none).
+  /// The picker shows it when the sources come from more than one folder.
+  std::string origin;
   std::vector<std::string> param_paths;  ///< its live parameters, in the snapshot's order
   std::vector<ParamRange> param_ranges;  ///< same order
   /// A sequence's phases: the gait each gait phase runs, "" for a keyframe phase.
