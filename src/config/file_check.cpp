@@ -4,6 +4,8 @@
 #include "snake/config/file_check.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "snake/config/robot_loader.hpp"
 #include "snake/config/script_loader.hpp"
 #include "snake/config/terrain_loader.hpp"
+#include "snake/config/user_config.hpp"
 #include "snake/core/did_you_mean.hpp"
 #include "toml_reader.hpp"
 
@@ -118,6 +121,23 @@ Diagnostics check_sequence_against(const SequenceSpec& spec, const RunTarget& ta
   return out;
 }
 
+namespace {
+
+/// config.toml by its name, or a file of nothing but its keys (a copy under another name).
+bool is_user_config(const std::string& path, const toml::table& doc) {
+  if (std::filesystem::path(path).filename() == "config.toml") return true;
+  static const std::set<std::string, std::less<>> keys = {
+      "schema", "robot", "port", "baud", "keymap", "rate_hz", "recording_folder"};
+  bool any = false;
+  for (const auto& [key, node] : doc) {
+    if (keys.find(key.str()) == keys.end()) return false;
+    any = any || key.str() != "schema";
+  }
+  return any;
+}
+
+}  // namespace
+
 const char* file_kind_name(FileKind kind) {
   switch (kind) {
     case FileKind::Robot:
@@ -132,6 +152,8 @@ const char* file_kind_name(FileKind kind) {
       return "keymap";
     case FileKind::Terrain:
       return "terrain";
+    case FileKind::UserConfig:
+      return "user configuration";
     case FileKind::Unknown:
       break;
   }
@@ -180,13 +202,17 @@ FileCheck check_file(const std::string& path, const RunTarget& target) {
       const Diagnostics against = check_keymap_against(*keymap.value, *doc, target, path);
       out.diagnostics.insert(out.diagnostics.end(), against.begin(), against.end());
     }
+  } else if (is_user_config(path, *doc)) {
+    out.kind = FileKind::UserConfig;
+    out.diagnostics = load_user_config_text(*text, path).diagnostics;
   } else {
     out.diagnostics.push_back({path, 1, 1,
                                "cannot tell what kind of file this is: a sequence has "
                                "kind = \"sequence\", a terrain kind = \"terrain\", a robot "
                                "profile has "
                                "[[module]] tables, a gait has [vertical] and [lateral] tables, a "
-                               "script has [[step]] tables, a keymap has [[bind]] tables"});
+                               "script has [[step]] tables, a keymap has [[bind]] tables, a user "
+                               "configuration is named config.toml"});
   }
   return out;
 }

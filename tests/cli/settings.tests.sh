@@ -88,8 +88,13 @@ check "... unknown key with a suggestion" contains "$err" "$user/config.toml:3:1
 check "... a port that is not a string" contains "$err" "$user/config.toml:4:8: error: 'port'"
 check "... and the way out" contains "$err" "--no-config"
 check "nothing ran: no recording" test ! -e "$work/bad.csv"
+run --check "$user/config.toml"
+check "--check config.toml: exit 2 with the same diagnostics" contains "$err" "$user/config.toml:2:8: error: 'baud'"
 run --no-config --headless --fast --duration 1
 check "--no-config runs despite a bad config.toml" test "$status" -eq 0
+printf 'keymap = "vim"\n' >"$user/config.toml"
+run --check "$user/config.toml"
+check "--check config.toml: ok, as a user configuration" contains "$out" "ok (user configuration"
 rm "$user/config.toml"
 
 # The user's own gaits: merged with the shipped ones, the user's winning by name.

@@ -9,6 +9,7 @@
 
 #include "../temp_dir.hpp"
 #include "diagnostic_text.hpp"
+#include "snake/config/file_check.hpp"
 
 using namespace snake;
 using namespace snake::testing;
@@ -113,4 +114,24 @@ TEST_CASE("config.toml: a missing file is no configuration, an unreadable one an
         dir.file("config.toml") +
             ":1:11: error: 'rate_hz' in the top level must be a number, "
             "not a string");
+}
+
+TEST_CASE("check_file (--check) tells a user configuration by its name or its keys", "[user_config]") {
+  const test::TempDir dir("snake-config-check");
+  std::ofstream(dir.file("config.toml")) << "rate_hz = 2000\n";
+  const FileCheck bad = check_file(dir.file("config.toml"), {});
+  CHECK(bad.kind == FileKind::UserConfig);
+  REQUIRE(bad.diagnostics.size() == 1);
+  CHECK(format_diagnostic(bad.diagnostics[0]) ==
+        dir.file("config.toml") +
+            ":1:11: error: 'rate_hz' in the top level is 2000, outside [1, "
+            "1000]");
+  std::ofstream(dir.file("lab.toml")) << "robot = \"snake32\"\nkeymap = \"vim\"\n";
+  const FileCheck copy = check_file(dir.file("lab.toml"), {});
+  CHECK(copy.kind == FileKind::UserConfig);
+  CHECK(copy.diagnostics.empty());
+  CHECK(std::string(file_kind_name(copy.kind)) == "user configuration");
+  // A file with other keys too is not one: --check says it cannot tell.
+  std::ofstream(dir.file("other.toml")) << "robot = \"snake32\"\nspeed = 3\n";
+  CHECK(check_file(dir.file("other.toml"), {}).kind == FileKind::Unknown);
 }

@@ -276,6 +276,22 @@ check "save: one S does not overwrite" test "$(stat -c %Y.%s "$work/gaits/sidewi
 keys Space q q
 exited
 check "save: the saved gait passes --check" "$bin" --check "$work/gaits/sidewinding-tuned.toml"
+# Without --gaits the console saves into the user's own gaits folder (made at the first save),
+# never into the shipped files, and the next run finds the saved gait there (issue 15). The
+# folder this script runs in has a ./gaits of its own (above): the check runs from elsewhere.
+rm -rf "$work/config" "$work/status"
+ENV_FOR_TEST="XDG_CONFIG_HOME=$work/config" start 100 30
+wait_for "DISARMED" >/dev/null
+keys a s
+wait_word "RUNNING" >/dev/null
+keys S
+check "save (no --gaits): S saves" wait_for "saved tuned gait to"
+check "save (no --gaits): into the user's gaits folder" test -s "$work/config/snake-console/gaits/sidewinding-tuned.toml"
+check "save (no --gaits): not into the shipped gaits" test ! -e "$source_root/gaits/sidewinding-tuned.toml"
+keys Space q q
+exited
+check "save (no --gaits): the next run lists it as the user's" \
+  bash -c 'cd / && XDG_CONFIG_HOME="$1" "$2" --list-gaits | grep -Eq "^sidewinding_tuned +user "' _ "$work/config" "$bin"
 rm -f "$work/status"
 start 100 30 --gaits "$work/gaits" --gait sidewinding_tuned --record "$work/replay.csv"
 check "save: the saved gait loads" wait_for "sidewinding_tuned"

@@ -14,7 +14,7 @@ namespace snake {
 /// folder).
 inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;
 
-enum class FileKind { Robot, Gait, Sequence, Script, Keymap, Terrain, Unknown };
+enum class FileKind { Robot, Gait, Sequence, Script, Keymap, Terrain, UserConfig, Unknown };
 
 const char* file_kind_name(FileKind kind);
 
