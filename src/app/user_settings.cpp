@@ -78,78 +78,58 @@ std::string auto_recording_path(const std::string& folder, const std::string& la
 std::vector<SettingRow> merge_user_config(Options& o, const UserConfig& config,
                                           const std::set<std::string>& given,
                                           const std::string& default_recording_folder) {
-  std::vector<SettingRow> rows;
-  const auto from_cli = [&](const char* flag) { return given.count(flag) != 0; };
-
-  SettingRow robot{"robot", "", "default", ""};
-  if (from_cli("--robot")) {
-    robot.source = "command line";
-  } else if (config.robot) {
-    o.robot = config.robot->value;
-    robot.source = where(config, *config.robot);
-  }
-  robot.value = toml_string(o.robot);
-  rows.push_back(robot);
-
-  SettingRow port{"port", "", "default", ""};
-  if (from_cli("--port")) {
-    port.source = "command line";
-  } else if (config.ports) {
-    port.source = where(config, *config.ports);
-    if (const char* why = port_unused_because(o)) {
-      port.note = fmt::format("{} not used: {}", toml_list(config.ports->value), why);
-    } else {
-      o.ports = config.ports->value;
-      o.port = o.ports.front();
+  // One setting: the command line's when it gave `flag`; else config.toml's, put in place by
+  // `use`; else the default already in `o`.
+  const auto setting = [&](const char* key, const char* flag, const auto& value, auto use) {
+    SettingRow row{key, "", "default", ""};
+    if (given.count(flag) != 0) {
+      row.source = "command line";
+    } else if (value) {
+      row.source = where(config, *value);
+      use(value->value);
     }
-  }
+    return row;
+  };
+  std::vector<SettingRow> rows;
+
+  SettingRow& robot = rows.emplace_back(
+      setting("robot", "--robot", config.robot, [&](const std::string& v) { o.robot = v; }));
+  robot.value = toml_string(o.robot);
+
+  std::string unused;  // why config.toml's port is not taken, when it is not
+  SettingRow& port = rows.emplace_back(
+      setting("port", "--port", config.ports, [&](const std::vector<std::string>& v) {
+        if (const char* why = port_unused_because(o)) {
+          unused = fmt::format("{} not used: {}", toml_list(v), why);
+          return;
+        }
+        o.ports = v;
+        o.port = o.ports.front();
+      }));
+  port.note = unused;
   port.value = o.ports.empty() ? std::string() : toml_list(o.ports);
   if (o.ports.empty() && port.note.empty()) port.note = "none: a dry run on simulated servos";
-  rows.push_back(port);
 
-  SettingRow baud{"baud", "", "default", ""};
-  if (from_cli("--baud")) {
-    baud.source = "command line";
-  } else if (config.baud) {
-    o.baud = config.baud->value;
-    baud.source = where(config, *config.baud);
-  }
-  if (o.baud) {
-    baud.value = std::to_string(*o.baud);
-  } else {
-    baud.note = "the robot profile's";
-  }
-  rows.push_back(baud);
+  SettingRow& baud =
+      rows.emplace_back(setting("baud", "--baud", config.baud, [&](int v) { o.baud = v; }));
+  baud.value = o.baud ? std::to_string(*o.baud) : std::string();
+  if (!o.baud) baud.note = "the robot profile's";
 
-  SettingRow keymap{"keymap", "", "default", ""};
-  if (from_cli("--keymap")) {
-    keymap.source = "command line";
-  } else if (config.keymap) {
-    o.keymap = config.keymap->value;
-    keymap.source = where(config, *config.keymap);
-  }
+  SettingRow& keymap = rows.emplace_back(
+      setting("keymap", "--keymap", config.keymap, [&](const std::string& v) { o.keymap = v; }));
   keymap.value = toml_string(o.keymap);
-  rows.push_back(keymap);
 
-  SettingRow rate{"rate_hz", "", "default", ""};
-  if (from_cli("--rate")) {
-    rate.source = "command line";
-  } else if (config.rate_hz) {
-    o.rate_hz = config.rate_hz->value;
-    rate.source = where(config, *config.rate_hz);
-  }
+  SettingRow& rate = rows.emplace_back(
+      setting("rate_hz", "--rate", config.rate_hz, [&](double v) { o.rate_hz = v; }));
   rate.value = fmt::format("{}", o.rate_hz);
-  rows.push_back(rate);
 
-  SettingRow folder{"recording_folder", "", "default", "where --record without a file writes"};
-  if (config.recording_folder) {
-    o.recording_folder = config.recording_folder->value;
-    folder.source = where(config, *config.recording_folder);
-  } else {
-    o.recording_folder = default_recording_folder;
-  }
+  // No flag sets the folder itself: a bare --record uses it.
+  o.recording_folder = default_recording_folder;
+  SettingRow& folder =
+      rows.emplace_back(setting("recording_folder", "", config.recording_folder,
+                                [&](const std::string& v) { o.recording_folder = v; }));
+  folder.note = "where --record without a file writes";
   folder.value = o.recording_folder.empty() ? std::string() : toml_string(o.recording_folder);
-  rows.push_back(folder);
   return rows;
 }
 
