@@ -91,7 +91,8 @@ touch "$work/run.csv" "$work/other.txt"
 mkdir -p "$work/recordings"
 complete_line _snake_console "$console" --record ru
 check "--record ru completes the file run.csv" only run.csv
-for option in --script --check --replay --report --play-recording --out --terrain --controller-db; do
+for option in --script --check --replay --report --play-recording --out --terrain --controller-db \
+  --fit --config; do
   complete_line _snake_console "$console" "$option" oth
   check "$option completes file names" only other.txt
 done
