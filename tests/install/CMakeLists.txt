@@ -18,3 +18,5 @@ add_test(NAME "install: bash completion"
 # record of an install): one at a time.
 set_tests_properties("install: the installed console runs from an empty folder"
                      "install: the .deb's files and Depends" PROPERTIES RESOURCE_LOCK snake_install_manifest)
+
+snake_isolate_tests()
