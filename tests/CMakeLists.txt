@@ -5,12 +5,23 @@ include(Catch)
 
 add_library(snake_catch_main STATIC catch_main.cpp)
 target_link_libraries(snake_catch_main PUBLIC Catch2::Catch2)
+# The test executables' own code at -O1 in a Release build: the code under test (the libraries)
+# stays -O3, and the Catch-heavy test files compile a third faster (CI's time is limited). Every
+# target linking snake_catch_main gets it, and so does the shared catch.hpp PCH, which must be
+# built with the options of the targets that reuse it. The sanitizer build keeps its own level.
+# At -O1 g++ 12 warns falsely on std::string concatenations (-Warray-bounds, -Wrestrict,
+# -Wstringop-overflow: GCC bug 105329 and kin); the libraries keep those warnings.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SNAKE_SANITIZE)
+  set(SNAKE_TEST_OPTIMIZE -O1 -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+endif()
+target_compile_options(snake_catch_main PUBLIC ${SNAKE_TEST_OPTIMIZE})
 
 # catch.hpp (17,000 lines) precompiled once and reused by every test executable: about 0.8 s of
 # compile per test file saved, two minutes of CI. Built with the test files' warnings, so that the
 # reuse matches their flags.
 add_library(snake_catch_pch OBJECT catch_pch.cpp)
 target_link_libraries(snake_catch_pch PRIVATE Catch2::Catch2 snake_warnings)
+target_compile_options(snake_catch_pch PRIVATE ${SNAKE_TEST_OPTIMIZE})
 target_precompile_headers(snake_catch_pch PRIVATE <catch2/catch.hpp>)
 
 # Every test runs without the developer's own configuration: XDG_CONFIG_HOME names a folder that
