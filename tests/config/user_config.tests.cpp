@@ -116,7 +116,8 @@ TEST_CASE("config.toml: a missing file is no configuration, an unreadable one an
             "not a string");
 }
 
-TEST_CASE("check_file (--check) tells a user configuration by its name or its keys", "[user_config]") {
+TEST_CASE("check_file (--check) tells a user configuration by its name or its keys",
+          "[user_config]") {
   const test::TempDir dir("snake-config-check");
   std::ofstream(dir.file("config.toml")) << "rate_hz = 2000\n";
   const FileCheck bad = check_file(dir.file("config.toml"), {});

@@ -9,12 +9,8 @@ console="$1"
 sim="$2"
 completion="$3"
 src="$4"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-export HOME="$work/home" XDG_CONFIG_HOME="$work/config" XDG_STATE_HOME="$work/state"
-mkdir -p "$HOME"
+source "$here/sandbox.sh"
 cd "$work" || exit 1
-source "$here/../cli/check_lib.sh"
 # shellcheck disable=SC1090
 source "$completion"
 

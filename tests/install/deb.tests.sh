@@ -7,12 +7,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 build="$1"
 src="$2"
 version="$3"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-export HOME="$work/home" XDG_CONFIG_HOME="$work/config" XDG_STATE_HOME="$work/state"
-mkdir -p "$HOME"
+source "$here/sandbox.sh"
 cd "$work" || exit 1
-source "$here/../cli/check_lib.sh"
 
 cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/deb" >"$work/cpack.log" 2>&1
 status=$?

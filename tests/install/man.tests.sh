@@ -8,12 +8,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 console="$1"
 sim="$2"
 man_dir="$3"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-export HOME="$work/home" XDG_CONFIG_HOME="$work/config" XDG_STATE_HOME="$work/state"
-mkdir -p "$HOME"
+source "$here/sandbox.sh"
 cd "$work" || exit 1
-source "$here/../cli/check_lib.sh"
 
 help_options() {  # help_options PROGRAM: its long options, one a line
   "$1" --help | grep -oE '^  (-[a-zA-Z],)?--[a-z0-9-]+' | sed -E 's/^ +(-[a-zA-Z],)?//' | sort -u
